@@ -1,0 +1,15 @@
+# The estimator library: camera models, rigs and configuration now; panorama, triangulation and
+# the filter as they land. Depends only on Eigen, OpenCV and yaml-cpp — never MuJoCo or OSMesa.
+add_library(sb_estimator STATIC
+  camera/camera.cpp
+  config/yaml_reader.cpp
+  rig/kalibr_io.cpp
+  rig/euroc_io.cpp
+  rig/rig_presets.cpp
+)
+add_library(sb::estimator ALIAS sb_estimator)
+target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sb_estimator
+  PUBLIC Eigen3::Eigen yaml-cpp::yaml-cpp ${OpenCV_LIBS}
+  PRIVATE sb_warnings sb_sanitize)
+target_link_libraries(sb_estimator INTERFACE sb_sanitize)

@@ -1,0 +1,21 @@
+# GoogleTest suites, registered with CTest. Labels: unit (pure library), io (files), cli (runs the
+# spherebench binary), sim (renders with MuJoCo + OSMesa).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(sb_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
+    SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}"
+    SPHEREBENCH_BIN="$<TARGET_FILE:spherebench>")
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main sb_warnings sb_sanitize)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sb_add_test(camera_properties_test LABEL unit
+  SOURCES camera/camera_properties_test.cpp LIBS sb::estimator)
+sb_add_test(opencv_crosscheck_test LABEL unit
+  SOURCES camera/opencv_crosscheck_test.cpp LIBS sb::estimator)

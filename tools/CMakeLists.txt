@@ -1,0 +1,14 @@
+# The spherebench command-line program (git-style subcommands) and the benchmark programs.
+add_executable(spherebench
+  spherebench/main.cpp
+  spherebench/cmd_camera.cpp
+)
+target_compile_definitions(spherebench PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
+  SPHEREBENCH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(spherebench PRIVATE sb::estimator sb_warnings sb_sanitize)
+
+if(SPHEREBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_camera bench/bench_camera.cpp)
+  target_link_libraries(bench_camera PRIVATE sb::estimator benchmark::benchmark sb_warnings)
+endif()
