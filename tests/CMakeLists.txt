@@ -19,3 +19,11 @@ sb_add_test(camera_properties_test LABEL unit
   SOURCES camera/camera_properties_test.cpp LIBS sb::estimator)
 sb_add_test(opencv_crosscheck_test LABEL unit
   SOURCES camera/opencv_crosscheck_test.cpp LIBS sb::estimator)
+sb_add_test(rig_presets_test LABEL io
+  SOURCES rig/rig_presets_test.cpp LIBS sb::estimator)
+sb_add_test(kalibr_io_test LABEL io
+  SOURCES rig/kalibr_io_test.cpp LIBS sb::estimator)
+sb_add_test(euroc_io_test LABEL io
+  SOURCES rig/euroc_io_test.cpp LIBS sb::estimator)
+sb_add_test(rig_errors_test LABEL io
+  SOURCES rig/rig_errors_test.cpp LIBS sb::estimator)
