@@ -27,3 +27,12 @@ sb_add_test(euroc_io_test LABEL io
   SOURCES rig/euroc_io_test.cpp LIBS sb::estimator)
 sb_add_test(rig_errors_test LABEL io
   SOURCES rig/rig_errors_test.cpp LIBS sb::estimator)
+sb_add_test(camera_validation_test LABEL unit
+  SOURCES camera/camera_validation_test.cpp LIBS sb::estimator)
+sb_add_test(cli_camera_test LABEL cli
+  SOURCES tools/cli_camera_test.cpp LIBS sb::estimator)
+add_dependencies(cli_camera_test spherebench)
+if(SPHEREBENCH_BUILD_SIM)
+  sb_add_test(osmesa_context_test LABEL sim
+    SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)
+endif()

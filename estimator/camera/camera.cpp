@@ -95,7 +95,16 @@ void Camera::unproject_batch(std::span<const Vec2> uv_px, std::span<Vec3> bearin
   std::visit(
       [&](const auto& m) {
         const std::size_t n = uv_px.size();
-        for (std::size_t i = 0; i < n; ++i) valid[i] = m.unproject(uv_px[i], &bearing_cam[i]) ? 1 : 0;
+        std::size_t i = 0;
+        // Iterative models provide a four-lane form that overlaps the Newton latency of four points.
+        if constexpr (requires(const Vec2* u, Vec3* b, bool* ok) { m.unproject4(u, b, ok); }) {
+          bool ok[4];
+          for (; i + 4 <= n; i += 4) {
+            m.unproject4(&uv_px[i], &bearing_cam[i], ok);
+            for (int l = 0; l < 4; ++l) valid[i + l] = ok[l] ? 1 : 0;
+          }
+        }
+        for (; i < n; ++i) valid[i] = m.unproject(uv_px[i], &bearing_cam[i]) ? 1 : 0;
       },
       model_);
 }
@@ -154,8 +163,17 @@ FieldOfView compute_field_of_view(const Camera& camera) {
   FieldOfView fov;
   fov.model_max_angle_rad = model_max;
   fov.min_half_angle_rad = model_max;
-  for (int i = 0; i < kAzimuths; ++i) {
-    const double psi = 2.0 * std::numbers::pi * i / kAzimuths;
+  std::vector<double> azimuths;
+  for (int i = 0; i < kAzimuths; ++i) azimuths.push_back(2.0 * std::numbers::pi * i / kAzimuths);
+  // The image corners are where the largest angles usually are: add their exact azimuths.
+  const double w = camera.width_px() - 1.0, h = camera.height_px() - 1.0;
+  for (const Vec2& corner : {Vec2(0, 0), Vec2(w, 0), Vec2(0, h), Vec2(w, h)}) {
+    Vec3 b;
+    if (camera.unproject(corner, &b) && std::hypot(b.x(), b.y()) > 0.0) {
+      azimuths.push_back(std::atan2(b.y(), b.x()));
+    }
+  }
+  for (const double psi : azimuths) {
     const double e = edge(psi);
     fov.max_half_angle_rad = std::max(fov.max_half_angle_rad, e);
     fov.min_half_angle_rad = std::min(fov.min_half_angle_rad, e);

@@ -90,8 +90,9 @@ class Camera {
   FieldOfView fov_;
 };
 
-// Field of view of a camera, found by marching rays outwards from the axis along 360 azimuths and
-// bisecting the edge of the image (or of the model's domain) to 1e-9 rad.
+// Field of view of a camera, found by marching rays outwards from the axis along 360 azimuths plus
+// the azimuths of the four image corners, and bisecting the edge of the image (or of the model's
+// domain) to 1e-9 rad.
 FieldOfView compute_field_of_view(const Camera& camera);
 
 }  // namespace sb

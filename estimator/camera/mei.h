@@ -146,6 +146,16 @@ class MeiRadtan {
   }
 
   double xi() const { return xi_; }
+  // Four pixels at once (see RadtanDistortion::undistort4); used by Camera::unproject_batch.
+  void unproject4(const Vec2* uv, Vec3* bearing, bool* ok) const {
+    Vec2 m_d[4], m[4];
+    for (int l = 0; l < 4; ++l) m_d[l] = k_.to_model_plane(uv[l]);
+    d_.undistort4(m_d, m, ok);
+    for (int l = 0; l < 4; ++l) {
+      if (ok[l]) ok[l] = mei::lift(m[l], xi_, &bearing[l]);
+    }
+  }
+
   double max_angle_rad() const { return mei::max_angle(xi_, d_.max_radius()); }
   const FocalCenter& focal_center() const { return k_; }
   const RadtanDistortion& distortion_model() const { return d_; }

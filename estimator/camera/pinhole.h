@@ -99,6 +99,16 @@ class PinholeRadtan {
     return true;
   }
 
+  // Four pixels at once (see RadtanDistortion::undistort4); used by Camera::unproject_batch.
+  void unproject4(const Vec2* uv, Vec3* bearing, bool* ok) const {
+    Vec2 m_d[4], m[4];
+    for (int l = 0; l < 4; ++l) m_d[l] = k_.to_model_plane(uv[l]);
+    d_.undistort4(m_d, m, ok);
+    for (int l = 0; l < 4; ++l) {
+      if (ok[l]) bearing[l] = bearing_from_plane(m[l]);
+    }
+  }
+
   double max_angle_rad() const { return std::atan(d_.max_radius()); }
   const FocalCenter& focal_center() const { return k_; }
   const RadtanDistortion& distortion_model() const { return d_; }

@@ -5,10 +5,13 @@
 namespace sb {
 namespace {
 
-std::filesystem::path mav0_of(const std::filesystem::path& dataset) {
+std::filesystem::path mav0_of(const std::filesystem::path& dataset_arg) {
+  // "data/mav0/" has an empty filename(); drop the trailing separator first.
+  std::filesystem::path dataset = dataset_arg;
+  if (dataset.filename().empty() && dataset.has_parent_path()) dataset = dataset.parent_path();
   if (std::filesystem::is_directory(dataset / "mav0")) return dataset / "mav0";
   if (dataset.filename() == "mav0" && std::filesystem::is_directory(dataset)) return dataset;
-  throw InputError(dataset.string() + ": not an EuRoC/ASL dataset (expected a folder containing mav0/)");
+  throw InputError(dataset_arg.string() + ": not an EuRoC/ASL dataset (expected a folder containing mav0/)");
 }
 
 }  // namespace
@@ -34,7 +37,7 @@ RigCamera load_euroc_camera(const std::filesystem::path& sensor_yaml, const std:
   try {
     Camera cam = Camera::from_kalibr(model, intr, dist_model, dist, wh[0], wh[1]);
     return RigCamera{label, std::move(cam), T_imu_cam.inverse(Eigen::Isometry), 0.0, {},
-                     "/" + label + "/image_raw"};
+                     "/" + label + "/image_raw", std::nullopt};
   } catch (const std::invalid_argument& e) {
     root.fail(e.what());
   }

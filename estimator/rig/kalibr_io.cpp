@@ -80,7 +80,7 @@ Rig parse_kalibr_camchain(const std::string& text, const std::string& source) {
     const std::vector<int> wh = res.as_int_list();
     if (wh.size() != 2) res.fail("expected [width, height], got " + std::to_string(wh.size()) + " values");
     RigCamera rc{label, build_camera(cam, model, intr, dist_model, dist, wh[0], wh[1]),
-                 Transform::Identity(), 0.0, {}, ""};
+                 Transform::Identity(), 0.0, {}, "/" + label + "/image_raw", std::nullopt};
     if (cam.has("T_cam_imu")) {
       const YamlNode t = cam.child("T_cam_imu");
       rc.T_cam_imu = checked_rigid_transform(t.as_matrix4(), t);
@@ -103,6 +103,7 @@ Rig parse_kalibr_camchain(const std::string& text, const std::string& source) {
       }
     }
     if (cam.has("rostopic")) rc.rostopic = cam.child("rostopic").as_string();
+    if (cam.has("line_delay")) rc.line_delay_s = cam.child("line_delay").as_double();
     rig.cameras.push_back(std::move(rc));
   }
   // Either every camera has T_cam_imu (camchain-imucam) or none (camera-only camchain).
@@ -113,7 +114,23 @@ Rig parse_kalibr_camchain(const std::string& text, const std::string& source) {
       if (!has_imu[i]) root.child(rig.cameras[i].label).fail("missing T_cam_imu (other cameras have it)");
     }
   }
-  if (!any) {
+  if (any) {
+    // Kalibr writes both; they must describe the same geometry. 1e-6 (rotation entries and metres)
+    // admits files printed with 9 significant digits and rejects real inconsistencies.
+    constexpr double kChainTol = 1e-6;
+    for (std::size_t i = 1; i < n; ++i) {
+      const YamlNode cam = root.child(rig.cameras[i].label);
+      if (!cam.has("T_cn_cnm1")) continue;
+      const Transform expected = rig.cameras[i].T_cam_imu * rig.cameras[i - 1].T_imu_cam();
+      const double err = (expected.matrix() - T_cn_cnm1[i].matrix()).cwiseAbs().maxCoeff();
+      if (!(err < kChainTol)) {
+        std::ostringstream os;
+        os << "disagrees with T_cam_imu of " << rig.cameras[i].label << " and " << rig.cameras[i - 1].label
+           << " (max entry difference " << err << ", expected < " << kChainTol << ")";
+        cam.child("T_cn_cnm1").fail(os.str());
+      }
+    }
+  } else {
     for (std::size_t i = 1; i < n; ++i) {
       const YamlNode cam = root.child(rig.cameras[i].label);
       if (!cam.has("T_cn_cnm1")) cam.fail("missing T_cn_cnm1 (needed without T_cam_imu)");
@@ -145,6 +162,7 @@ std::string format_kalibr_camchain(const Rig& rig) {
     }
     os << "  timeshift_cam_imu: " << fmt(c.timeshift_cam_imu_s) << "\n";
     os << "  cam_overlaps: " << fmt_list(c.overlaps) << "\n";
+    if (c.line_delay_s) os << "  line_delay: " << fmt(*c.line_delay_s) << "\n";
     os << "  rostopic: " << (c.rostopic.empty() ? "/cam" + std::to_string(i) + "/image_raw" : c.rostopic)
        << "\n";
   }

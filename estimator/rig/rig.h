@@ -6,6 +6,7 @@
 // follows Kalibr: t_imu = t_cam + timeshift_cam_imu_s.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,10 @@ struct RigCamera {
   Transform T_cam_imu = Transform::Identity();
   double timeshift_cam_imu_s = 0.0;
   std::vector<int> overlaps;  // Kalibr cam_overlaps
-  std::string rostopic;
+  std::string rostopic;       // "/camK/image_raw" when the file has none
+  // Kalibr's rolling-shutter line delay (s), kept for lossless round trips; the simulator and
+  // estimator model global shutters and ignore it.
+  std::optional<double> line_delay_s;
 
   Transform T_imu_cam() const { return T_cam_imu.inverse(Eigen::Isometry); }
 };

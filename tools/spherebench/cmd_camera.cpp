@@ -127,12 +127,13 @@ void print_info(const Rig& rig, const std::string& source, bool yaml, std::ostre
     char buf[512];
     std::snprintf(buf, sizeof(buf),
                   "%s: %s %dx%d\n"
-                  "  field of view: %.2f deg max off-axis (%.2f deg full circle), "
-                  "horizontal %.2f deg, vertical %.2f deg; model domain %.2f deg off-axis\n"
+                  "  field of view: rays up to %.2f deg off-axis reach the image, all rays within "
+                  "%.2f deg do; horizontal %.2f deg, vertical %.2f deg; model domain %.2f deg "
+                  "off-axis\n"
                   "  position in body: (%.4f, %.4f, %.4f) m, optical axis in body: (%.4f, %.4f, %.4f)\n"
                   "  q_imu_cam (w x y z): (%.6f, %.6f, %.6f, %.6f), timeshift %.6g s\n",
                   rc.label.c_str(), std::string(c.model_name()).c_str(), c.width_px(), c.height_px(),
-                  2.0 * deg(f.max_half_angle_rad), 2.0 * deg(f.min_half_angle_rad),
+                  deg(f.max_half_angle_rad), deg(f.min_half_angle_rad),
                   deg(f.horizontal_rad), deg(f.vertical_rad), deg(f.model_max_angle_rad),
                   T.translation().x(), T.translation().y(), T.translation().z(), axis.x(), axis.y(),
                   axis.z(), q.w(), q.x(), q.y(), q.z(), rc.timeshift_cam_imu_s);

@@ -1,0 +1,177 @@
+// The spherebench camera command, run as a user runs it: its output equals the library's.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "rig/kalibr_io.h"
+#include "rig/rig_presets.h"
+#include "support/test_paths.h"
+
+namespace sb {
+namespace {
+
+struct RunResult {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// Runs spherebench with `args`, feeding `input` on stdin.
+RunResult run(const std::string& args, const std::string& input, const std::string& tag) {
+  const std::string dir = ::testing::TempDir();
+  const std::string in = dir + "/cli_" + tag + ".in", out = dir + "/cli_" + tag + ".out",
+                    err = dir + "/cli_" + tag + ".err";
+  std::ofstream(in) << input;
+  const std::string cmd = std::string(SPHEREBENCH_BIN) + " " + args + " <" + in + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::vector<std::vector<double>> parse_rows(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream is(text);
+  std::string line;
+  while (std::getline(is, line)) {
+    std::istringstream ls(line);
+    std::vector<double> row;
+    std::string tok;
+    while (ls >> tok) row.push_back(std::strtod(tok.c_str(), nullptr));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+const Rig& seeker() {
+  static const Rig rig = load_kalibr_camchain(rig_preset_camchain(test::rigs_dir(), "seeker_omni4"));
+  return rig;
+}
+
+TEST(CliCamera, ProjectPrintsExactlyWhatTheLibraryComputes) {
+  std::ostringstream input;
+  std::vector<std::pair<int, Vec3>> queries;
+  for (int cam = 0; cam < 4; ++cam) {
+    for (int i = 0; i < 50; ++i) {
+      const double theta = 2.2 * i / 49.0, psi = 0.37 * i;
+      const Vec3 p = (1.0 + i) * Vec3(std::sin(theta) * std::cos(psi), std::sin(theta) * std::sin(psi),
+                                     std::cos(theta));
+      char line[256];
+      std::snprintf(line, sizeof(line), "%d %.17g %.17g %.17g\n", cam, p.x(), p.y(), p.z());
+      input << line;
+      queries.emplace_back(cam, p);
+    }
+  }
+  const RunResult r = run("camera project seeker_omni4", input.str(), "project");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = parse_rows(r.out);
+  ASSERT_EQ(rows.size(), queries.size());
+  int valid = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    Vec2 uv;
+    const bool ok = seeker().cameras[queries[i].first].camera.project_to_image(
+        queries[i].second, &uv);
+    ASSERT_EQ(rows[i].size(), 3u);
+    EXPECT_EQ(rows[i][2], ok ? 1.0 : 0.0);
+    if (ok) {
+      ++valid;
+      EXPECT_EQ(rows[i][0], uv.x());  // %.17g round-trips a double exactly
+      EXPECT_EQ(rows[i][1], uv.y());
+    } else {
+      EXPECT_TRUE(std::isnan(rows[i][0]));
+    }
+  }
+  EXPECT_GT(valid, 100);
+  EXPECT_LT(valid, 200);  // rays past 122° are outside the DS domain
+}
+
+TEST(CliCamera, UnprojectPrintsExactlyWhatTheLibraryComputes) {
+  std::ostringstream input;
+  std::vector<Vec2> pixels;
+  for (int v = -40; v < 520; v += 37) {
+    for (int u = -40; u < 680; u += 41) {
+      input << "cam2 " << u << " " << v << "\n";
+      pixels.emplace_back(u, v);
+    }
+  }
+  const RunResult r = run("camera unproject seeker_omni4", "# comment line\n\n" + input.str(), "unproject");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = parse_rows(r.out);
+  ASSERT_EQ(rows.size(), pixels.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    Vec3 b;
+    const bool ok = seeker().cameras[2].camera.unproject_from_image(pixels[i], &b);
+    ASSERT_EQ(rows[i].size(), 4u);
+    EXPECT_EQ(rows[i][3], ok ? 1.0 : 0.0);
+    if (ok) {
+      EXPECT_EQ(rows[i][0], b.x());
+      EXPECT_EQ(rows[i][1], b.y());
+      EXPECT_EQ(rows[i][2], b.z());
+    }
+  }
+}
+
+TEST(CliCamera, InfoListsEveryCameraWithModelAndFieldOfView) {
+  const RunResult r = run("camera info hetero_mix --yaml", "", "info");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* s : {"label: cam0", "label: cam3", "model: pinhole-none", "model: pinhole-equi",
+                        "model: ds-none", "fov_horizontal_deg", "p_imu_cam_m", "optical_axis_imu"}) {
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  }
+}
+
+TEST(CliCamera, InfoYamlFieldOfViewEqualsTheLibrary) {
+  const RunResult r = run("camera info seeker_omni4 --yaml", "", "info_fov");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string key = "fov_horizontal_deg: ";
+  const std::size_t pos = r.out.find(key);
+  ASSERT_NE(pos, std::string::npos);
+  const double printed = std::strtod(r.out.c_str() + pos + key.size(), nullptr);
+  EXPECT_EQ(printed, seeker().cameras[0].camera.fov().horizontal_rad * 180.0 / std::numbers::pi);
+}
+
+TEST(CliCamera, EverySubcommandPrintsHelp) {
+  for (const char* args : {"--help", "camera --help", "camera info --help", "camera project --help",
+                           "camera unproject --help"}) {
+    const RunResult r = run(args, "", "help");
+    EXPECT_EQ(r.exit_code, 0) << args;
+    EXPECT_NE(r.out.find("usage: spherebench"), std::string::npos) << args;
+  }
+}
+
+TEST(CliCamera, MalformedInputLineIsAnErrorNamingTheLine) {
+  const RunResult r = run("camera project seeker_omni4", "0 1 2 3\n0 1 two 3\n", "bad_line");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("stdin line 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("CAM X Y Z"), std::string::npos) << r.err;
+}
+
+TEST(CliCamera, UnknownCameraIsAnErrorNamingIt) {
+  const RunResult r = run("camera project seeker_omni4", "cam9 1 2 3\n", "bad_cam");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown camera 'cam9'"), std::string::npos) << r.err;
+}
+
+TEST(CliCamera, MissingRigFileIsAnErrorNamingIt) {
+  const RunResult r = run("camera info /nonexistent/rig.yaml", "", "missing");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/rig.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not found"), std::string::npos) << r.err;
+}
+
+TEST(CliCamera, UnknownPresetListsTheKnownOnes) {
+  const RunResult r = run("camera info no_such_rig", "", "preset");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("seeker_omni4"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace sb
