@@ -99,9 +99,14 @@ void print_info(const Rig& rig, const std::string& source, bool yaml, std::ostre
     const Vec3 axis = T.rotation() * Vec3::UnitZ();
     const Eigen::Quaterniond q(T.rotation());
     const std::vector<double> intr = c.intrinsics(), dist = c.distortion();
-    auto list = [](const std::vector<double>& v) {
+    // YAML carries exact doubles for scripts; the text form is for people.
+    auto list = [yaml](const std::vector<double>& v) {
       std::string s = "[";
-      for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt(v[i]);
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        char buf[64];
+        std::snprintf(buf, sizeof(buf), "%.10g", v[i]);
+        s += (i ? ", " : "") + (yaml ? fmt(v[i]) : std::string(buf));
+      }
       return s + "]";
     };
     if (yaml) {

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Shared by tools/run_demo.sh and tools/run_tests.sh: installs the Debian 12 packages SphereBench
+# needs (only the missing ones; apt-get as root or through sudo), then configures and builds the
+# Release tree in build/. Source it; it defines sb_setup.
+set -euo pipefail
+
+SB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+SB_BUILD="${SB_BUILD_DIR:-$SB_ROOT/build}"
+SB_PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev
+  libmujoco-dev libqhull-dev libosmesa6-dev
+  libgtest-dev libbenchmark-dev
+)
+
+sb_install_packages() {
+  local missing=()
+  for p in "${SB_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    echo "[setup] all ${#SB_PACKAGES[@]} Debian packages present"
+    return
+  fi
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "[setup] need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  echo "[setup] installing: ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+sb_build() {
+  local jobs
+  jobs="$(nproc 2>/dev/null || echo 2)"
+  echo "[setup] configuring and building in $SB_BUILD ($jobs jobs)"
+  mkdir -p "$SB_BUILD"
+  cmake -S "$SB_ROOT" -B "$SB_BUILD" -DCMAKE_BUILD_TYPE=Release "$@" >"$SB_BUILD/configure.log" 2>&1 \
+    || { cat "$SB_BUILD/configure.log" >&2; exit 1; }
+  cmake --build "$SB_BUILD" -j "$jobs"
+}
+
+sb_setup() {
+  sb_install_packages
+  sb_build "$@"
+}
