@@ -28,11 +28,7 @@ Camera Camera::from_kalibr(std::string_view camera_model, std::span<const double
        << camera_model << "', expected one of: " << allowed;
     return std::invalid_argument(os.str());
   };
-  auto make = [&](auto tag) {
-    using Model = decltype(tag);
-    return Camera(Model(intrinsics, distortion), width_px, height_px);
-  };
-  // Construction order matters only for error messages: the model first, then the resolution.
+  // The model is built (and validated) before the resolution, so errors name the model first.
   if (camera_model == "pinhole") {
     if (distortion_model == "none") return Camera(Pinhole(intrinsics, distortion), width_px, height_px);
     if (distortion_model == "radtan") return Camera(PinholeRadtan(intrinsics, distortion), width_px, height_px);
@@ -53,7 +49,6 @@ Camera Camera::from_kalibr(std::string_view camera_model, std::span<const double
     if (distortion_model == "none") return Camera(Eucm(intrinsics, distortion), width_px, height_px);
     throw bad_distortion("none");
   }
-  (void)make;
   std::ostringstream os;
   os << "camera_model: unknown '" << camera_model << "', expected one of: pinhole, omni, ds, eucm";
   throw std::invalid_argument(os.str());

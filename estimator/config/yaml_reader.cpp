@@ -121,6 +121,12 @@ double YamlNode::as_double() const {
   return v;
 }
 
+double YamlNode::as_positive_double() const {
+  const double v = as_double();
+  if (!(v > 0.0)) fail("expected a value > 0, got " + scalar_text(node_));
+  return v;
+}
+
 int YamlNode::as_int() const {
   const double v = as_double();
   if (v != std::floor(v) || std::abs(v) > 2147483647.0) {

@@ -40,6 +40,8 @@ class YamlNode {
   void expect_map() const;
 
   double as_double() const;
+  // A finite number > 0.
+  double as_positive_double() const;
   int as_int() const;
   std::string as_string() const;
   std::vector<double> as_double_list() const;

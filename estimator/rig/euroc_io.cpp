@@ -1,6 +1,7 @@
 #include "rig/euroc_io.h"
 
 #include "config/yaml_reader.h"
+#include "rig/kalibr_io.h"
 
 namespace sb {
 namespace {
@@ -64,19 +65,7 @@ Rig load_euroc_rig(const std::filesystem::path& dataset) {
 ImuNoise load_euroc_imu(const std::filesystem::path& dataset) {
   const std::filesystem::path file = mav0_of(dataset) / "imu0" / "sensor.yaml";
   const YamlNode root = load_yaml_file(file);
-  root.expect_map();
-  auto positive = [&](const char* key) {
-    const YamlNode n = root.child(key);
-    const double v = n.as_double();
-    if (!(v > 0.0)) n.fail("expected a value > 0");
-    return v;
-  };
-  ImuNoise imu;
-  imu.gyro_white_radps_per_rthz = positive("gyroscope_noise_density");
-  imu.gyro_walk_radps2_per_rthz = positive("gyroscope_random_walk");
-  imu.accel_white_mps2_per_rthz = positive("accelerometer_noise_density");
-  imu.accel_walk_mps3_per_rthz = positive("accelerometer_random_walk");
-  imu.rate_hz = positive("rate_hz");
+  ImuNoise imu = parse_imu_noise_fields(root, "rate_hz");
   return imu;
 }
 

@@ -176,23 +176,23 @@ void save_kalibr_camchain(const Rig& rig, const std::filesystem::path& file) {
   if (!out) throw InputError(file.string() + ": write failed");
 }
 
+ImuNoise parse_imu_noise_fields(const YamlNode& node, const char* rate_key) {
+  node.expect_map();
+  ImuNoise out;
+  out.accel_white_mps2_per_rthz = node.child("accelerometer_noise_density").as_positive_double();
+  out.accel_walk_mps3_per_rthz = node.child("accelerometer_random_walk").as_positive_double();
+  out.gyro_white_radps_per_rthz = node.child("gyroscope_noise_density").as_positive_double();
+  out.gyro_walk_radps2_per_rthz = node.child("gyroscope_random_walk").as_positive_double();
+  out.rate_hz = node.child(rate_key).as_positive_double();
+  return out;
+}
+
 ImuNoise parse_kalibr_imu(const std::string& text, const std::string& source) {
   YamlNode root = parse_yaml(text, source);
   root.expect_map();
   const YamlNode imu = root.has("imu0") ? root.child("imu0") : root;
   imu.expect_map();
-  auto positive = [&](const char* key) {
-    const YamlNode n = imu.child(key);
-    const double v = n.as_double();
-    if (!(v > 0.0)) n.fail("expected a value > 0, got " + fmt(v));
-    return v;
-  };
-  ImuNoise out;
-  out.accel_white_mps2_per_rthz = positive("accelerometer_noise_density");
-  out.accel_walk_mps3_per_rthz = positive("accelerometer_random_walk");
-  out.gyro_white_radps_per_rthz = positive("gyroscope_noise_density");
-  out.gyro_walk_radps2_per_rthz = positive("gyroscope_random_walk");
-  out.rate_hz = positive("update_rate");
+  ImuNoise out = parse_imu_noise_fields(imu, "update_rate");
   if (imu.has("rostopic")) out.rostopic = imu.child("rostopic").as_string();
   return out;
 }

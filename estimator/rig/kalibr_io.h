@@ -14,6 +14,10 @@
 #include "rig/rig.h"
 
 namespace sb {
+class YamlNode;
+}
+
+namespace sb {
 
 Rig load_kalibr_camchain(const std::filesystem::path& file);
 // Parses camchain text; `source` names it in error messages.
@@ -24,6 +28,9 @@ std::string format_kalibr_camchain(const Rig& rig);
 // Kalibr imu.yaml: the keys at top level or under `imu0` (as in Kalibr's imu-camchain output).
 ImuNoise load_kalibr_imu(const std::filesystem::path& file);
 ImuNoise parse_kalibr_imu(const std::string& text, const std::string& source);
+// The four Kalibr noise densities of a mapping (shared by Kalibr imu.yaml and EuRoC imu0/sensor.yaml,
+// which differ only in the rate key: update_rate vs rate_hz).
+ImuNoise parse_imu_noise_fields(const YamlNode& node, const char* rate_key);
 void save_kalibr_imu(const ImuNoise& imu, const std::filesystem::path& file);
 std::string format_kalibr_imu(const ImuNoise& imu);
 
