@@ -21,7 +21,12 @@ OsMesaContext::OsMesaContext(int width_px, int height_px)
 }
 
 OsMesaContext::~OsMesaContext() {
-  if (context_ != nullptr) OSMesaDestroyContext(static_cast<::OSMesaContext>(context_));
+  if (context_ == nullptr) return;
+  // Unbind first: Mesa frees the framebuffer of a bound context only when it is released.
+  if (OSMesaGetCurrentContext() == static_cast<::OSMesaContext>(context_)) {
+    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+  }
+  OSMesaDestroyContext(static_cast<::OSMesaContext>(context_));
 }
 
 void OsMesaContext::make_current() {

@@ -12,7 +12,12 @@ function(sb_add_test name)
     SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}"
     SPHEREBENCH_BIN="$<TARGET_FILE:spherebench>")
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main sb_warnings sb_sanitize)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" DISCOVERY_TIMEOUT 60)
+  set(env "")
+  if(SPHEREBENCH_SANITIZE)
+    set(env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" ENVIRONMENT "${env}"
+    DISCOVERY_TIMEOUT 60)
 endfunction()
 
 sb_add_test(camera_properties_test LABEL unit
