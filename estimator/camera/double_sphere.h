@@ -47,10 +47,10 @@ class DoubleSphere {
       const Eigen::RowVector3d dk(xi_ * x / d1, xi_ * y / d1, xi_ * z / d1 + 1.0);
       const Eigen::RowVector3d dd2 = (Eigen::RowVector3d(x, y, 0.0) + k * dk) / d2;
       const Eigen::RowVector3d dden = alpha_ * dd2 + (1.0 - alpha_) * dk;
-      d_uv_d_p->row(0) = -k_.fx * x * iden * iden * dden;
-      d_uv_d_p->row(1) = -k_.fy * y * iden * iden * dden;
-      (*d_uv_d_p)(0, 0) += k_.fx * iden;
-      (*d_uv_d_p)(1, 1) += k_.fy * iden;
+      d_uv_d_p->row(0) = -k_.fx() * x * iden * iden * dden;
+      d_uv_d_p->row(1) = -k_.fy() * y * iden * iden * dden;
+      (*d_uv_d_p)(0, 0) += k_.fx() * iden;
+      (*d_uv_d_p)(1, 1) += k_.fy() * iden;
     }
     return true;
   }
@@ -76,7 +76,7 @@ class DoubleSphere {
   double alpha() const { return alpha_; }
   double max_angle_rad() const { return std::acos(std::max(-1.0, -w2_)); }
   const FocalCenter& focal_center() const { return k_; }
-  std::vector<double> intrinsics() const { return {xi_, alpha_, k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {xi_, alpha_, k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {}; }
 
  private:

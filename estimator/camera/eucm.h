@@ -43,10 +43,10 @@ class Eucm {
     if (d_uv_d_p != nullptr) {
       const Eigen::RowVector3d dden(alpha_ * beta_ * x / rho, alpha_ * beta_ * y / rho,
                                     alpha_ * z / rho + 1.0 - alpha_);
-      d_uv_d_p->row(0) = -k_.fx * x * iden * iden * dden;
-      d_uv_d_p->row(1) = -k_.fy * y * iden * iden * dden;
-      (*d_uv_d_p)(0, 0) += k_.fx * iden;
-      (*d_uv_d_p)(1, 1) += k_.fy * iden;
+      d_uv_d_p->row(0) = -k_.fx() * x * iden * iden * dden;
+      d_uv_d_p->row(1) = -k_.fy() * y * iden * iden * dden;
+      (*d_uv_d_p)(0, 0) += k_.fx() * iden;
+      (*d_uv_d_p)(1, 1) += k_.fy() * iden;
     }
     return true;
   }
@@ -72,7 +72,7 @@ class Eucm {
     return std::acos(std::max(-1.0, -w_ * std::sqrt(beta_ / (1.0 - w2 + beta_ * w2))));
   }
   const FocalCenter& focal_center() const { return k_; }
-  std::vector<double> intrinsics() const { return {alpha_, beta_, k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {alpha_, beta_, k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {}; }
 
  private:

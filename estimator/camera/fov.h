@@ -40,7 +40,7 @@ class PinholeFov {
       *uv = k_.to_pixel(Vec2(s * x, s * y));
       if (d_uv_d_p != nullptr) {
         const double ds_dz = -s / z;
-        *d_uv_d_p << k_.fx * s, 0.0, k_.fx * x * ds_dz, 0.0, k_.fy * s, k_.fy * y * ds_dz;
+        *d_uv_d_p << k_.fx() * s, 0.0, k_.fx() * x * ds_dz, 0.0, k_.fy() * s, k_.fy() * y * ds_dz;
       }
       return true;
     }
@@ -52,8 +52,8 @@ class PinholeFov {
       const double dphi_dr = t_ * z / q, dphi_dz = -t_ * r / q;
       const double a = (dphi_dr - phi / r) / (w_ * r2);  // multiplies x·x, x·y, y·y
       const double dz = dphi_dz / (w_ * r);
-      *d_uv_d_p << k_.fx * (s + x * x * a), k_.fx * x * y * a, k_.fx * x * dz,
-          k_.fy * x * y * a, k_.fy * (s + y * y * a), k_.fy * y * dz;
+      *d_uv_d_p << k_.fx() * (s + x * x * a), k_.fx() * x * y * a, k_.fx() * x * dz,
+          k_.fy() * x * y * a, k_.fy() * (s + y * y * a), k_.fy() * y * dz;
     }
     return true;
   }
@@ -70,7 +70,7 @@ class PinholeFov {
 
   double max_angle_rad() const { return std::numbers::pi; }
   const FocalCenter& focal_center() const { return k_; }
-  std::vector<double> intrinsics() const { return {k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {w_}; }
 
  private:

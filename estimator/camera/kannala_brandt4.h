@@ -52,7 +52,7 @@ class KannalaBrandt4 {
       *uv = k_.to_pixel(Vec2(x / z, y / z));
       if (d_uv_d_p != nullptr) {
         const double iz = 1.0 / z;
-        *d_uv_d_p << k_.fx * iz, 0.0, -k_.fx * x * iz * iz, 0.0, k_.fy * iz, -k_.fy * y * iz * iz;
+        *d_uv_d_p << k_.fx() * iz, 0.0, -k_.fx() * x * iz * iz, 0.0, k_.fy() * iz, -k_.fy() * y * iz * iz;
       }
       return true;
     }
@@ -68,30 +68,71 @@ class KannalaBrandt4 {
       const double ds_dr = (dd * z * r / R2 - d) / r2;
       const double a = ds_dr / r;  // multiplies x·x, x·y, y·y
       const double dz = -dd / R2;
-      *d_uv_d_p << k_.fx * (s + x * x * a), k_.fx * x * y * a, k_.fx * x * dz,
-          k_.fy * x * y * a, k_.fy * (s + y * y * a), k_.fy * y * dz;
+      *d_uv_d_p << k_.fx() * (s + x * x * a), k_.fx() * x * y * a, k_.fx() * x * dz,
+          k_.fy() * x * y * a, k_.fy() * (s + y * y * a), k_.fy() * y * dz;
     }
     return true;
   }
 
   bool unproject(const Vec2& uv, Vec3* bearing) const {
-    const Vec2 m = k_.to_model_plane(uv);
-    const double theta_d = m.norm();
-    if (theta_d < 1e-14) {
-      *bearing = Vec3(m.x(), m.y(), 1.0).normalized();
-      return true;
-    }
-    if (!(theta_d < delta_max_)) return false;
-    double theta = 0.0;
-    if (!solve_theta(theta_d, &theta)) return false;
-    const double sr = std::sin(theta) / theta_d;
-    *bearing = Vec3(sr * m.x(), sr * m.y(), std::cos(theta));
-    return true;
+    bool ok = false;
+    unproject_lanes<1>(&uv, bearing, &ok);
+    return ok;
   }
 
+  // Four pixels at once; used by Camera::unproject_batch. Bitwise equal to four unproject calls.
+  void unproject4(const Vec2* uv, Vec3* bearing, bool* ok) const { unproject_lanes<4>(uv, bearing, ok); }
+
   double max_angle_rad() const { return theta_max_; }
+
+  // Solves δ(θ) = θd on N independent lanes: kFastIterations plain Newton steps from θ = θd, run
+  // iteration by iteration so that the lanes' latency chains overlap; a lane that has not
+  // converged (or is out of range) falls back to the safeguarded solver.
+  template <int N>
+  void unproject_lanes(const Vec2* uv, Vec3* bearing, bool* ok) const {
+    constexpr int kFastIterations = 3;
+    constexpr double kAngleTol = 1e-13;  // rad; the 1e-12 rad contract with margin
+    Vec2 m[N];
+    double theta_d[N], theta[N];
+    for (int l = 0; l < N; ++l) {
+      m[l] = k_.to_model_plane(uv[l]);
+      theta_d[l] = m[l].norm();
+      theta[l] = theta_d[l];
+    }
+    for (int it = 0; it < kFastIterations; ++it) {
+      for (int l = 0; l < N; ++l) {
+        double dd = 0.0;
+        const double f = delta(theta[l], &dd) - theta_d[l];
+        theta[l] -= f / dd;
+      }
+    }
+    for (int l = 0; l < N; ++l) {
+      if (theta_d[l] < 1e-14) {
+        bearing[l] = Vec3(m[l].x(), m[l].y(), 1.0).normalized();
+        ok[l] = true;
+        continue;
+      }
+      if (!(theta_d[l] < delta_max_)) {
+        ok[l] = false;
+        continue;
+      }
+      double dd = 0.0;
+      const double f = delta(theta[l], &dd) - theta_d[l];
+      const bool converged = theta[l] >= 0.0 && theta[l] < theta_max_ && dd > 0.0 &&
+                             std::abs(f) / dd < kAngleTol;
+      if (converged) {
+        theta[l] -= f / dd;  // the polishing step, as in solve_theta
+      } else if (!solve_theta(theta_d[l], &theta[l])) {
+        ok[l] = false;
+        continue;
+      }
+      const double sr = std::sin(theta[l]) / theta_d[l];
+      bearing[l] = Vec3(sr * m[l].x(), sr * m[l].y(), std::cos(theta[l]));
+      ok[l] = true;
+    }
+  }
   const FocalCenter& focal_center() const { return k_; }
-  std::vector<double> intrinsics() const { return {k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {c_[0], c_[1], c_[2], c_[3]}; }
 
  private:

@@ -88,8 +88,8 @@ class Mei {
     if (!mei::plane(p, xi_, &m, d_uv_d_p)) return false;
     *uv = k_.to_pixel(m);
     if (d_uv_d_p != nullptr) {
-      d_uv_d_p->row(0) *= k_.fx;
-      d_uv_d_p->row(1) *= k_.fy;
+      d_uv_d_p->row(0) *= k_.fx();
+      d_uv_d_p->row(1) *= k_.fy();
     }
     return true;
   }
@@ -101,7 +101,7 @@ class Mei {
   double xi() const { return xi_; }
   double max_angle_rad() const { return mei::max_angle(xi_, std::numeric_limits<double>::infinity()); }
   const FocalCenter& focal_center() const { return k_; }
-  std::vector<double> intrinsics() const { return {xi_, k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {xi_, k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {}; }
 
  private:
@@ -133,8 +133,8 @@ class MeiRadtan {
     *uv = k_.to_pixel(m_d);
     if (want_j) {
       *d_uv_d_p = J_d * J_m;
-      d_uv_d_p->row(0) *= k_.fx;
-      d_uv_d_p->row(1) *= k_.fy;
+      d_uv_d_p->row(0) *= k_.fx();
+      d_uv_d_p->row(1) *= k_.fy();
     }
     return true;
   }
@@ -159,7 +159,7 @@ class MeiRadtan {
   double max_angle_rad() const { return mei::max_angle(xi_, d_.max_radius()); }
   const FocalCenter& focal_center() const { return k_; }
   const RadtanDistortion& distortion_model() const { return d_; }
-  std::vector<double> intrinsics() const { return {xi_, k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {xi_, k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {d_.k1(), d_.k2(), d_.p1(), d_.p2()}; }
 
  private:

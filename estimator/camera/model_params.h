@@ -17,11 +17,26 @@
 
 namespace sb {
 
-struct FocalCenter {
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+// Focal lengths and principal point (px). The reciprocals are kept so that lifting a pixel costs
+// two multiplications instead of two divisions (a 1-ulp difference from dividing).
+class FocalCenter {
+ public:
+  FocalCenter() = default;
+  FocalCenter(double fx, double fy, double cx, double cy)
+      : fx_(fx), fy_(fy), cx_(cx), cy_(cy), inv_fx_(1.0 / fx), inv_fy_(1.0 / fy) {}
 
-  Vec2 to_pixel(const Vec2& m) const { return Vec2(fx * m.x() + cx, fy * m.y() + cy); }
-  Vec2 to_model_plane(const Vec2& uv) const { return Vec2((uv.x() - cx) / fx, (uv.y() - cy) / fy); }
+  double fx() const { return fx_; }
+  double fy() const { return fy_; }
+  double cx() const { return cx_; }
+  double cy() const { return cy_; }
+
+  Vec2 to_pixel(const Vec2& m) const { return Vec2(fx_ * m.x() + cx_, fy_ * m.y() + cy_); }
+  Vec2 to_model_plane(const Vec2& uv) const {
+    return Vec2((uv.x() - cx_) * inv_fx_, (uv.y() - cy_) * inv_fy_);
+  }
+
+ private:
+  double fx_ = 1.0, fy_ = 1.0, cx_ = 0.0, cy_ = 0.0, inv_fx_ = 1.0, inv_fy_ = 1.0;
 };
 
 namespace params {
@@ -72,8 +87,8 @@ inline void expect_range(double value, double lo, double hi, bool hi_open, std::
 inline FocalCenter focal_center(std::span<const double> intrinsics, std::size_t offset) {
   expect_positive(intrinsics[offset + 0], "intrinsics", offset + 0, "fu");
   expect_positive(intrinsics[offset + 1], "intrinsics", offset + 1, "fv");
-  return FocalCenter{intrinsics[offset + 0], intrinsics[offset + 1], intrinsics[offset + 2],
-                     intrinsics[offset + 3]};
+  return FocalCenter(intrinsics[offset + 0], intrinsics[offset + 1], intrinsics[offset + 2],
+                     intrinsics[offset + 3]);
 }
 
 }  // namespace params

@@ -43,8 +43,8 @@ class Pinhole {
     *uv = k_.to_pixel(Vec2(p.x() / p.z(), p.y() / p.z()));
     if (d_uv_d_p != nullptr) {
       *d_uv_d_p = pinhole_plane_jacobian(p);
-      d_uv_d_p->row(0) *= k_.fx;
-      d_uv_d_p->row(1) *= k_.fy;
+      d_uv_d_p->row(0) *= k_.fx();
+      d_uv_d_p->row(1) *= k_.fy();
     }
     return true;
   }
@@ -56,7 +56,7 @@ class Pinhole {
 
   double max_angle_rad() const { return 0.5 * std::numbers::pi; }
   const FocalCenter& focal_center() const { return k_; }
-  std::vector<double> intrinsics() const { return {k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {}; }
 
  private:
@@ -86,8 +86,8 @@ class PinholeRadtan {
     *uv = k_.to_pixel(m_d);
     if (d_uv_d_p != nullptr) {
       *d_uv_d_p = J_d * pinhole_plane_jacobian(p);
-      d_uv_d_p->row(0) *= k_.fx;
-      d_uv_d_p->row(1) *= k_.fy;
+      d_uv_d_p->row(0) *= k_.fx();
+      d_uv_d_p->row(1) *= k_.fy();
     }
     return true;
   }
@@ -112,7 +112,7 @@ class PinholeRadtan {
   double max_angle_rad() const { return std::atan(d_.max_radius()); }
   const FocalCenter& focal_center() const { return k_; }
   const RadtanDistortion& distortion_model() const { return d_; }
-  std::vector<double> intrinsics() const { return {k_.fx, k_.fy, k_.cx, k_.cy}; }
+  std::vector<double> intrinsics() const { return {k_.fx(), k_.fy(), k_.cx(), k_.cy()}; }
   std::vector<double> distortion() const { return {d_.k1(), d_.k2(), d_.p1(), d_.p2()}; }
 
  private:

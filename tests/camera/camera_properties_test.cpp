@@ -159,7 +159,7 @@ TYPED_TEST(CameraProperties, PixelsBeyondTheImageOfTheDomainAreNotLiftable) {
   for (const NamedCamera& nc : this->cameras_) {
     if (!nc.bounded_image) continue;
     const double limit = nc.camera.fov().model_max_angle_rad;
-    const Vec2 c(nc.camera.focal_center().cx, nc.camera.focal_center().cy);
+    const Vec2 c(nc.camera.focal_center().cx(), nc.camera.focal_center().cy());
     for (int j = 0; j < 16; ++j) {
       const double psi = 2.0 * std::numbers::pi * j / 16;
       Vec2 uv;
@@ -175,7 +175,7 @@ TYPED_TEST(CameraProperties, ImageCentreLiftsToTheOpticalAxis) {
   for (const NamedCamera& nc : this->cameras_) {
     const FocalCenter& k = nc.camera.focal_center();
     Vec3 b;
-    ASSERT_TRUE(nc.camera.unproject(Vec2(k.cx, k.cy), &b));
+    ASSERT_TRUE(nc.camera.unproject(Vec2(k.cx(), k.cy()), &b));
     EXPECT_LT((b - Vec3::UnitZ()).norm(), 1e-15) << nc.name;
   }
 }

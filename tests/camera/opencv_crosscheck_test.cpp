@@ -35,7 +35,7 @@ std::vector<cv::Point3d> points_in_view(const Camera& camera, double max_theta) 
 }
 
 cv::Matx33d camera_matrix(const FocalCenter& k) {
-  return cv::Matx33d(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
+  return cv::Matx33d(k.fx(), 0.0, k.cx(), 0.0, k.fy(), k.cy(), 0.0, 0.0, 1.0);
 }
 
 double max_difference(const Camera& camera, const std::vector<cv::Point3d>& points,
@@ -87,7 +87,7 @@ TEST(OpenCvCrossCheck, OpenCvFisheyeIsWrongBeyondNinetyDegreesWhereOursIsNot) {
   Vec2 uv, uv90;
   ASSERT_TRUE(nc.camera.project(Vec3(p.x, p.y, p.z), &uv));
   ASSERT_TRUE(nc.camera.project(Vec3(1.0, 0.0, 0.0), &uv90));
-  const double cx = nc.camera.focal_center().cx;
+  const double cx = nc.camera.focal_center().cx();
   EXPECT_GT(uv.x(), uv90.x());  // ours: farther out than the 90° ray
   EXPECT_LT(px[0].x, uv90.x()); // OpenCV: folded back inside
   EXPECT_GT(uv.x(), cx);

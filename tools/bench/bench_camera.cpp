@@ -76,7 +76,7 @@ std::vector<cv::Point3d> to_cv(const std::vector<Vec3>& p) {
 
 cv::Matx33d K_of(const Camera& c) {
   const auto& k = c.focal_center();
-  return cv::Matx33d(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  return cv::Matx33d(k.fx(), 0, k.cx(), 0, k.fy(), k.cy(), 0, 0, 1);
 }
 
 void register_all() {
