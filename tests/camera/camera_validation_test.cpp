@@ -9,74 +9,79 @@
 namespace sb {
 namespace {
 
-// Asserts that `fn` throws std::invalid_argument whose message contains every string in `parts`.
+// Success when `fn` throws std::invalid_argument whose message contains every string in `parts`.
 template <typename Fn>
-void expect_invalid(Fn fn, std::initializer_list<const char*> parts) {
+::testing::AssertionResult throws_invalid(Fn fn, std::initializer_list<const char*> parts) {
   try {
     fn();
-    ADD_FAILURE() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    for (const char* p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    for (const char* p : parts) {
+      if (std::string(e.what()).find(p) == std::string::npos) {
+        return ::testing::AssertionFailure() << "message lacks '" << p << "': " << e.what();
+      }
+    }
+    return ::testing::AssertionSuccess();
   }
+  return ::testing::AssertionFailure() << "expected std::invalid_argument, nothing was thrown";
 }
 
 using V = std::vector<double>;
 
 TEST(CameraValidation, NegativeFocalLengthIsRejectedNamingTheField) {
-  expect_invalid([] { Camera::from_kalibr("pinhole", V{400, -400, 320, 240}, "none", V{}, 640, 480); },
-                 {"intrinsics[1]", "fv", "> 0"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("pinhole", V{400, -400, 320, 240}, "none", V{}, 640, 480); },
+                 {"intrinsics[1]", "fv", "> 0"}));
 }
 
 TEST(CameraValidation, WrongNumberOfIntrinsicsIsRejected) {
-  expect_invalid([] { Camera::from_kalibr("omni", V{400, 400, 320, 240}, "none", V{}, 640, 480); },
-                 {"intrinsics", "expects 5", "xi fu fv pu pv", "got 4"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("omni", V{400, 400, 320, 240}, "none", V{}, 640, 480); },
+                 {"intrinsics", "expects 5", "xi fu fv pu pv", "got 4"}));
 }
 
 TEST(CameraValidation, WrongNumberOfDistortionCoefficientsIsRejected) {
-  expect_invalid(
+  EXPECT_TRUE(throws_invalid(
       [] { Camera::from_kalibr("pinhole", V{400, 400, 320, 240}, "equidistant", V{0.1, 0.2}, 640, 480); },
-      {"distortion_coeffs", "expects 4", "k1 k2 k3 k4", "got 2"});
+      {"distortion_coeffs", "expects 4", "k1 k2 k3 k4", "got 2"}));
 }
 
 TEST(CameraValidation, UnknownCameraModelIsRejectedListingTheKnownOnes) {
-  expect_invalid([] { Camera::from_kalibr("kannala", V{400, 400, 320, 240}, "none", V{}, 640, 480); },
-                 {"camera_model", "kannala", "pinhole, omni, ds, eucm"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("kannala", V{400, 400, 320, 240}, "none", V{}, 640, 480); },
+                 {"camera_model", "kannala", "pinhole, omni, ds, eucm"}));
 }
 
 TEST(CameraValidation, DistortionNotSupportedByTheModelIsRejected) {
-  expect_invalid([] {
+  EXPECT_TRUE(throws_invalid([] {
     Camera::from_kalibr("ds", V{-0.2, 0.6, 150, 150, 320, 240}, "radtan", V{0, 0, 0, 0}, 640, 480);
-  }, {"distortion_model", "radtan", "ds", "none"});
+  }, {"distortion_model", "radtan", "ds", "none"}));
 }
 
 TEST(CameraValidation, DoubleSphereAlphaOutsideItsRangeIsRejected) {
-  expect_invalid([] { Camera::from_kalibr("ds", V{-0.2, 1.0, 150, 150, 320, 240}, "none", V{}, 640, 480); },
-                 {"intrinsics[1]", "alpha", "[0, 1)"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("ds", V{-0.2, 1.0, 150, 150, 320, 240}, "none", V{}, 640, 480); },
+                 {"intrinsics[1]", "alpha", "[0, 1)"}));
 }
 
 TEST(CameraValidation, EucmNonPositiveBetaIsRejected) {
-  expect_invalid([] { Camera::from_kalibr("eucm", V{0.6, 0.0, 150, 150, 320, 240}, "none", V{}, 640, 480); },
-                 {"intrinsics[1]", "beta"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("eucm", V{0.6, 0.0, 150, 150, 320, 240}, "none", V{}, 640, 480); },
+                 {"intrinsics[1]", "beta"}));
 }
 
 TEST(CameraValidation, MeiNegativeXiIsRejected) {
-  expect_invalid([] { Camera::from_kalibr("omni", V{-0.5, 400, 400, 320, 240}, "none", V{}, 640, 480); },
-                 {"intrinsics[0]", "xi"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("omni", V{-0.5, 400, 400, 320, 240}, "none", V{}, 640, 480); },
+                 {"intrinsics[0]", "xi"}));
 }
 
 TEST(CameraValidation, FovNonPositiveWIsRejected) {
-  expect_invalid([] { Camera::from_kalibr("pinhole", V{400, 400, 320, 240}, "fov", V{0.0}, 640, 480); },
-                 {"distortion_coeffs[0]", "w"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("pinhole", V{400, 400, 320, 240}, "fov", V{0.0}, 640, 480); },
+                 {"distortion_coeffs[0]", "w"}));
 }
 
 TEST(CameraValidation, NonFiniteParameterIsRejected) {
-  expect_invalid([] { Camera::from_kalibr("pinhole", V{400, NAN, 320, 240}, "none", V{}, 640, 480); },
-                 {"intrinsics[1]", "finite"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("pinhole", V{400, NAN, 320, 240}, "none", V{}, 640, 480); },
+                 {"intrinsics[1]", "finite"}));
 }
 
 TEST(CameraValidation, NonPositiveResolutionIsRejected) {
-  expect_invalid([] { Camera::from_kalibr("pinhole", V{400, 400, 320, 240}, "none", V{}, 0, 480); },
-                 {"resolution", "> 0"});
+  EXPECT_TRUE(throws_invalid([] { Camera::from_kalibr("pinhole", V{400, 400, 320, 240}, "none", V{}, 0, 480); },
+                 {"resolution", "> 0"}));
 }
 
 TEST(CameraFailureReporting, KannalaBrandtRefusesPixelsBeyondItsMaximumAngle) {
