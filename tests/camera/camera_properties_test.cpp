@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "camera/test_cameras.h"
@@ -77,6 +78,8 @@ TYPED_TEST(CameraProperties, UnprojectInvertsProjectOverTheWholeFieldOfView) {
       ++tested;
     });
     EXPECT_GT(tested, 4000) << nc.name;
+    std::printf("[ figures  ] %-22s round trip: %d rays up to %.1f deg, worst |Δbearing| %.2e rad\n",
+                nc.name.c_str(), tested, grid_max_angle(nc.camera) * 180.0 / std::numbers::pi, worst);
   }
 }
 
@@ -85,6 +88,7 @@ TYPED_TEST(CameraProperties, ProjectJacobianMatchesCentralDifferences) {
   // ~1e-9 relative (truncation h²·f''' and round-off ε·|uv|/h), far below the tolerance.
   constexpr double kRelTol = 1e-6, kStep = 1e-6;
   for (const NamedCamera& nc : this->cameras_) {
+    double worst = 0.0;
     for_each_grid_ray(nc.camera, [&](const Vec3& b, double theta) {
       const Vec3 p = 2.5 * b;
       Vec2 uv;
@@ -94,9 +98,11 @@ TYPED_TEST(CameraProperties, ProjectJacobianMatchesCentralDifferences) {
       const Mat23 Jn = test::numeric_jacobian<2, 3>(
           [&](const Vec3& x, Vec2* out) { return nc.camera.project(x, out); }, p, kStep, &ok);
       ASSERT_TRUE(ok) << nc.name << " theta " << theta;
+      worst = std::max(worst, test::relative_error(J, Jn));
       EXPECT_LT(test::relative_error(J, Jn), kRelTol) << nc.name << " theta " << theta << "\n"
                                                       << J << "\n" << Jn;
     });
+    std::printf("[ figures  ] %-22s d(uv)/d(p): worst relative error %.2e\n", nc.name.c_str(), worst);
   }
 }
 
@@ -107,6 +113,7 @@ TYPED_TEST(CameraProperties, UnprojectJacobianMatchesCentralDifferences) {
   // (still well beyond 90° off-axis). 1e-6 relative is the contract.
   constexpr double kRelTol = 1e-6, kStep = 1e-2, kJacobianMargin = 2e-3;
   for (const NamedCamera& nc : this->cameras_) {
+    double worst = 0.0;
     for_each_grid_ray(nc.camera, [&](const Vec3& b, double theta) {
       Vec2 uv;
       ASSERT_TRUE(nc.camera.project(b, &uv));
@@ -117,8 +124,10 @@ TYPED_TEST(CameraProperties, UnprojectJacobianMatchesCentralDifferences) {
       const Mat32 Jn = test::ridders_jacobian<3, 2>(
           [&](const Vec2& x, Vec3* out) { return nc.camera.unproject(x, out); }, uv, kStep, &ok);
       ASSERT_TRUE(ok) << nc.name << " theta " << theta;
+      worst = std::max(worst, test::relative_error(J, Jn));
       EXPECT_LT(test::relative_error(J, Jn), kRelTol) << nc.name << " theta " << theta;
     }, kJacobianMargin);
+    std::printf("[ figures  ] %-22s d(bearing)/d(uv): worst relative error %.2e\n", nc.name.c_str(), worst);
   }
 }
 
