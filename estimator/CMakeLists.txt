@@ -6,6 +6,7 @@ add_library(sb_estimator STATIC
   rig/kalibr_io.cpp
   rig/euroc_io.cpp
   rig/rig_presets.cpp
+  panorama/uspm.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -41,3 +41,7 @@ if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(osmesa_context_test LABEL sim
     SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)
 endif()
+sb_add_test(uspm_test LABEL unit
+  SOURCES panorama/uspm_test.cpp LIBS sb::estimator)
+sb_add_test(rigid_test LABEL unit
+  SOURCES rig/rigid_test.cpp LIBS sb::estimator)

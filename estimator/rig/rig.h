@@ -12,6 +12,7 @@
 
 #include "camera/camera.h"
 #include "common/types.h"
+#include "geometry/rigid.h"
 
 namespace sb {
 
@@ -26,7 +27,11 @@ struct RigCamera {
   // estimator model global shutters and ignore it.
   std::optional<double> line_delay_s;
 
+  // The rigid inverse of T_cam_imu exactly as stored (rotation as printed in the file).
   Transform T_imu_cam() const { return T_cam_imu.inverse(Eigen::Isometry); }
+  // The camera pose in the body (= IMU) frame as a proper rigid transform: the file's rotation
+  // projected onto SO(3). Use this for geometry; it differs from T_imu_cam() by < 1e-6.
+  Transform T_body_cam() const { return nearest_rigid(T_imu_cam()); }
 };
 
 // Kalibr IMU noise densities (continuous time) and rate. Discrete per-sample values follow Kalibr:
