@@ -7,6 +7,8 @@ add_library(sb_estimator STATIC
   rig/euroc_io.cpp
   rig/rig_presets.cpp
   panorama/uspm.cpp
+  panorama/pano_stitcher.cpp
+  panorama/inverse_depth_range.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

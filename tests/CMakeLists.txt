@@ -45,3 +45,7 @@ sb_add_test(uspm_test LABEL unit
   SOURCES panorama/uspm_test.cpp LIBS sb::estimator)
 sb_add_test(rigid_test LABEL unit
   SOURCES rig/rigid_test.cpp LIBS sb::estimator)
+sb_add_test(pano_stitcher_test LABEL unit
+  SOURCES panorama/pano_stitcher_test.cpp LIBS sb::estimator)
+sb_add_test(inverse_depth_range_test LABEL unit
+  SOURCES panorama/inverse_depth_range_test.cpp LIBS sb::estimator)
