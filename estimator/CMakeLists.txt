@@ -8,7 +8,9 @@ add_library(sb_estimator STATIC
   rig/rig_presets.cpp
   panorama/uspm.cpp
   panorama/pano_stitcher.cpp
+  frontend/pano_features.cpp
   panorama/inverse_depth_range.cpp
+  triangulation/triangulate.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

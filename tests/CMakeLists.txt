@@ -49,3 +49,7 @@ sb_add_test(pano_stitcher_test LABEL unit
   SOURCES panorama/pano_stitcher_test.cpp LIBS sb::estimator)
 sb_add_test(inverse_depth_range_test LABEL unit
   SOURCES panorama/inverse_depth_range_test.cpp LIBS sb::estimator)
+sb_add_test(triangulation_test LABEL unit
+  SOURCES triangulation/triangulation_test.cpp LIBS sb::estimator)
+sb_add_test(pano_features_test LABEL unit
+  SOURCES frontend/pano_features_test.cpp LIBS sb::estimator)

@@ -11,6 +11,7 @@
 #include "panorama/pano_stitcher.h"
 #include "rig/kalibr_io.h"
 #include "rig/rig_presets.h"
+#include "support/sphere_scene.h"
 #include "support/test_paths.h"
 
 namespace sb {
@@ -18,31 +19,7 @@ namespace {
 
 constexpr double kRadius = 3.0;
 
-// Smooth in the Cartesian direction, so continuous across the ±180° seam and at the poles.
-// Gradient ≤ ~250 gray/rad, i.e. ≤ ~2 gray per camera pixel for these lenses.
-double texture(const Vec3& n) {
-  return 128.0 + 40.0 * std::sin(4.0 * n.x() + 1.0) * std::cos(3.0 * n.y()) + 30.0 * n.z() * n.x() +
-         20.0 * std::sin(5.0 * n.z());
-}
-
-// Camera k's float image of the sphere: lift each pixel, intersect its ray with the sphere
-// (|o + s·d| = r, o inside), and evaluate the texture at the hit direction.
-cv::Mat render_sphere(const RigCamera& rc, const Uspm& uspm, int k) {
-  const Camera& cam = rc.camera;
-  cv::Mat img(cam.height_px(), cam.width_px(), CV_32FC1, cv::Scalar(0));
-  const Transform& T = uspm.T_pano_cam(k);
-  for (int v = 0; v < img.rows; ++v) {
-    for (int u = 0; u < img.cols; ++u) {
-      Vec3 b;
-      if (!cam.unproject(Vec2(u, v), &b)) continue;
-      const Vec3 o = T.translation(), d = T.linear() * b;
-      const double B = 2.0 * o.dot(d), C = o.squaredNorm() - kRadius * kRadius;
-      const double s = 0.5 * (-B + std::sqrt(B * B - 4.0 * C));
-      img.at<float>(v, u) = static_cast<float>(texture((o + s * d) / kRadius));
-    }
-  }
-  return img;
-}
+double texture(const Vec3& n) { return test::smooth_texture(n); }
 
 struct Stitched {
   Rig rig;
@@ -60,7 +37,9 @@ Stitched stitch_preset(const std::string& name, int width = 720, int height = 36
   Uspm uspm(rig, spec);
   PanoramaStitcher stitcher(rig, uspm, CV_32FC1);
   std::vector<cv::Mat> images;
-  for (int k = 0; k < uspm.num_cameras(); ++k) images.push_back(render_sphere(rig.cameras[k], uspm, k));
+  for (int k = 0; k < uspm.num_cameras(); ++k) {
+    images.push_back(test::render_sphere(rig.cameras[k].camera, uspm.T_pano_cam(k), kRadius, texture, CV_32FC1));
+  }
   cv::Mat pano;
   stitcher.stitch(images, pano);
   return {std::move(rig), std::move(uspm), std::move(stitcher), pano};
