@@ -11,6 +11,7 @@ add_library(sb_estimator STATIC
   frontend/pano_features.cpp
   panorama/inverse_depth_range.cpp
   triangulation/triangulate.cpp
+  triangulation/cross_camera_matcher.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

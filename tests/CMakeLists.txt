@@ -53,3 +53,5 @@ sb_add_test(triangulation_test LABEL unit
   SOURCES triangulation/triangulation_test.cpp LIBS sb::estimator)
 sb_add_test(pano_features_test LABEL unit
   SOURCES frontend/pano_features_test.cpp LIBS sb::estimator)
+sb_add_test(cross_camera_matcher_test LABEL unit
+  SOURCES triangulation/cross_camera_matcher_test.cpp LIBS sb::estimator)
