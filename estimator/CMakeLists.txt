@@ -12,6 +12,8 @@ add_library(sb_estimator STATIC
   panorama/inverse_depth_range.cpp
   triangulation/triangulate.cpp
   triangulation/cross_camera_matcher.cpp
+  io/euroc_images.cpp
+  config/estimator_config.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

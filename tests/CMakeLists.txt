@@ -53,5 +53,12 @@ sb_add_test(triangulation_test LABEL unit
   SOURCES triangulation/triangulation_test.cpp LIBS sb::estimator)
 sb_add_test(pano_features_test LABEL unit
   SOURCES frontend/pano_features_test.cpp LIBS sb::estimator)
+sb_add_test(euroc_images_test LABEL io
+  SOURCES io/euroc_images_test.cpp LIBS sb::estimator)
+sb_add_test(estimator_config_test LABEL io
+  SOURCES config/estimator_config_test.cpp LIBS sb::estimator)
 sb_add_test(cross_camera_matcher_test LABEL unit
   SOURCES triangulation/cross_camera_matcher_test.cpp LIBS sb::estimator)
+sb_add_test(cli_pano_test LABEL cli
+  SOURCES tools/cli_pano_test.cpp LIBS sb::estimator)
+add_dependencies(cli_pano_test spherebench)

@@ -2,6 +2,7 @@
 add_executable(spherebench
   spherebench/main.cpp
   spherebench/cmd_camera.cpp
+  spherebench/cmd_pano.cpp
 )
 target_compile_definitions(spherebench PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
   SPHEREBENCH_VERSION="${PROJECT_VERSION}")
@@ -14,4 +15,9 @@ if(SPHEREBENCH_BUILD_BENCHMARKS)
   add_executable(bench_panorama bench/bench_panorama.cpp)
   target_compile_definitions(bench_panorama PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}")
   target_link_libraries(bench_panorama PRIVATE sb::estimator benchmark::benchmark sb_warnings)
+  add_executable(bench_triangulation bench/bench_triangulation.cpp)
+  target_compile_definitions(bench_triangulation PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}")
+  # The analytic sphere scene of the tests is the benchmark's input too.
+  target_include_directories(bench_triangulation PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(bench_triangulation PRIVATE sb::estimator benchmark::benchmark sb_warnings)
 endif()

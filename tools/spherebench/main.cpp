@@ -15,6 +15,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  camera    inspect rigs, project and unproject points through camera models\n"
+    "  pano      panorama, features and cross-camera triangulation of one dataset frame\n"
     "\n"
     "Run 'spherebench <command> --help' for a command's options.\n";
 
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   sb::cli::Streams io{std::cin, std::cout, std::cerr};
   try {
     if (command == "camera") return sb::cli::run_camera(args, io);
+    if (command == "pano") return sb::cli::run_pano(args, io);
     std::cerr << "spherebench: unknown command '" << command << "'\n\n" << kUsage;
     return 2;
   } catch (const sb::InputError& e) {

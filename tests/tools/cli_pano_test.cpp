@@ -1,0 +1,162 @@
+// spherebench pano, run as a user runs it: on a synthetic ASL dataset of the sphere scene (where
+// every depth is known) and on the real EuRoC frame.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "panorama/uspm.h"
+#include "rig/kalibr_io.h"
+#include "rig/rig_presets.h"
+#include "support/sphere_scene.h"
+#include "support/test_paths.h"
+
+namespace sb {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kRadius = 1.5;
+
+int run(const std::string& args, std::string* err = nullptr) {
+  const std::string log = ::testing::TempDir() + "/cli_pano_stderr.txt";
+  const int status = std::system((std::string(SPHEREBENCH_BIN) + " pano " + args + " >/dev/null 2>" + log).c_str());
+  if (err) {
+    std::ifstream in(log);
+    std::ostringstream os;
+    os << in.rdbuf();
+    *err = os.str();
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// An ASL dataset of the seeker_omni4 rig inside the textured sphere: 2 frames, Kalibr camchain.
+fs::path make_sphere_dataset() {
+  const fs::path root = fs::path(::testing::TempDir()) / "sb_pano_sphere_dataset";
+  fs::remove_all(root);
+  const Rig rig = load_kalibr_camchain(rig_preset_camchain(test::rigs_dir(), "seeker_omni4"));
+  PanoramaSpec spec;
+  spec.radius_m = kRadius;
+  const Uspm uspm(rig, spec);  // its frame: body origin, like cam0 — where the sphere is centred
+  for (int k = 0; k < 4; ++k) {
+    const fs::path cam = root / "mav0" / ("cam" + std::to_string(k));
+    fs::create_directories(cam / "data");
+    std::ofstream csv(cam / "data.csv");
+    csv << "#timestamp [ns],filename\n";
+    const cv::Mat img = test::render_sphere(rig.cameras[k].camera, uspm.T_pano_cam(k), kRadius,
+                                            test::corner_texture, CV_8UC1);
+    for (long t : {1000000000L, 1050000000L}) {
+      csv << t << "," << t << ".png\n";
+      cv::imwrite((cam / "data" / (std::to_string(t) + ".png")).string(), img);
+    }
+  }
+  save_kalibr_camchain(rig, root / "camchain-imucam.yaml");
+  return root;
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cols.push_back(c);
+    rows.push_back(cols);
+  }
+  return rows;
+}
+
+TEST(CliPano, DepthsOfTheSphereSceneAgreeWithTruth) {
+  const fs::path data = make_sphere_dataset();
+  const fs::path out = fs::path(::testing::TempDir()) / "sb_pano_sphere_out";
+  std::string err;
+  ASSERT_EQ(run(data.string() + " -o " + out.string() + " --frame 1 --set panorama.radius_m=1.5", &err), 0) << err;
+  for (const char* f : {"panorama.png", "mask.png", "source_camera.png", "features.png", "features.csv", "pano.yaml"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  }
+  const cv::Mat pano = cv::imread((out / "panorama.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(pano.cols, 2048);
+  EXPECT_EQ(pano.rows, 1024);
+  const Rig rig = load_kalibr_camchain(rig_preset_camchain(test::rigs_dir(), "seeker_omni4"));
+  PanoramaSpec spec;
+  spec.radius_m = kRadius;
+  const Uspm uspm(rig, spec);
+  int ok = 0, within3 = 0;
+  for (const auto& row : read_csv(out / "features.csv")) {
+    ASSERT_EQ(row.size(), 18u);
+    if (row[17] != "ok") continue;
+    ++ok;
+    const int cam = std::stoi(row[3]);
+    Vec3 hit;
+    ASSERT_TRUE(test::sphere_hit(rig.cameras[cam].camera, uspm.T_pano_cam(cam), kRadius,
+                                 Vec2(std::stod(row[4]), std::stod(row[5])), &hit));
+    const double truth = (kRadius * hit - uspm.T_pano_cam(cam).translation()).norm();
+    // Inverse depth is the calibrated quantity; ≥ 95 % inside 3σ, as in the matcher test.
+    within3 += std::abs(std::stod(row[12]) - 1.0 / truth) <= 3.0 * std::stod(row[13]);
+  }
+  EXPECT_GT(ok, 300);
+  EXPECT_GE(within3, 0.95 * ok);
+  std::printf("[ figures  ] pano on the sphere dataset: %d triangulated, %.1f %% inside 3σ(1/d)\n", ok,
+              100.0 * within3 / std::max(ok, 1));
+}
+
+TEST(CliPano, RealEurocFrameTriangulatesPlausibleDepths) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const fs::path out = fs::path(::testing::TempDir()) / "sb_pano_euroc_out";
+  std::string err;
+  ASSERT_EQ(run((test::shared_dir() / "data/euroc_v101_micro").string() + " -o " + out.string() +
+                    " --set panorama.fov_h_deg=150 --set panorama.fov_v_deg=100 --set panorama.width_px=1200"
+                    " --set panorama.height_px=800 --set panorama.radius_m=3",
+                &err),
+            0)
+      << err;
+  EXPECT_NE(err.find("not found; row skipped"), std::string::npos);  // the slice's 4 missing cam1 files
+  int ok = 0, inside_room = 0;
+  for (const auto& row : read_csv(out / "features.csv")) {
+    if (row[17] != "ok") continue;
+    ++ok;
+    const double d = std::stod(row[10]);
+    inside_room += d > 0.3 && d < 8.0;  // the Vicon room of V1_01 is about 8 m across
+  }
+  EXPECT_GT(ok, 40);
+  EXPECT_EQ(inside_room, ok);
+}
+
+TEST(CliPano, FrameOutOfRangeIsAnErrorGivingTheRange) {
+  const fs::path data = make_sphere_dataset();
+  std::string err;
+  EXPECT_EQ(run(data.string() + " -o /tmp/unused --frame 5", &err), 2);
+  EXPECT_NE(err.find("out of range"), std::string::npos) << err;
+  EXPECT_NE(err.find("0…1"), std::string::npos) << err;
+}
+
+TEST(CliPano, UnknownConfigKeyIsAnErrorNamingIt) {
+  const fs::path data = make_sphere_dataset();
+  std::string err;
+  EXPECT_EQ(run(data.string() + " -o /tmp/unused --set panorama.radius=2", &err), 2);
+  EXPECT_NE(err.find("radius"), std::string::npos) << err;
+}
+
+TEST(CliPano, MissingDatasetIsAnErrorNamingIt) {
+  std::string err;
+  EXPECT_EQ(run("/nonexistent/dataset -o /tmp/unused", &err), 2);
+  EXPECT_NE(err.find("/nonexistent/dataset"), std::string::npos) << err;
+}
+
+TEST(CliPano, HelpDescribesTheOutputs) {
+  const std::string out = ::testing::TempDir() + "/cli_pano_help.txt";
+  ASSERT_EQ(std::system((std::string(SPHEREBENCH_BIN) + " pano --help >" + out).c_str()), 0);
+  std::ifstream in(out);
+  std::ostringstream os;
+  os << in.rdbuf();
+  for (const char* s : {"panorama.png", "features.csv", "--set"}) EXPECT_NE(os.str().find(s), std::string::npos) << s;
+}
+
+}  // namespace
+}  // namespace sb
