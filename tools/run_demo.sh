@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job on the built-in defaults. Installs what is missing, builds, then runs it.
 # Today: the default rig (seeker_omni4: four 210° double-sphere fisheyes) is loaded and each
-# camera's model, field of view and pose are printed, with a projection round trip through every
-# camera. As the simulator and the filter land, this same command will generate the default
-# sequence and print the estimator's errors against truth.
+# camera's model, field of view and pose are printed, rays are projected through it, and, when the
+# real EuRoC slice in ../shared is present, one frame is turned into a panorama with triangulated
+# features (build/demo_pano/). As the simulator and the filter land, this same command will
+# generate the default sequence and print the estimator's errors against truth.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 sb_setup
@@ -15,3 +16,12 @@ echo "[demo] rays 2 m away at 0, 60, 100, 106 and 110 deg off cam0's axis -> U V
 echo "       (the image's horizontal edge is 106.8 deg off-axis, so the last one is outside):"
 printf '%s\n' "cam0 0 0 2" "cam0 1.7320508 0 1" "cam0 1.9696155 0 -0.3472964" "cam0 1.9225219 0 -0.5512810" \
   "cam0 1.8793852 0 -0.6840403" | "$SB" camera project seeker_omni4
+
+EUROC="$SB_ROOT/../shared/data/euroc_v101_micro"
+if [ -d "$EUROC" ]; then
+  echo
+  echo "[demo] panorama and cross-camera triangulation of the first real EuRoC V1_01 frame:"
+  "$SB" pano "$EUROC" -o "$SB_BUILD/demo_pano" --set panorama.fov_h_deg=150 --set panorama.fov_v_deg=100 \
+    --set panorama.width_px=1200 --set panorama.height_px=800 --set panorama.radius_m=3 2>/dev/null
+  echo "[demo] see $SB_BUILD/demo_pano/features.png (features coloured by depth) and features.csv"
+fi
