@@ -193,7 +193,10 @@ int run_pano(const std::vector<std::string>& args, Streams io) {
     Vec3 p_body = Vec3::Constant(NAN);
     if (tri_of[i] >= 0) {
       const TriangulatedFeature& t = tri[tri_of[i]];
-      for (int m = 0; m < t.num_matches; ++m) cams += (m ? " " : "") + std::to_string(matches[t.first_match + m].cam);
+      for (int m = 0; m < t.num_matches; ++m) {
+        if (m > 0) cams += ' ';
+        cams += std::to_string(matches[t.first_match + m].cam);
+      }
       status = std::string(to_string(t.result.status));
       if (t.result.ok()) {
         depth = t.result.depth_m;
