@@ -6,6 +6,10 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(sb_sim STATIC
   osmesa_context.cpp
+  procedural_texture.cpp
+  mj_scene.cpp
+  face_renderer.cpp
+  camera_renderer.cpp
 )
 add_library(sb::sim ALIAS sb_sim)
 target_include_directories(sb_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -40,6 +40,8 @@ add_dependencies(cli_camera_test spherebench)
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(osmesa_context_test LABEL sim
     SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)
+  sb_add_test(camera_renderer_test LABEL sim
+    SOURCES sim/camera_renderer_test.cpp LIBS sb::sim)
 endif()
 sb_add_test(uspm_test LABEL unit
   SOURCES panorama/uspm_test.cpp LIBS sb::estimator)

@@ -1,0 +1,58 @@
+// Renders one rig camera of any model through the estimator's own camera library.
+//
+// Faces: a camera whose rays stay within 60° of its axis renders one off-centre pinhole face
+// covering its image; wider cameras render cube faces around their optical axis: the front face,
+// the four side faces cropped by asymmetric frusta to the angles the lens reaches, and the back face
+// when it reaches beyond 125.3°. Every face has a 2-pixel guard band and f_face = (pixels per radian
+// at the image centre) × supersample pixels per tangent unit.
+// The lookup table, built once from Camera::unproject, holds for every output pixel supersample²
+// sub-rays (face, x, y) in a mosaic of the faces: intensity is their mean of bilinear samples (one
+// fixed-point cv::remap per sub-ray set). Depth uses the central ray only: planar z of the face,
+// bilinear in 1/z (exact on planes) when the four taps agree within 2 %, else the nearest tap —
+// never blended across depth edges — converted to range along the ray. Pixels the model cannot
+// lift are invalid (mask 0, gray 0, range 0).
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera/camera.h"
+#include "sim/face_renderer.h"
+
+namespace sb::sim {
+
+struct CameraImages {
+  cv::Mat gray;    // CV_8UC1
+  cv::Mat range_m; // CV_32FC1: distance from the camera centre along each pixel's ray
+  cv::Mat valid;   // CV_8UC1: 255 where the pixel lifts and the ray hits the scene
+};
+
+class CameraRenderer {
+ public:
+  CameraRenderer(const Camera& camera, int supersample);
+
+  const std::vector<FaceSpec>& faces() const { return faces_; }
+  // Which face each output pixel's central ray samples (−1 where it does not lift).
+  const cv::Mat& face_index() const { return depth_face_; }
+  int max_face_width() const;
+  int max_face_height() const;
+
+  // Renders the camera at T_world_cam with `gl`; `brightness` scales the intensity (exposure).
+  void render(FaceRenderer& gl, const Transform& T_world_cam, double brightness, CameraImages* out);
+
+ private:
+  const Camera& camera_;
+  int supersample_ = 1;
+  std::vector<FaceSpec> faces_;
+  std::vector<int> face_row_;                 // first mosaic row of each face
+  cv::Mat mosaic_gray_, mosaic_z_;
+  std::vector<cv::Mat> map_xy_, map_frac_;    // one fixed-point table per sub-ray
+  cv::Mat depth_face_;                        // CV_32SC1: face of the central ray (−1 invalid)
+  cv::Mat depth_xy_;                          // CV_32FC2: mosaic coordinates of the central ray
+  cv::Mat range_per_z_;                       // CV_32FC1: range / planar z along the central ray
+  cv::Mat valid_;                             // CV_8UC1: liftable pixels
+  cv::Mat accum_, sample_;
+};
+
+}  // namespace sb::sim
