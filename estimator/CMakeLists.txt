@@ -14,6 +14,7 @@ add_library(sb_estimator STATIC
   triangulation/cross_camera_matcher.cpp
   io/euroc_images.cpp
   config/estimator_config.cpp
+  io/euroc_csv.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -10,9 +10,15 @@ add_library(sb_sim STATIC
   mj_scene.cpp
   face_renderer.cpp
   camera_renderer.cpp
+  landmarks.cpp
+  sequence_generator.cpp
+  scenario.cpp
+  dataset_writer.cpp
+  trajectory.cpp
+  imu_synth.cpp
 )
 add_library(sb::sim ALIAS sb_sim)
 target_include_directories(sb_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(sb_sim
-  PUBLIC sb::estimator mujoco::mujoco PkgConfig::OSMESA
+  PUBLIC sb::estimator mujoco::mujoco PkgConfig::OSMESA Threads::Threads
   PRIVATE sb_warnings sb_sanitize)

@@ -1,5 +1,6 @@
 #include "sim/camera_renderer.h"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
@@ -158,10 +159,12 @@ int CameraRenderer::max_face_height() const {
 }
 
 void CameraRenderer::render(FaceRenderer& gl, const Transform& T_world_cam, double brightness, CameraImages* out) {
+  const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < faces_.size(); ++i) {
     const cv::Rect roi(0, face_row_[i], faces_[i].width_px, faces_[i].height_px);
     gl.render(T_world_cam, faces_[i], mosaic_gray_(roi), mosaic_z_(roi));
   }
+  last_face_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int w = camera_.width_px(), h = camera_.height_px(), n = static_cast<int>(map_xy_.size());
   // Intensity: mean of the sub-ray samples, in integers (deterministic), then the exposure gain.
   accum_.setTo(0);

@@ -40,6 +40,8 @@ class CameraRenderer {
 
   // Renders the camera at T_world_cam with `gl`; `brightness` scales the intensity (exposure).
   void render(FaceRenderer& gl, const Transform& T_world_cam, double brightness, CameraImages* out);
+  // Seconds the last render spent inside FaceRenderer::render (MuJoCo + OSMesa + read-back).
+  double last_face_seconds() const { return last_face_seconds_; }
 
  private:
   const Camera& camera_;
@@ -53,6 +55,7 @@ class CameraRenderer {
   cv::Mat range_per_z_;                       // CV_32FC1: range / planar z along the central ray
   cv::Mat valid_;                             // CV_8UC1: liftable pixels
   cv::Mat accum_, sample_;
+  double last_face_seconds_ = 0.0;
 };
 
 }  // namespace sb::sim

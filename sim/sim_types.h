@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/types.h"
+#include "io/euroc_csv.h"
 
 namespace sb::sim {
 
@@ -42,20 +43,8 @@ struct MotionState {
   Vec3 alpha_body = Vec3::Zero();   // rad/s², angular acceleration in body axes
 };
 
-struct ImuSample {
-  TimeNs t_ns = 0;
-  Vec3 gyro_radps = Vec3::Zero();
-  Vec3 accel_mps2 = Vec3::Zero();
-};
-
-// One EuRoC state_groundtruth_estimate0 row.
-struct GroundTruthState {
-  TimeNs t_ns = 0;
-  Vec3 p_world = Vec3::Zero();
-  Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();
-  Vec3 v_world = Vec3::Zero();
-  Vec3 gyro_bias = Vec3::Zero();
-  Vec3 accel_bias = Vec3::Zero();
-};
+// The estimator's own records (estimator/io/euroc_csv.h): the simulator writes what readers read.
+using ImuSample = sb::ImuSample;
+using GroundTruthState = sb::GroundTruthState;
 
 }  // namespace sb::sim

@@ -42,6 +42,16 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)
   sb_add_test(camera_renderer_test LABEL sim
     SOURCES sim/camera_renderer_test.cpp LIBS sb::sim)
+  sb_add_test(scenario_test LABEL io
+    SOURCES sim/scenario_test.cpp LIBS sb::sim)
+  sb_add_test(dataset_writer_test LABEL io
+    SOURCES sim/dataset_writer_test.cpp LIBS sb::sim)
+  sb_add_test(trajectory_test LABEL unit
+    SOURCES sim/trajectory_test.cpp LIBS sb::sim)
+  sb_add_test(imu_synth_test LABEL unit
+    SOURCES sim/imu_synth_test.cpp LIBS sb::sim)
+  sb_add_test(sequence_generator_test LABEL sim
+    SOURCES sim/sequence_generator_test.cpp LIBS sb::sim)
 endif()
 sb_add_test(uspm_test LABEL unit
   SOURCES panorama/uspm_test.cpp LIBS sb::estimator)
@@ -64,3 +74,5 @@ sb_add_test(cross_camera_matcher_test LABEL unit
 sb_add_test(cli_pano_test LABEL cli
   SOURCES tools/cli_pano_test.cpp LIBS sb::estimator)
 add_dependencies(cli_pano_test spherebench)
+sb_add_test(euroc_csv_test LABEL io
+  SOURCES io/euroc_csv_test.cpp LIBS sb::estimator)

@@ -7,6 +7,13 @@ add_executable(spherebench
 target_compile_definitions(spherebench PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
   SPHEREBENCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(spherebench PRIVATE sb::estimator sb_warnings sb_sanitize)
+if(SPHEREBENCH_BUILD_SIM)
+  # The simulator subcommands; without the simulator the program still builds with the others.
+  target_sources(spherebench PRIVATE spherebench/cmd_sim.cpp)
+  target_compile_definitions(spherebench PRIVATE SPHEREBENCH_HAVE_SIM
+    SPHEREBENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+  target_link_libraries(spherebench PRIVATE sb::sim)
+endif()
 
 if(SPHEREBENCH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -15,6 +15,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  camera    inspect rigs, project and unproject points through camera models\n"
+    "  sim       generate a synthetic multi-camera sequence (EuRoC/ASL + Kalibr + truth)\n"
     "  pano      panorama, features and cross-camera triangulation of one dataset frame\n"
     "\n"
     "Run 'spherebench <command> --help' for a command's options.\n";
@@ -41,6 +42,11 @@ int main(int argc, char** argv) {
   try {
     if (command == "camera") return sb::cli::run_camera(args, io);
     if (command == "pano") return sb::cli::run_pano(args, io);
+#ifdef SPHEREBENCH_HAVE_SIM
+    if (command == "sim") return sb::cli::run_sim(args, io);
+#else
+    if (command == "sim") throw sb::InputError("this build has no simulator (SPHEREBENCH_BUILD_SIM=OFF)");
+#endif
     std::cerr << "spherebench: unknown command '" << command << "'\n\n" << kUsage;
     return 2;
   } catch (const sb::InputError& e) {
