@@ -23,7 +23,8 @@ trajectory:                    # motion of the body (= IMU) frame in the world (
   attitude_frequency_hz: [0.3, 0.25, 0.2]    # Hz >= 0: roll, pitch, yaw wobble rates
 
 render:
-  supersample: 2               # int 1-4: k x k samples per output pixel (anti-aliasing)
+  supersample: 1               # int 1-4: k x k samples per output pixel (anti-aliasing); 1 keeps the
+                               # default run above 0.5x real time on 2 cores (2 gives ~0.2x)
   brightness: 1.0              # > 0: global brightness gain
   brightness_schedule: []      # [{t_s, gain > 0}], t_s from the sequence start, strictly increasing; linear in between
 
@@ -37,5 +38,6 @@ landmarks:
   max_depth_m: 20.0            # m > min_depth_m
 
 output:
-  depth: true                  # per-frame range depth, camK/depth/<t_ns>.pfm
-  masks: true                  # per-frame validity masks, camK/mask/<t_ns>.png
+  depth: false                 # per-frame range depth, camK/depth/<t_ns>.pfm (off here: 1.2 MB per image,
+                               # ~1.9 GB for this 20 s run; the other scenarios write it)
+  masks: false                 # per-frame validity masks, camK/mask/<t_ns>.png

@@ -18,7 +18,7 @@
 namespace sb::sim {
 namespace {
 
-constexpr int kPngCompression = 3;
+constexpr int kPngCompression = 1;
 constexpr double kUnitQuaternionTol = 1e-3;  // as the reader (estimator/io/euroc_csv.h)
 
 void append(std::string& s, double v) {

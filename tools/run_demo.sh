@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The main job on the built-in defaults. Installs what is missing, builds, then runs it.
-# Today: the default rig (seeker_omni4: four 210° double-sphere fisheyes) is loaded and each
-# camera's model, field of view and pose are printed, rays are projected through it, and, when the
-# real EuRoC slice in ../shared is present, one frame is turned into a panorama with triangulated
-# features (build/demo_pano/). As the simulator and the filter land, this same command will
-# generate the default sequence and print the estimator's errors against truth.
+# Today: the default rig (seeker_omni4: four 210° double-sphere fisheyes) is printed, the default
+# scenario (scenarios/seeker_omni4_room.yaml: 20 s in the room) is generated into
+# build/demo_sequence/ (EuRoC/ASL layout, Kalibr files, truth), and one of its frames goes through
+# the panorama and cross-camera triangulation (build/demo_pano/); with the real EuRoC slice in
+# ../shared a real frame does too. When the filter lands, this same command will run the estimator
+# on the sequence and print its errors against truth.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 sb_setup
@@ -16,6 +17,14 @@ echo "[demo] rays 2 m away at 0, 60, 100, 106 and 110 deg off cam0's axis -> U V
 echo "       (the image's horizontal edge is 106.8 deg off-axis, so the last one is outside):"
 printf '%s\n' "cam0 0 0 2" "cam0 1.7320508 0 1" "cam0 1.9696155 0 -0.3472964" "cam0 1.9225219 0 -0.5512810" \
   "cam0 1.8793852 0 -0.6840403" | "$SB" camera project seeker_omni4
+
+echo
+echo "[demo] generating the default sequence (about half a minute on 2 cores):"
+rm -rf "$SB_BUILD/demo_sequence"
+"$SB" sim "$SB_ROOT/scenarios/seeker_omni4_room.yaml" -o "$SB_BUILD/demo_sequence"
+echo
+echo "[demo] panorama and cross-camera triangulation of simulated frame 100 (3 s in, moving):"
+"$SB" pano "$SB_BUILD/demo_sequence" --frame 100 -o "$SB_BUILD/demo_pano_sim" --set panorama.radius_m=2
 
 EUROC="$SB_ROOT/../shared/data/euroc_v101_micro"
 if [ -d "$EUROC" ]; then

@@ -57,8 +57,7 @@ std::string marker_scene(const std::vector<Marker>& markers, double radius) {
   return os.str();
 }
 
-void check_markers(const std::string& preset, int cam_index) {
-  const Camera cam = preset_camera(preset, cam_index);
+void check_markers_of(const std::string& preset, const Camera& cam) {
   const std::vector<Marker> markers = markers_for(cam, 2.0);
   ASSERT_GT(markers.size(), 10u);
   MjScene scene = MjScene::from_string(marker_scene(markers, 0.025));
@@ -99,11 +98,26 @@ void check_markers(const std::string& preset, int cam_index) {
               preset.c_str(), markers.size(), theta_seen * 180.0 / std::numbers::pi, renderer.faces().size(), worst);
 }
 
+void check_markers(const std::string& preset, int cam_index) { check_markers_of(preset, preset_camera(preset, cam_index)); }
+
 TEST(CameraRenderer, MarkersLandOnThePinholeRadtanProjection) { check_markers("euroc_stereo", 0); }
 TEST(CameraRenderer, MarkersLandOnTheKannalaBrandtProjectionBeyondNinetyDegrees) { check_markers("tumvi_stereo", 0); }
 TEST(CameraRenderer, MarkersLandOnTheMeiRadtanProjectionBeyondNinetyDegrees) { check_markers("quad_fisheye_omni", 0); }
 TEST(CameraRenderer, MarkersLandOnTheDoubleSphereProjectionBeyondNinetyDegrees) { check_markers("seeker_omni4", 0); }
 TEST(CameraRenderer, MarkersLandOnThePinholeProjection) { check_markers("hetero_mix", 0); }
+
+TEST(CameraRenderer, MarkersLandOnTheEucmProjectionBeyondNinetyDegrees) {
+  // TUM-VI cam0's EUCM refit (Basalt), 512×512.
+  check_markers_of("tumvi_eucm", Camera::from_kalibr("eucm", std::vector<double>{0.6291060881178562, 1.0418067381860868,
+                                                                  191.14799836282189, 191.13150963902818,
+                                                                  254.9585771534443, 256.88154645599448},
+                                                     "none", std::vector<double>{}, 512, 512));
+}
+TEST(CameraRenderer, MarkersLandOnTheFovProjectionBeyondNinetyDegrees) {
+  // Basalt's FOV test lens on a 1024×1024 image.
+  check_markers_of("basalt_fov", Camera::from_kalibr("pinhole", std::vector<double>{379.045, 379.008, 505.512, 509.969},
+                                                     "fov", std::vector<double>{0.9259487501905697}, 1024, 1024));
+}
 
 TEST(CameraRenderer, FisheyeRendersFiveFacesAndAPinholeOne) {
   EXPECT_EQ(CameraRenderer(preset_camera("seeker_omni4", 0), 1).faces().size(), 5u);

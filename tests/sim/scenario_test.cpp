@@ -136,8 +136,11 @@ TEST(Scenario, DefaultIsSeekerOmni4InTheRoom) {
   EXPECT_EQ(s.trajectory.centre_m, Vec3(0.0, 0.0, 1.2));
   EXPECT_TRUE(s.noise.imu);
   EXPECT_EQ(s.noise.pixel_sigma_px, 0.0);
-  EXPECT_TRUE(s.output.depth);
-  EXPECT_TRUE(s.output.masks);
+  // The default writes images, IMU and truth but no per-frame depth or masks (1.2 MB per image,
+  // ~1.9 GB for 20 s), and renders without supersampling to stay above 0.5x real time.
+  EXPECT_FALSE(s.output.depth);
+  EXPECT_FALSE(s.output.masks);
+  EXPECT_EQ(s.render.supersample, 1);
 }
 
 TEST(Scenario, OmittedKeysTakeTheirDefaults) {

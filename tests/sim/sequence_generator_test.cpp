@@ -27,7 +27,7 @@ fs::path test_dir(const std::string& suffix) {
 }
 
 // The default scenario, shortened to 0.3 s of motion after 0.1 s at rest (9 frames × 4 cameras),
-// with supersample 1 to keep the test short.
+// with supersample 1 to keep the test short and depth maps and masks switched on.
 Scenario short_scenario() {
   const fs::path root = fs::path(SPHEREBENCH_RIGS_DIR).parent_path();
   std::ifstream in(root / "scenarios" / "seeker_omni4_room.yaml");
@@ -44,6 +44,8 @@ Scenario short_scenario() {
   set("static_start_s", "0.1");
   set("supersample", "1");
   set("count", "300");
+  set("depth", "true");
+  set("masks", "true");
   const fs::path file = test_dir("scenario.yaml");
   std::ofstream(file) << text;
   ScenarioDirs dirs;

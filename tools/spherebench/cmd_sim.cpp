@@ -70,8 +70,11 @@ int run_sim(const std::vector<std::string>& args, Streams io) {
   dirs.rigs_dir = SPHEREBENCH_RIGS_DIR;
   dirs.models_dir = SPHEREBENCH_MODELS_DIR;
   const sim::Scenario scenario = sim::load_scenario(scenario_file, dirs);
+  double last_print_s = -1.0;
   auto progress = [&](int done, int total, const sim::GenerationStats& s) {
-    if (quiet) return;
+    // At most four updates a second, and the last one.
+    if (quiet || (s.seconds_total - last_print_s < 0.25 && done < total)) return;
+    last_print_s = s.seconds_total;
     const double fps = done / std::max(s.seconds_total, 1e-9);
     const double eta = (total - done) / std::max(fps, 1e-9);
     const int width = 30, filled = total > 0 ? width * done / total : width;

@@ -1,0 +1,98 @@
+// Simulator throughput, measured in one run (prints figures; writes bench_sim.yaml beside them):
+//  - raw face rendering: the same faces the scenario's cameras need, rendered by MuJoCo + OSMesa
+//    (render + read-back, nothing else) at poses along the trajectory → faces/s and the frame rate
+//    that face rendering alone would allow;
+//  - generation: the whole scenario through generate_sequence (IMU, landmarks, rendering, remap,
+//    depth, tracks, PNG/PFM/CSV output) → frames/s and × real time;
+//  - their ratio (goal ≥ 85 %) and the real-time factor (goal ≥ 0.5× for seeker_omni4).
+//
+//   build/tools/bench_sim [SCENARIO.yaml] [--frames N] [--supersample K] [-o OUTDIR]
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "sim/camera_renderer.h"
+#include "sim/scenario.h"
+#include "sim/sequence_generator.h"
+#include "sim/trajectory.h"
+
+namespace fs = std::filesystem;
+using namespace sb;
+using namespace sb::sim;
+
+int main(int argc, char** argv) {
+  fs::path scenario_file = fs::path(SPHEREBENCH_SOURCE_DIR) / "scenarios/seeker_omni4_room.yaml";
+  int raw_frames = 40, supersample = -1;
+  fs::path out = fs::temp_directory_path() / "spherebench_bench_sim";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("usage: bench_sim [SCENARIO.yaml] [--frames N] [--supersample K] [-o OUTDIR]\n");
+      return 0;
+    } else if (a == "--frames" && i + 1 < argc) {
+      raw_frames = std::stoi(argv[++i]);
+    } else if (a == "--supersample" && i + 1 < argc) {
+      supersample = std::stoi(argv[++i]);
+    } else if (a == "-o" && i + 1 < argc) {
+      out = argv[++i];
+    } else {
+      scenario_file = a;
+    }
+  }
+  ScenarioDirs dirs;
+  dirs.rigs_dir = fs::path(SPHEREBENCH_SOURCE_DIR) / "rigs";
+  dirs.models_dir = fs::path(SPHEREBENCH_SOURCE_DIR) / "models";
+  Scenario sc = load_scenario(scenario_file, dirs);
+  if (supersample > 0) sc.render.supersample = supersample;
+
+  // Raw face rendering of the same faces.
+  const Trajectory trajectory(sc.trajectory);
+  const MjScene scene = MjScene::from_file(sc.scene_file.string());
+  std::vector<std::unique_ptr<CameraRenderer>> renderers;
+  int w = 0, h = 0, faces_per_frame = 0;
+  for (const RigCamera& rc : sc.rig.cameras) {
+    renderers.push_back(std::make_unique<CameraRenderer>(rc.camera, sc.render.supersample));
+    w = std::max(w, renderers.back()->max_face_width());
+    h = std::max(h, renderers.back()->max_face_height());
+    faces_per_frame += static_cast<int>(renderers.back()->faces().size());
+  }
+  FaceRenderer gl(scene, w, h);
+  cv::Mat gray(h, w, CV_8UC1), z(h, w, CV_32FC1);
+  double raw_s = 0.0;
+  for (int f = 0; f < raw_frames; ++f) {
+    const TimeNs t = trajectory.duration_ns() * f / std::max(1, raw_frames);
+    const Transform T_world_body = trajectory.at(t).T_world_body;
+    for (std::size_t k = 0; k < renderers.size(); ++k) {
+      const Transform T_world_cam = T_world_body * sc.rig.cameras[k].T_body_cam();
+      for (const FaceSpec& face : renderers[k]->faces()) {
+        const auto t0 = std::chrono::steady_clock::now();
+        gl.render(T_world_cam, face, gray(cv::Rect(0, 0, face.width_px, face.height_px)),
+                  z(cv::Rect(0, 0, face.width_px, face.height_px)));
+        if (f > 0) raw_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+    }
+  }
+  const double raw_fps = (raw_frames - 1) / raw_s;
+
+  // The whole generation.
+  fs::remove_all(out);
+  std::printf("generating %s (%.1f s, %zu cameras, supersample %d) into %s ...\n", sc.name.c_str(),
+              sc.trajectory.static_start_s + sc.trajectory.duration_s, sc.rig.cameras.size(), sc.render.supersample,
+              out.c_str());
+  const GenerationStats s = generate_sequence(sc, out, "bench_sim");
+  const double gen_fps = s.frames / s.seconds_total;
+  const double rt = s.sequence_seconds / s.seconds_total;
+  std::printf("raw face rendering:  %d faces per frame, %.1f faces/s, %.2f frames/s\n", faces_per_frame,
+              raw_fps * faces_per_frame, raw_fps);
+  std::printf("generation:          %d frames in %.1f s = %.2f frames/s, %.2fx real time (goal 0.5x)\n", s.frames,
+              s.seconds_total, gen_fps, rt);
+  std::printf("generation / raw:    %.1f %% of the raw face-render rate (goal 85 %%); %.1f %% of the run in faces\n",
+              100.0 * gen_fps / raw_fps, 100.0 * s.seconds_faces / s.seconds_total);
+  std::ofstream yaml(out / "bench_sim.yaml");
+  yaml << "scenario: " << sc.name << "\nsupersample: " << sc.render.supersample << "\nfaces_per_frame: "
+       << faces_per_frame << "\nraw_frames_per_s: " << raw_fps << "\ngeneration_frames_per_s: " << gen_fps
+       << "\nreal_time_factor: " << rt << "\nratio_to_raw: " << gen_fps / raw_fps << "\n";
+  return 0;
+}
