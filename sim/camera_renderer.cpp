@@ -12,13 +12,6 @@ constexpr int kGuardPx = 2;
 constexpr double kSingleFaceMaxRad = 60.0 * std::numbers::pi / 180.0;  // ~120° pinholes
 constexpr double kBackFaceRad = 125.26 * std::numbers::pi / 180.0;  // atan2(√2, −1)
 
-double px_per_rad(const Camera& cam) {
-  const FocalCenter& k = cam.focal_center();
-  Vec3 b;
-  Mat32 J;
-  if (!cam.unproject(Vec2(k.cx(), k.cy()), &b, &J)) return k.fx();
-  return 1.0 / J.col(0).norm();
-}
 
 Mat3 axes(const Vec3& x, const Vec3& y, const Vec3& z) {
   Mat3 R;
@@ -43,7 +36,7 @@ FaceSpec make_face(const Mat3& R_cam_face, double x_lo, double x_hi, double y_lo
 }  // namespace
 
 CameraRenderer::CameraRenderer(const Camera& camera, int supersample) : camera_(camera), supersample_(supersample) {
-  const double f = px_per_rad(camera) * supersample;
+  const double f = camera.pixels_per_radian() * supersample;
   const FieldOfView& fov = camera.fov();
   // Rays the lens reaches, with a 2° margin for sub-rays at the image border.
   const double theta_need = std::min(fov.max_half_angle_rad + 2.0 * std::numbers::pi / 180.0,

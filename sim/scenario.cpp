@@ -18,18 +18,8 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr int kMinWaypoints = 4;
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
-
-std::string shown(const YamlNode& n) {
-  if (n.raw().IsScalar()) return "'" + n.raw().Scalar() + "'";
-  if (n.raw().IsSequence()) return "a list";
-  if (n.raw().IsMap()) return "a mapping";
-  return "nothing";
-}
+std::string fmt(double v) { return format_double17(v); }
+std::string shown(const YamlNode& n) { return n.shown(); }
 
 // A double-quoted YAML string.
 std::string quoted(const std::string& s) {
@@ -448,7 +438,15 @@ Scenario load_scenario(const std::filesystem::path& file, const ScenarioDirs& di
 }
 
 std::string format_scenario_echo(const Scenario& s, const std::string& software_versions) {
-  auto v3 = [](const Vec3& v) { return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]"; };
+  auto v3 = [](const Vec3& v) {
+    std::string out = "[";  // built by appending: GCC 12 warns (-Wrestrict) on "literal" + string&&
+    out += fmt(v.x());
+    out += ", ";
+    out += fmt(v.y());
+    out += ", ";
+    out += fmt(v.z());
+    return out + "]";
+  };
   auto b = [](bool x) { return x ? "true" : "false"; };
   std::ostringstream os;
   os << "# SphereBench resolved scenario (written by the simulator; doubles in %.17g).\n"

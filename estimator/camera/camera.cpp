@@ -124,6 +124,14 @@ const FocalCenter& Camera::focal_center() const {
   return std::visit([](const auto& m) -> const FocalCenter& { return m.focal_center(); }, model_);
 }
 
+double Camera::pixels_per_radian() const {
+  const FocalCenter& k = focal_center();
+  Vec3 b;
+  Mat32 J;
+  if (!unproject(Vec2(k.cx(), k.cy()), &b, &J)) return k.fx();
+  return 1.0 / J.col(0).norm();
+}
+
 FieldOfView compute_field_of_view(const Camera& camera) {
   constexpr int kAzimuths = 360;
   constexpr double kStep = 0.5 * std::numbers::pi / 180.0;

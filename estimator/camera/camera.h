@@ -83,6 +83,8 @@ class Camera {
   std::vector<double> intrinsics() const;
   std::vector<double> distortion() const;
   const FocalCenter& focal_center() const;
+  // Angular resolution at the principal point: 1/‖d(bearing)/du‖ (pixels per radian).
+  double pixels_per_radian() const;
 
  private:
   CameraModel model_;

@@ -12,18 +12,8 @@ namespace {
 
 constexpr int kMaxPanoramaPx = 16384;
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
-
-std::string shown(const YamlNode& n) {
-  if (n.raw().IsScalar()) return "'" + n.raw().Scalar() + "'";
-  if (n.raw().IsSequence()) return "a list";
-  if (n.raw().IsMap()) return "a mapping";
-  return "nothing";
-}
+std::string fmt(double v) { return format_double17(v); }
+std::string shown(const YamlNode& n) { return n.shown(); }
 
 // A section (or the top level): null counts as empty; otherwise a mapping with only `allowed`
 // keys, none twice.

@@ -1,10 +1,14 @@
 #include "config/yaml_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 namespace sb {
+namespace {
+std::string scalar_text(const YAML::Node& n);
+}  // namespace
 
 std::string read_text_file(const std::filesystem::path& file) {
   std::error_code ec;
@@ -20,6 +24,14 @@ std::string read_text_file(const std::filesystem::path& file) {
   os << in.rdbuf();
   return os.str();
 }
+
+std::string format_double17(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+std::string YamlNode::shown() const { return scalar_text(node_); }
 
 YamlNode parse_yaml(const std::string& text, const std::string& source) {
   std::string body = text;

@@ -20,6 +20,9 @@ namespace sb {
 
 std::string read_text_file(const std::filesystem::path& file);
 
+// %.17g: the shortest text that reads back as the same double, for files that must round-trip.
+std::string format_double17(double v);
+
 // A node together with where it came from, for error messages.
 class YamlNode {
  public:
@@ -50,6 +53,8 @@ class YamlNode {
   Mat4 as_matrix4() const;
 
   [[noreturn]] void fail(std::string_view what) const;
+  // How the value looks, for messages: 'text' for a scalar, else "a list", "a mapping", "nothing".
+  std::string shown() const;
 
  private:
   YAML::Node node_;

@@ -11,18 +11,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "rig/euroc_io.h"
 
 namespace sb {
 namespace {
 
-std::filesystem::path mav0_of(const std::filesystem::path& dataset_arg) {
-  std::filesystem::path dataset = dataset_arg;
-  if (dataset.filename().empty() && dataset.has_parent_path()) dataset = dataset.parent_path();
-  if (std::filesystem::is_directory(dataset / "mav0")) return dataset / "mav0";
-  if (dataset.filename() == "mav0" && std::filesystem::is_directory(dataset)) return dataset;
-  throw InputError(dataset_arg.string() +
-                   ": not an EuRoC/ASL dataset (expected a folder containing mav0/)");
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -108,7 +101,7 @@ EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir)
 
 EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig) {
   if (rig.cameras.empty()) throw InputError(dataset.string() + ": the rig has no cameras");
-  const std::filesystem::path mav0 = mav0_of(dataset);
+  const std::filesystem::path mav0 = resolve_mav0(dataset);
   const std::size_t n = rig.cameras.size();
   for (std::size_t k = 0; k < n; ++k) {
     const std::string label = "cam" + std::to_string(k);

@@ -4,9 +4,7 @@
 #include "rig/kalibr_io.h"
 
 namespace sb {
-namespace {
-
-std::filesystem::path mav0_of(const std::filesystem::path& dataset_arg) {
+std::filesystem::path resolve_mav0(const std::filesystem::path& dataset_arg) {
   // "data/mav0/" has an empty filename(); drop the trailing separator first.
   std::filesystem::path dataset = dataset_arg;
   if (dataset.filename().empty() && dataset.has_parent_path()) dataset = dataset.parent_path();
@@ -15,7 +13,6 @@ std::filesystem::path mav0_of(const std::filesystem::path& dataset_arg) {
   throw InputError(dataset_arg.string() + ": not an EuRoC/ASL dataset (expected a folder containing mav0/)");
 }
 
-}  // namespace
 
 RigCamera load_euroc_camera(const std::filesystem::path& sensor_yaml, const std::string& label) {
   const YamlNode root = load_yaml_file(sensor_yaml);
@@ -45,7 +42,7 @@ RigCamera load_euroc_camera(const std::filesystem::path& sensor_yaml, const std:
 }
 
 Rig load_euroc_rig(const std::filesystem::path& dataset) {
-  const std::filesystem::path mav0 = mav0_of(dataset);
+  const std::filesystem::path mav0 = resolve_mav0(dataset);
   Rig rig;
   for (int k = 0;; ++k) {
     const std::string label = "cam" + std::to_string(k);
@@ -63,7 +60,7 @@ Rig load_euroc_rig(const std::filesystem::path& dataset) {
 }
 
 ImuNoise load_euroc_imu(const std::filesystem::path& dataset) {
-  const std::filesystem::path file = mav0_of(dataset) / "imu0" / "sensor.yaml";
+  const std::filesystem::path file = resolve_mav0(dataset) / "imu0" / "sensor.yaml";
   const YamlNode root = load_yaml_file(file);
   ImuNoise imu = parse_imu_noise_fields(root, "rate_hz");
   return imu;

@@ -9,6 +9,10 @@
 
 namespace sb {
 
+// The mav0/ folder of a dataset given as the folder holding mav0/ or as mav0/ itself (a trailing
+// separator is fine); InputError otherwise.
+std::filesystem::path resolve_mav0(const std::filesystem::path& dataset);
+
 // One camera from a sensor.yaml; `label` becomes RigCamera::label.
 RigCamera load_euroc_camera(const std::filesystem::path& sensor_yaml, const std::string& label);
 // All mav0/camK folders, K = 0, 1, … until the first missing one. `dataset` may be the folder

@@ -9,11 +9,7 @@
 namespace sb {
 namespace {
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_double17(v); }
 
 template <typename T>
 std::string fmt_list(const std::vector<T>& values) {

@@ -11,14 +11,6 @@
 namespace sb {
 namespace {
 
-// Pixels per radian at the principal point: 1/‖d(bearing)/du‖.
-double px_per_rad(const Camera& cam) {
-  const FocalCenter& k = cam.focal_center();
-  Vec3 b;
-  Mat32 J;
-  if (!cam.unproject(Vec2(k.cx(), k.cy()), &b, &J)) return k.fx();
-  return 1.0 / J.col(0).norm();
-}
 
 // Zero-mean SSD per pixel of two equally sized float patches.
 double zmssd(const cv::Mat& a, const cv::Mat& b) {
@@ -80,7 +72,7 @@ CrossCameraMatcher::CrossCameraMatcher(const Rig& rig, const Uspm& uspm, const M
       p.R_pano_rect.col(0) = x;
       p.R_pano_rect.col(1) = z.cross(x);
       p.R_pano_rect.col(2) = z;
-      p.px_per_rad = std::min(px_per_rad(rig.cameras[a].camera), px_per_rad(rig.cameras[b].camera));
+      p.px_per_rad = std::min(rig.cameras[a].camera.pixels_per_radian(), rig.cameras[b].camera.pixels_per_radian());
       // The directions both cameras see, on a 0.5° grid, bound the rectified images.
       double a_lo = 1e9, a_hi = -1e9, b_lo = 1e9, b_hi = -1e9;
       const double step = 0.5 * std::numbers::pi / 180.0;
