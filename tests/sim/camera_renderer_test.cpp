@@ -108,15 +108,15 @@ TEST(CameraRenderer, MarkersLandOnThePinholeProjection) { check_markers("hetero_
 
 TEST(CameraRenderer, MarkersLandOnTheEucmProjectionBeyondNinetyDegrees) {
   // TUM-VI cam0's EUCM refit (Basalt), 512×512.
-  check_markers_of("tumvi_eucm", Camera::from_kalibr("eucm", std::vector<double>{0.6291060881178562, 1.0418067381860868,
+  EXPECT_NO_FATAL_FAILURE(check_markers_of("tumvi_eucm", Camera::from_kalibr("eucm", std::vector<double>{0.6291060881178562, 1.0418067381860868,
                                                                   191.14799836282189, 191.13150963902818,
                                                                   254.9585771534443, 256.88154645599448},
-                                                     "none", std::vector<double>{}, 512, 512));
+                                                     "none", std::vector<double>{}, 512, 512)));
 }
 TEST(CameraRenderer, MarkersLandOnTheFovProjectionBeyondNinetyDegrees) {
   // Basalt's FOV test lens on a 1024×1024 image.
-  check_markers_of("basalt_fov", Camera::from_kalibr("pinhole", std::vector<double>{379.045, 379.008, 505.512, 509.969},
-                                                     "fov", std::vector<double>{0.9259487501905697}, 1024, 1024));
+  EXPECT_NO_FATAL_FAILURE(check_markers_of("basalt_fov", Camera::from_kalibr("pinhole", std::vector<double>{379.045, 379.008, 505.512, 509.969},
+                                                     "fov", std::vector<double>{0.9259487501905697}, 1024, 1024)));
 }
 
 TEST(CameraRenderer, FisheyeRendersFiveFacesAndAPinholeOne) {

@@ -382,8 +382,8 @@ TEST(ImuRate, ARateThatDoesNotDivide1e9IsRejectedNamingTheField) {
 TEST(ImuRate, NegativeNoiseDensityIsRejectedNamingTheKalibrKey) {
   ImuNoise n = euroc_noise();
   n.gyro_walk_radps2_per_rthz = -1.0;
-  expect_input_error([&] { static_cast<void>(ImuSynthesizer(Trajectory(figure8_spec()), n)); },
-                     "imu.gyroscope_random_walk");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error([&] { static_cast<void>(ImuSynthesizer(Trajectory(figure8_spec()), n)); },
+                     "imu.gyroscope_random_walk"));
 }
 
 TEST(ImuRate, SamplesLieOnTheIntegerNsGridUpToTheEnd) {

@@ -156,39 +156,39 @@ class TrajectoryKinds : public testing::TestWithParam<Case> {};
 
 TEST_P(TrajectoryKinds, VelocityIsTheDerivativeOfPosition) {
   const Trajectory tr(GetParam().spec());
-  expect_derivative(
+  EXPECT_NO_FATAL_FAILURE(expect_derivative(
       tr, "v", [](const MotionState& m) { return m.v_world; },
       [](const MotionState& mm, const MotionState&, const MotionState& mp, double h) {
         return Vec3((pos(mp) - pos(mm)) / (2 * h));
-      });
+      }));
 }
 
 TEST_P(TrajectoryKinds, AccelerationIsTheDerivativeOfVelocity) {
   const Trajectory tr(GetParam().spec());
-  expect_derivative(
+  EXPECT_NO_FATAL_FAILURE(expect_derivative(
       tr, "a", [](const MotionState& m) { return m.a_world; },
       [](const MotionState& mm, const MotionState&, const MotionState& mp, double h) {
         return Vec3((mp.v_world - mm.v_world) / (2 * h));
-      });
+      }));
 }
 
 TEST_P(TrajectoryKinds, BodyRateIsVeeOfRTransposeRDot) {
   const Trajectory tr(GetParam().spec());
-  expect_derivative(
+  EXPECT_NO_FATAL_FAILURE(expect_derivative(
       tr, "omega", [](const MotionState& m) { return m.omega_body; },
       [](const MotionState& mm, const MotionState& m, const MotionState& mp, double h) {
         const Mat3 R_dot = (rot(mp) - rot(mm)) / (2 * h);
         return vee_of_skew(rot(m).transpose() * R_dot);
-      });
+      }));
 }
 
 TEST_P(TrajectoryKinds, AngularAccelerationIsTheDerivativeOfBodyRate) {
   const Trajectory tr(GetParam().spec());
-  expect_derivative(
+  EXPECT_NO_FATAL_FAILURE(expect_derivative(
       tr, "alpha", [](const MotionState& m) { return m.alpha_body; },
       [](const MotionState& mm, const MotionState&, const MotionState& mp, double h) {
         return Vec3((mp.omega_body - mm.omega_body) / (2 * h));
-      });
+      }));
 }
 
 TEST_P(TrajectoryKinds, StaticSegmentHoldsTheStartPoseExactlyAtRest) {
@@ -387,8 +387,8 @@ TEST(WaypointSpline, IsC2AtEveryKnotAndWhereItLeavesTheStaticPose) {
   const TrajectorySpec spec = waypoint_spec();
   const Trajectory tr(spec);
   for (std::size_t i = 0; i + 1 < spec.waypoints.size(); ++i) {
-    expect_c2_at(tr, tr.static_duration_ns() + std::llround(spec.waypoints[i].t_s * 1e9),
-                 "waypoint " + std::to_string(i));
+    EXPECT_NO_FATAL_FAILURE(expect_c2_at(tr, tr.static_duration_ns() + std::llround(spec.waypoints[i].t_s * 1e9),
+                 "waypoint " + std::to_string(i)));
   }
 }
 
@@ -445,42 +445,42 @@ void expect_input_error(const TrajectorySpec& spec, const std::string& field) {
 TEST(TrajectoryValidation, RejectsANonPositiveDurationNamingTheField) {
   TrajectorySpec spec = circle_spec();
   spec.duration_s = 0.0;
-  expect_input_error(spec, "trajectory.duration_s must be > 0");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.duration_s must be > 0"));
   spec.duration_s = std::nan("");
-  expect_input_error(spec, "trajectory.duration_s");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.duration_s"));
 }
 
 TEST(TrajectoryValidation, RejectsANegativeStaticSegmentNamingTheField) {
   TrajectorySpec spec = circle_spec();
   spec.static_start_s = -1.0;
-  expect_input_error(spec, "trajectory.static_start_s");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.static_start_s"));
 }
 
 TEST(TrajectoryValidation, RejectsBadParametricFieldsNamingThem) {
   TrajectorySpec spec = figure8_spec();
   spec.frequency_hz.x() = -0.1;
-  expect_input_error(spec, "trajectory.frequency_hz");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.frequency_hz"));
   spec = figure8_spec();
   spec.attitude_amplitude_rad.y() = 2.0;
-  expect_input_error(spec, "trajectory.attitude_amplitude_rad.y");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.attitude_amplitude_rad.y"));
 }
 
 TEST(TrajectoryValidation, RejectsBadWaypointsNamingTheField) {
   TrajectorySpec spec = waypoint_spec();
   spec.waypoints.resize(1);
-  expect_input_error(spec, "trajectory.waypoints must have at least 2");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.waypoints must have at least 2"));
   spec = waypoint_spec();
   spec.waypoints[3].t_s = spec.waypoints[2].t_s;
-  expect_input_error(spec, "trajectory.waypoints[3].t_s");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.waypoints[3].t_s"));
   spec = waypoint_spec();
   spec.waypoints[0].t_s = 0.5;
-  expect_input_error(spec, "trajectory.waypoints[0].t_s must be 0");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.waypoints[0].t_s must be 0"));
   spec = waypoint_spec();
   spec.duration_s = 13.0;
-  expect_input_error(spec, "trajectory.waypoints[6].t_s must be >= trajectory.duration_s");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.waypoints[6].t_s must be >= trajectory.duration_s"));
   spec = waypoint_spec();
   spec.waypoints[2].rpy_rad = spec.waypoints[1].rpy_rad + Vec3(0.0, 0.0, kPi);
-  expect_input_error(spec, "trajectory.waypoints[2].rpy_rad");
+  EXPECT_NO_FATAL_FAILURE(expect_input_error(spec, "trajectory.waypoints[2].rpy_rad"));
 }
 
 }  // namespace
