@@ -81,14 +81,7 @@ double non_negative(const YamlNode& n, const char* unit) {
   return v;
 }
 
-int int_in(const YamlNode& n, int lo, int hi) {
-  const int v = n.as_int();
-  if (v < lo || v > hi) {
-    n.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-           shown(n));
-  }
-  return v;
-}
+int int_in(const YamlNode& n, int lo, int hi) { return n.as_int_in(lo, hi); }
 
 // [x, y, z]; with `min_zero` every entry must be >= 0.
 Vec3 vec3(const YamlNode& n, const char* what, bool min_zero = false) {

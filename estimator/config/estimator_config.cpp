@@ -28,14 +28,7 @@ bool open_section(const YamlNode& node, std::initializer_list<std::string_view> 
   return true;
 }
 
-int int_in(const YamlNode& n, int lo, int hi) {
-  const int v = n.as_int();
-  if (v < lo || v > hi) {
-    n.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-           shown(n));
-  }
-  return v;
-}
+int int_in(const YamlNode& n, int lo, int hi) { return n.as_int_in(lo, hi); }
 
 int int_at_least(const YamlNode& n, int lo) {
   const int v = n.as_int();

@@ -147,6 +147,14 @@ int YamlNode::as_int() const {
   return static_cast<int>(v);
 }
 
+int YamlNode::as_int_in(int lo, int hi) const {
+  const int v = as_int();
+  if (v < lo || v > hi) {
+    fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shown());
+  }
+  return v;
+}
+
 std::string YamlNode::as_string() const {
   if (!node_.IsScalar()) fail("expected a string, got " + scalar_text(node_));
   return node_.Scalar();

@@ -46,6 +46,8 @@ class YamlNode {
   // A finite number > 0.
   double as_positive_double() const;
   int as_int() const;
+  // An integer in [lo, hi]; fails "expected an integer in [lo, hi], got …".
+  int as_int_in(int lo, int hi) const;
   std::string as_string() const;
   std::vector<double> as_double_list() const;
   std::vector<int> as_int_list() const;
