@@ -35,3 +35,4 @@ landmarks:
 output:
   depth: true                  # camK/depth/<t_ns>.pfm
   masks: true                  # camK/mask/<t_ns>.png
+  rgb: false                   # true: also camK/rgb/<t_ns>.png (8-bit colour) beside the gray data/

@@ -35,3 +35,4 @@ landmarks:
 output:
   depth: true                  # range depth
   masks: true                  # validity masks
+  rgb: false                   # true: also camK/rgb/<t_ns>.png (8-bit colour) beside the gray data/

@@ -41,3 +41,4 @@ output:
   depth: false                 # per-frame range depth, camK/depth/<t_ns>.pfm (off here: 1.2 MB per image,
                                # ~1.9 GB for this 20 s run; the other scenarios write it)
   masks: false                 # per-frame validity masks, camK/mask/<t_ns>.png
+  rgb: false                   # true: also camK/rgb/<t_ns>.png (8-bit colour) beside the gray data/

@@ -35,7 +35,8 @@ FaceSpec make_face(const Mat3& R_cam_face, double x_lo, double x_hi, double y_lo
 
 }  // namespace
 
-CameraRenderer::CameraRenderer(const Camera& camera, int supersample) : camera_(camera), supersample_(supersample) {
+CameraRenderer::CameraRenderer(const Camera& camera, int supersample, bool colour)
+    : camera_(camera), supersample_(supersample) {
   const double f = camera.pixels_per_radian() * supersample;
   const FieldOfView& fov = camera.fov();
   // Rays the lens reaches, with a 2° margin for sub-rays at the image border.
@@ -80,6 +81,7 @@ CameraRenderer::CameraRenderer(const Camera& camera, int supersample) : camera_(
   }
   mosaic_gray_ = cv::Mat::zeros(rows, cols, CV_8UC1);
   mosaic_z_ = cv::Mat(rows, cols, CV_32FC1, cv::Scalar(FaceRenderer::kFarM));
+  if (colour) mosaic_bgr_ = cv::Mat::zeros(rows, cols, CV_8UC3);
 
   // The lookup tables.
   const int w = camera.width_px(), h = camera.height_px(), k = supersample;
@@ -138,6 +140,10 @@ CameraRenderer::CameraRenderer(const Camera& camera, int supersample) : camera_(
   for (int s = 0; s < k * k; ++s) cv::convertMaps(mx[s], my[s], map_xy_[s], map_frac_[s], CV_16SC2);
   accum_.create(h, w, CV_16UC1);
   sample_.create(h, w, CV_8UC1);
+  if (colour) {
+    accum_bgr_.create(h, w, CV_16UC3);
+    sample_bgr_.create(h, w, CV_8UC3);
+  }
 }
 
 int CameraRenderer::max_face_width() const {
@@ -155,7 +161,8 @@ void CameraRenderer::render(FaceRenderer& gl, const Transform& T_world_cam, doub
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < faces_.size(); ++i) {
     const cv::Rect roi(0, face_row_[i], faces_[i].width_px, faces_[i].height_px);
-    gl.render(T_world_cam, faces_[i], mosaic_gray_(roi), mosaic_z_(roi));
+    gl.render(T_world_cam, faces_[i], mosaic_gray_(roi), mosaic_z_(roi),
+              mosaic_bgr_.empty() ? cv::Mat() : mosaic_bgr_(roi));
   }
   last_face_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int w = camera_.width_px(), h = camera_.height_px(), n = static_cast<int>(map_xy_.size());
@@ -164,6 +171,16 @@ void CameraRenderer::render(FaceRenderer& gl, const Transform& T_world_cam, doub
   for (int s = 0; s < n; ++s) {
     cv::remap(mosaic_gray_, sample_, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     cv::add(accum_, sample_, accum_, cv::noArray(), CV_16UC1);
+  }
+  if (!mosaic_bgr_.empty()) {
+    accum_bgr_.setTo(cv::Scalar::all(0));
+    for (int s = 0; s < n; ++s) {
+      cv::remap(mosaic_bgr_, sample_bgr_, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                cv::Scalar::all(0));
+      cv::add(accum_bgr_, sample_bgr_, accum_bgr_, cv::noArray(), CV_16UC3);
+    }
+    accum_bgr_.convertTo(out->bgr, CV_8UC3, brightness / n);
+    out->bgr.setTo(cv::Scalar::all(0), valid_ == 0);
   }
   out->gray.create(h, w, CV_8UC1);
   out->range_m.create(h, w, CV_32FC1);

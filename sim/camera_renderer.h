@@ -26,11 +26,13 @@ struct CameraImages {
   cv::Mat gray;    // CV_8UC1
   cv::Mat range_m; // CV_32FC1: distance from the camera centre along each pixel's ray
   cv::Mat valid;   // CV_8UC1: 255 where the pixel lifts and the ray hits the scene
+  cv::Mat bgr;     // CV_8UC3, only when the renderer was built with colour
 };
 
 class CameraRenderer {
  public:
-  CameraRenderer(const Camera& camera, int supersample);
+  // `colour`: also produce CameraImages::bgr (same sub-rays and gain, per channel).
+  CameraRenderer(const Camera& camera, int supersample, bool colour = false);
 
   const std::vector<FaceSpec>& faces() const { return faces_; }
   // Which face each output pixel's central ray samples (−1 where it does not lift).
@@ -48,13 +50,13 @@ class CameraRenderer {
   int supersample_ = 1;
   std::vector<FaceSpec> faces_;
   std::vector<int> face_row_;                 // first mosaic row of each face
-  cv::Mat mosaic_gray_, mosaic_z_;
+  cv::Mat mosaic_gray_, mosaic_z_, mosaic_bgr_;  // mosaic_bgr_ empty without colour
   std::vector<cv::Mat> map_xy_, map_frac_;    // one fixed-point table per sub-ray
   cv::Mat depth_face_;                        // CV_32SC1: face of the central ray (−1 invalid)
   cv::Mat depth_xy_;                          // CV_32FC2: mosaic coordinates of the central ray
   cv::Mat range_per_z_;                       // CV_32FC1: range / planar z along the central ray
   cv::Mat valid_;                             // CV_8UC1: liftable pixels
-  cv::Mat accum_, sample_;
+  cv::Mat accum_, sample_, accum_bgr_, sample_bgr_;
   double last_face_seconds_ = 0.0;
 };
 

@@ -307,7 +307,7 @@ DatasetWriter::CameraOut& DatasetWriter::camera(int cam) {
 }
 
 void DatasetWriter::write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray8, const cv::Mat* range_m,
-                                       const cv::Mat* valid_mask) {
+                                       const cv::Mat* valid_mask, const cv::Mat* bgr8) {
   CameraOut& c = camera(cam);
   const RigCamera& rc = rig_.cameras[static_cast<std::size_t>(cam)];
   if (t_ns < 0 || (c.has_frame && t_ns <= c.last_frame_ns)) {
@@ -317,6 +317,7 @@ void DatasetWriter::write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray
   check_same_size(gray8, rc, "image", CV_8UC1, "CV_8UC1");
   if (range_m) check_same_size(*range_m, rc, "range", CV_32FC1, "CV_32FC1");
   if (valid_mask) check_same_size(*valid_mask, rc, "valid mask", CV_8UC1, "CV_8UC1");
+  if (bgr8) check_same_size(*bgr8, rc, "colour image", CV_8UC3, "CV_8UC3");
 
   const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, kPngCompression, cv::IMWRITE_PNG_STRATEGY,
                                    cv::IMWRITE_PNG_STRATEGY_DEFAULT};
@@ -342,6 +343,16 @@ void DatasetWriter::write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray
       throw InputError((c.dir / "mask" / (name + ".png")).string() + ": PNG encoding failed");
     }
     write_bytes(c.dir / "mask" / (name + ".png"), png);
+  }
+  if (bgr8) {
+    if (!c.rgb_dir) {
+      make_dirs(c.dir / "rgb");
+      c.rgb_dir = true;
+    }
+    if (!cv::imencode(".png", *bgr8, png, params)) {
+      throw InputError((c.dir / "rgb" / (name + ".png")).string() + ": PNG encoding failed");
+    }
+    write_bytes(c.dir / "rgb" / (name + ".png"), png);
   }
   c.data_csv << name << ',' << name << ".png\n";
   c.has_frame = true;

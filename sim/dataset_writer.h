@@ -69,7 +69,7 @@ class DatasetWriter {
   // increasing per camera). `range_m` (CV_32FC1) and `valid_mask` (CV_8UC1) of the same size are
   // optional; nullptr writes none.
   void write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray8, const cv::Mat* range_m = nullptr,
-                          const cv::Mat* valid_mask = nullptr);
+                          const cv::Mat* valid_mask = nullptr, const cv::Mat* bgr8 = nullptr);
   // Appends IMU rows: `measured` to imu0/data.csv and `truth` to imu0/truth.csv; both the same
   // length with the same timestamps, strictly increasing (also across calls).
   void write_imu(const std::vector<ImuSample>& measured, const std::vector<ImuSample>& truth);
@@ -95,7 +95,7 @@ class DatasetWriter {
     bool has_track = false;
     TimeNs last_track_ns = 0;
     std::unordered_set<int> track_ids;  // ids at last_track_ns
-    bool depth_dir = false, mask_dir = false;
+    bool depth_dir = false, mask_dir = false, rgb_dir = false;
   };
 
   CameraOut& camera(int cam);

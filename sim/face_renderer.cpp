@@ -47,7 +47,8 @@ FaceRenderer::~FaceRenderer() {
   mjv_freeScene(&scn_);
 }
 
-void FaceRenderer::render(const Transform& T_world_cam, const FaceSpec& face, cv::Mat gray, cv::Mat z_m) {
+void FaceRenderer::render(const Transform& T_world_cam, const FaceSpec& face, cv::Mat gray, cv::Mat z_m,
+                          cv::Mat bgr) {
   const int w = face.width_px, h = face.height_px;
   if (w > scene_.model()->vis.global.offwidth || h > scene_.model()->vis.global.offheight) {
     throw std::invalid_argument("FaceRenderer: face larger than the off-screen buffer");
@@ -88,9 +89,11 @@ void FaceRenderer::render(const Transform& T_world_cam, const FaceSpec& face, cv
     const float* dsrc = &depth_[static_cast<std::size_t>(h - 1 - r) * w];
     auto* g = gray.ptr<std::uint8_t>(r);
     auto* z = z_m.ptr<float>(r);
+    auto* colour = bgr.empty() ? nullptr : bgr.ptr<cv::Vec3b>(r);
     for (int c = 0; c < w; ++c) {
       // ITU-R BT.601 luma in fixed point (the same integers on every machine).
       g[c] = static_cast<std::uint8_t>((299 * src[3 * c] + 587 * src[3 * c + 1] + 114 * src[3 * c + 2] + 500) / 1000);
+      if (colour != nullptr) colour[c] = cv::Vec3b(src[3 * c + 2], src[3 * c + 1], src[3 * c]);
       const double d = dsrc[c];
       z[c] = d >= 1.0 ? static_cast<float>(kFarM) : static_cast<float>(n / (1.0 - d * a));
     }

@@ -42,8 +42,10 @@ class FaceRenderer {
   FaceRenderer& operator=(const FaceRenderer&) = delete;
 
   // Renders one face seen from a camera at T_world_cam into gray (CV_8UC1) and z (CV_32FC1, m;
-  // kFarM where nothing was hit), both height × width, written into the given views.
-  void render(const Transform& T_world_cam, const FaceSpec& face, cv::Mat gray, cv::Mat z_m);
+  // kFarM where nothing was hit), both height × width, written into the given views; and into
+  // `bgr` (CV_8UC3) too when it is not empty.
+  void render(const Transform& T_world_cam, const FaceSpec& face, cv::Mat gray, cv::Mat z_m,
+              cv::Mat bgr = cv::Mat());
 
  private:
   const MjScene& scene_;

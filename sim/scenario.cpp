@@ -315,9 +315,10 @@ void parse_landmarks(const YamlNode& node, LandmarkSettings& l) {
 }
 
 void parse_output(const YamlNode& node, OutputSettings& o) {
-  if (!open_section(node, {"depth", "masks"})) return;
+  if (!open_section(node, {"depth", "masks", "rgb"})) return;
   if (node.has("depth")) o.depth = as_bool(node.child("depth"));
   if (node.has("masks")) o.masks = as_bool(node.child("masks"));
+  if (node.has("rgb")) o.rgb = as_bool(node.child("rgb"));
 }
 
 }  // namespace
@@ -499,7 +500,8 @@ std::string format_scenario_echo(const Scenario& s, const std::string& software_
      << "  max_depth_m: " << fmt(s.landmarks.max_depth_m) << "\n"
      << "output:\n"
      << "  depth: " << b(s.output.depth) << "\n"
-     << "  masks: " << b(s.output.masks) << "\n";
+     << "  masks: " << b(s.output.masks) << "\n"
+     << "  rgb: " << b(s.output.rgb) << "\n";
   return os.str();
 }
 

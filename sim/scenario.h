@@ -80,6 +80,7 @@ struct LandmarkSettings {
 struct OutputSettings {
   bool depth = true;  // camK/depth/<t_ns>.pfm
   bool masks = true;  // camK/mask/<t_ns>.png
+  bool rgb = false;   // camK/rgb/<t_ns>.png (8-bit BGR) beside the gray data/ images
 };
 
 struct Scenario {

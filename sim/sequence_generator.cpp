@@ -68,7 +68,8 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
   int max_w = 0, max_h = 0;
   std::size_t n_frames = 0;
   for (int k = 0; k < n_cams; ++k) {
-    renderers.push_back(std::make_unique<CameraRenderer>(sc.rig.cameras[k].camera, sc.render.supersample));
+    renderers.push_back(std::make_unique<CameraRenderer>(sc.rig.cameras[k].camera, sc.render.supersample,
+                                                         sc.output.rgb));
     max_w = std::max(max_w, renderers.back()->max_face_width());
     max_h = std::max(max_h, renderers.back()->max_face_height());
     frames[k] = camera_frame_times(trajectory.duration_ns(), sc.camera_rate_hz,
@@ -109,7 +110,8 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
         if (!worker_error) {
           writer.write_camera_frame(job.cam, job.t_ns, job.images.gray,
                                     sc.output.depth ? &job.images.range_m : nullptr,
-                                    sc.output.masks ? &job.images.valid : nullptr);
+                                    sc.output.masks ? &job.images.valid : nullptr,
+                                    sc.output.rgb ? &job.images.bgr : nullptr);
           observe_landmarks(scene, sc.rig.cameras[job.cam].camera, job.T_world_cam, landmarks,
                             sc.landmarks.min_depth_m, sc.landmarks.max_depth_m, &observations);
           for (const Observation& o : observations) writer.write_track(job.cam, job.t_ns, o.id, o.uv_px);

@@ -222,5 +222,46 @@ TEST(CameraRenderer, NoSeamAcrossCubeFaces) {
               mean(across), mean(within), across.size());
 }
 
+TEST(CameraRenderer, ColourOutputIsTheSameImageInColour) {
+  // A red-tinted textured wall in front of a fisheye: the colour image keeps the tint, and its luma
+  // is the gray image (both average the same sub-rays; rounding the three channels separately
+  // leaves at most 1–2 gray levels).
+  const Camera cam = preset_camera("seeker_omni4", 0);
+  MjScene scene = MjScene::from_string(
+      "<mujoco><asset><texture name=\"t\" type=\"2d\" file=\"proc_5_100_40_40.png\"/>"
+      "<material name=\"m\" texture=\"t\"/></asset><worldbody>"
+      "<light directional=\"true\" dir=\"0 0 1\" diffuse=\"0.6 0.6 0.6\" ambient=\"0.4 0.4 0.4\"/>"
+      "<geom type=\"box\" size=\"4 4 0.05\" pos=\"0 0 2\" material=\"m\"/></worldbody></mujoco>");
+  CameraRenderer renderer(cam, 2, /*colour=*/true);
+  FaceRenderer gl(scene, renderer.max_face_width(), renderer.max_face_height());
+  CameraImages img;
+  renderer.render(gl, Transform::Identity(), 1.0, &img);
+  ASSERT_EQ(img.bgr.type(), CV_8UC3);
+  ASSERT_EQ(img.bgr.size(), img.gray.size());
+  const cv::Scalar mean = cv::mean(img.bgr, img.valid);
+  EXPECT_GT(mean[2], 1.8 * mean[0]);  // red over blue, as tinted (100 % vs 40 %)
+  int worst = 0;
+  for (int v = 0; v < img.gray.rows; ++v) {
+    for (int u = 0; u < img.gray.cols; ++u) {
+      if (!img.valid.at<std::uint8_t>(v, u)) continue;
+      const cv::Vec3b c = img.bgr.at<cv::Vec3b>(v, u);
+      const int luma = (299 * c[2] + 587 * c[1] + 114 * c[0] + 500) / 1000;
+      worst = std::max(worst, std::abs(luma - img.gray.at<std::uint8_t>(v, u)));
+    }
+  }
+  EXPECT_LE(worst, 2);
+}
+
+TEST(CameraRenderer, GrayOnlyRendererLeavesTheColourImageEmpty) {
+  const Camera cam = preset_camera("hetero_mix", 0);
+  MjScene scene = MjScene::from_string("<mujoco><worldbody><geom type=\"box\" size=\"1 1 0.1\" pos=\"0 0 3\"/></worldbody></mujoco>");
+  CameraRenderer renderer(cam, 1);
+  FaceRenderer gl(scene, renderer.max_face_width(), renderer.max_face_height());
+  CameraImages img;
+  renderer.render(gl, Transform::Identity(), 1.0, &img);
+  EXPECT_TRUE(img.bgr.empty());
+  EXPECT_FALSE(img.gray.empty());
+}
+
 }  // namespace
 }  // namespace sb::sim

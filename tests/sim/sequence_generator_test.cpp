@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "io/euroc_csv.h"
 #include "rig/kalibr_io.h"
 #include "sim/dataset_writer.h"
@@ -46,6 +48,7 @@ Scenario short_scenario() {
   set("count", "300");
   set("depth", "true");
   set("masks", "true");
+  set("rgb", "true");
   const fs::path file = test_dir("scenario.yaml");
   std::ofstream(file) << text;
   ScenarioDirs dirs;
@@ -81,7 +84,20 @@ TEST(SequenceGenerator, SameScenarioAndSeedGiveByteIdenticalFiles) {
     EXPECT_EQ(bytes(e.path()), bytes(b / rel)) << rel;
     ++files;
   }
-  EXPECT_GT(files, 100);  // 36 images, 36 depth maps, 36 masks, CSVs, YAMLs
+  EXPECT_GT(files, 140);  // 36 images, 36 colour images, 36 depth maps, 36 masks, CSVs, YAMLs
+}
+
+TEST(SequenceGenerator, ColourImagesAreWrittenBesideTheGrayOnes) {
+  const fs::path d = generated();
+  const fs::path cam = d / "mav0" / "cam1";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(cam / "data")) {
+    const cv::Mat c = cv::imread((cam / "rgb" / e.path().filename()).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(c.empty()) << e.path().filename();
+    EXPECT_EQ(c.type(), CV_8UC3);
+    ++n;
+  }
+  EXPECT_EQ(n, 9);
 }
 
 TEST(SequenceGenerator, ExportedCalibrationAndGroundTruthReproduceTheTracks) {
