@@ -37,17 +37,8 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-// A section (or the top level): a mapping with only `allowed` keys, none twice. A null section
-// (e.g. "render:" with nothing under it) counts as empty.
 bool open_section(const YamlNode& node, std::initializer_list<std::string_view> allowed) {
-  if (node.raw().IsNull()) return false;
-  node.expect_map();
-  node.expect_only_keys(allowed);
-  std::set<std::string> seen;
-  for (const std::string& k : node.keys()) {
-    if (!seen.insert(k).second) node.fail("duplicate field '" + k + "' (expected each key once)");
-  }
-  return true;
+  return node.open_section(allowed);
 }
 
 bool as_bool(const YamlNode& n) {

@@ -15,17 +15,8 @@ constexpr int kMaxPanoramaPx = 16384;
 std::string fmt(double v) { return format_double17(v); }
 std::string shown(const YamlNode& n) { return n.shown(); }
 
-// A section (or the top level): null counts as empty; otherwise a mapping with only `allowed`
-// keys, none twice.
 bool open_section(const YamlNode& node, std::initializer_list<std::string_view> allowed) {
-  if (node.raw().IsNull()) return false;
-  node.expect_map();
-  node.expect_only_keys(allowed);
-  std::set<std::string> seen;
-  for (const std::string& k : node.keys()) {
-    if (!seen.insert(k).second) node.fail("duplicate field '" + k + "' (expected each key once)");
-  }
-  return true;
+  return node.open_section(allowed);
 }
 
 int int_in(const YamlNode& n, int lo, int hi) { return n.as_int_in(lo, hi); }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace sb {
@@ -103,6 +104,17 @@ void YamlNode::expect_only_keys(std::initializer_list<std::string_view> allowed)
       fail(os.str());
     }
   }
+}
+
+bool YamlNode::open_section(std::initializer_list<std::string_view> allowed) const {
+  if (node_.IsNull()) return false;
+  expect_map();
+  expect_only_keys(allowed);
+  std::set<std::string> seen;
+  for (const std::string& k : keys()) {
+    if (!seen.insert(k).second) fail("duplicate field '" + k + "' (expected each key once)");
+  }
+  return true;
 }
 
 namespace {

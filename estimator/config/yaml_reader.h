@@ -41,6 +41,9 @@ class YamlNode {
   // Error for keys not in `allowed`.
   void expect_only_keys(std::initializer_list<std::string_view> allowed) const;
   void expect_map() const;
+  // A config section: false for a null node (an empty "section:"); otherwise a mapping whose keys
+  // are all in `allowed`, none twice (yaml-cpp itself accepts duplicates), then true.
+  bool open_section(std::initializer_list<std::string_view> allowed) const;
 
   double as_double() const;
   // A finite number > 0.
