@@ -21,8 +21,14 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kRadius = 1.5;
 
+// A path unique to the running test: CTest runs the tests of this file in parallel processes.
+fs::path test_path(const std::string& what) {
+  return fs::path(::testing::TempDir()) /
+         ("sb_cli_pano_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + what);
+}
+
 int run(const std::string& args, std::string* err = nullptr) {
-  const std::string log = ::testing::TempDir() + "/cli_pano_stderr.txt";
+  const std::string log = test_path("stderr.txt").string();
   const int status = std::system((std::string(SPHEREBENCH_BIN) + " pano " + args + " >/dev/null 2>" + log).c_str());
   if (err) {
     std::ifstream in(log);
@@ -35,7 +41,7 @@ int run(const std::string& args, std::string* err = nullptr) {
 
 // An ASL dataset of the seeker_omni4 rig inside the textured sphere: 2 frames, Kalibr camchain.
 fs::path make_sphere_dataset() {
-  const fs::path root = fs::path(::testing::TempDir()) / "sb_pano_sphere_dataset";
+  const fs::path root = test_path("dataset");
   fs::remove_all(root);
   const Rig rig = load_kalibr_camchain(rig_preset_camchain(test::rigs_dir(), "seeker_omni4"));
   PanoramaSpec spec;
@@ -74,7 +80,7 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
 
 TEST(CliPano, DepthsOfTheSphereSceneAgreeWithTruth) {
   const fs::path data = make_sphere_dataset();
-  const fs::path out = fs::path(::testing::TempDir()) / "sb_pano_sphere_out";
+  const fs::path out = test_path("out");
   std::string err;
   ASSERT_EQ(run(data.string() + " -o " + out.string() + " --frame 1 --set panorama.radius_m=1.5", &err), 0) << err;
   for (const char* f : {"panorama.png", "mask.png", "source_camera.png", "features.png", "features.csv", "pano.yaml"}) {
@@ -108,7 +114,7 @@ TEST(CliPano, DepthsOfTheSphereSceneAgreeWithTruth) {
 
 TEST(CliPano, RealEurocFrameTriangulatesPlausibleDepths) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const fs::path out = fs::path(::testing::TempDir()) / "sb_pano_euroc_out";
+  const fs::path out = test_path("out");
   std::string err;
   ASSERT_EQ(run((test::shared_dir() / "data/euroc_v101_micro").string() + " -o " + out.string() +
                     " --set panorama.fov_h_deg=150 --set panorama.fov_v_deg=100 --set panorama.width_px=1200"
@@ -150,7 +156,7 @@ TEST(CliPano, MissingDatasetIsAnErrorNamingIt) {
 }
 
 TEST(CliPano, HelpDescribesTheOutputs) {
-  const std::string out = ::testing::TempDir() + "/cli_pano_help.txt";
+  const std::string out = test_path("help.txt").string();
   ASSERT_EQ(std::system((std::string(SPHEREBENCH_BIN) + " pano --help >" + out).c_str()), 0);
   std::ifstream in(out);
   std::ostringstream os;
