@@ -2,6 +2,7 @@
 # models (the same code, not a copy).
 find_package(mujoco 2.2 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 add_library(sb_sim STATIC
@@ -14,6 +15,7 @@ add_library(sb_sim STATIC
   sequence_generator.cpp
   scenario.cpp
   dataset_writer.cpp
+  png_encoder.cpp
   trajectory.cpp
   imu_synth.cpp
 )
@@ -21,4 +23,4 @@ add_library(sb::sim ALIAS sb_sim)
 target_include_directories(sb_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(sb_sim
   PUBLIC sb::estimator mujoco::mujoco PkgConfig::OSMESA Threads::Threads
-  PRIVATE sb_warnings sb_sanitize)
+  PRIVATE ZLIB::ZLIB sb_warnings sb_sanitize)

@@ -36,7 +36,7 @@ FaceSpec make_face(const Mat3& R_cam_face, double x_lo, double x_hi, double y_lo
 }  // namespace
 
 CameraRenderer::CameraRenderer(const Camera& camera, int supersample, bool colour)
-    : camera_(camera), supersample_(supersample) {
+    : camera_(camera), supersample_(supersample), colour_(colour) {
   const double f = camera.pixels_per_radian() * supersample;
   const FieldOfView& fov = camera.fov();
   // Rays the lens reaches, with a 2° margin for sub-rays at the image border.
@@ -79,9 +79,9 @@ CameraRenderer::CameraRenderer(const Camera& camera, int supersample, bool colou
     rows += s.height_px + 1;
     cols = std::max(cols, s.width_px);
   }
-  mosaic_gray_ = cv::Mat::zeros(rows, cols, CV_8UC1);
-  mosaic_z_ = cv::Mat(rows, cols, CV_32FC1, cv::Scalar(FaceRenderer::kFarM));
-  if (colour) mosaic_bgr_ = cv::Mat::zeros(rows, cols, CV_8UC3);
+  mosaic_rows_ = rows;
+  mosaic_cols_ = cols;
+  mosaic_ = make_mosaic();
 
   // The lookup tables.
   const int w = camera.width_px(), h = camera.height_px(), k = supersample;
@@ -138,12 +138,14 @@ CameraRenderer::CameraRenderer(const Camera& camera, int supersample, bool colou
   map_xy_.resize(k * k);
   map_frac_.resize(k * k);
   for (int s = 0; s < k * k; ++s) cv::convertMaps(mx[s], my[s], map_xy_[s], map_frac_[s], CV_16SC2);
-  accum_.create(h, w, CV_16UC1);
-  sample_.create(h, w, CV_8UC1);
-  if (colour) {
-    accum_bgr_.create(h, w, CV_16UC3);
-    sample_bgr_.create(h, w, CV_8UC3);
-  }
+}
+
+FaceMosaic CameraRenderer::make_mosaic() const {
+  FaceMosaic m;
+  m.gray = cv::Mat::zeros(mosaic_rows_, mosaic_cols_, CV_8UC1);
+  m.z_m = cv::Mat(mosaic_rows_, mosaic_cols_, CV_32FC1, cv::Scalar(FaceRenderer::kFarM));
+  if (colour_) m.bgr = cv::Mat::zeros(mosaic_rows_, mosaic_cols_, CV_8UC3);
+  return m;
 }
 
 int CameraRenderer::max_face_width() const {
@@ -158,55 +160,74 @@ int CameraRenderer::max_face_height() const {
 }
 
 void CameraRenderer::render(FaceRenderer& gl, const Transform& T_world_cam, double brightness, CameraImages* out) {
+  render_faces(gl, T_world_cam, /*with_depth=*/true, &mosaic_);
+  resample(mosaic_, brightness, /*with_depth=*/true, &scratch_, out);
+}
+
+void CameraRenderer::render_faces(FaceRenderer& gl, const Transform& T_world_cam, bool with_depth,
+                                  FaceMosaic* mosaic) {
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < faces_.size(); ++i) {
     const cv::Rect roi(0, face_row_[i], faces_[i].width_px, faces_[i].height_px);
-    gl.render(T_world_cam, faces_[i], mosaic_gray_(roi), mosaic_z_(roi),
-              mosaic_bgr_.empty() ? cv::Mat() : mosaic_bgr_(roi));
+    gl.render(T_world_cam, faces_[i], mosaic->gray(roi), with_depth ? mosaic->z_m(roi) : cv::Mat(),
+              mosaic->bgr.empty() ? cv::Mat() : mosaic->bgr(roi));
   }
   last_face_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void CameraRenderer::resample(const FaceMosaic& mosaic, double brightness, bool with_depth,
+                              ResampleScratch* scratch, CameraImages* out) const {
   const int w = camera_.width_px(), h = camera_.height_px(), n = static_cast<int>(map_xy_.size());
-  // Intensity: mean of the sub-ray samples, in integers (deterministic), then the exposure gain.
-  accum_.setTo(0);
-  for (int s = 0; s < n; ++s) {
-    cv::remap(mosaic_gray_, sample_, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::add(accum_, sample_, accum_, cv::noArray(), CV_16UC1);
-  }
-  if (!mosaic_bgr_.empty()) {
-    accum_bgr_.setTo(cv::Scalar::all(0));
-    for (int s = 0; s < n; ++s) {
-      cv::remap(mosaic_bgr_, sample_bgr_, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-                cv::Scalar::all(0));
-      cv::add(accum_bgr_, sample_bgr_, accum_bgr_, cv::noArray(), CV_16UC3);
-    }
-    accum_bgr_.convertTo(out->bgr, CV_8UC3, brightness / n);
-    out->bgr.setTo(cv::Scalar::all(0), valid_ == 0);
-  }
   out->gray.create(h, w, CV_8UC1);
+  // Intensity: mean of the sub-ray samples, in integers (deterministic), then the exposure gain.
+  if (n == 1) {
+    cv::remap(mosaic.gray, scratch->sample, map_xy_[0], map_frac_[0], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
+    scratch->sample.convertTo(out->gray, CV_8UC1, brightness);
+  } else {
+    scratch->accum.create(h, w, CV_16UC1);
+    scratch->accum.setTo(0);
+    for (int s = 0; s < n; ++s) {
+      cv::remap(mosaic.gray, scratch->sample, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                cv::Scalar(0));
+      cv::add(scratch->accum, scratch->sample, scratch->accum, cv::noArray(), CV_16UC1);
+    }
+    scratch->accum.convertTo(out->gray, CV_8UC1, brightness / n);
+  }
+  // Pixels that do not lift have every sub-ray at (−16, −16), outside the mosaic: the constant
+  // border makes them 0 without a mask.
+  if (!mosaic.bgr.empty()) {
+    scratch->accum_bgr.create(h, w, CV_16UC3);
+    scratch->accum_bgr.setTo(cv::Scalar::all(0));
+    for (int s = 0; s < n; ++s) {
+      cv::remap(mosaic.bgr, scratch->sample_bgr, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                cv::Scalar::all(0));
+      cv::add(scratch->accum_bgr, scratch->sample_bgr, scratch->accum_bgr, cv::noArray(), CV_16UC3);
+    }
+    scratch->accum_bgr.convertTo(out->bgr, CV_8UC3, brightness / n);
+  }
+  if (!with_depth) return;
   out->range_m.create(h, w, CV_32FC1);
   out->valid.create(h, w, CV_8UC1);
-  const double scale = brightness / n;
+  const cv::Mat& mz = mosaic.z_m;
   for (int v = 0; v < h; ++v) {
-    const auto* acc = accum_.ptr<std::uint16_t>(v);
     const auto* lift = valid_.ptr<std::uint8_t>(v);
     const auto* xy = depth_xy_.ptr<cv::Vec2f>(v);
     const auto* rpz = range_per_z_.ptr<float>(v);
-    auto* g = out->gray.ptr<std::uint8_t>(v);
     auto* range = out->range_m.ptr<float>(v);
     auto* ok = out->valid.ptr<std::uint8_t>(v);
     for (int u = 0; u < w; ++u) {
       if (!lift[u]) {
-        g[u] = 0;
         range[u] = 0.0f;
         ok[u] = 0;
         continue;
       }
-      g[u] = cv::saturate_cast<std::uint8_t>(acc[u] * scale);
       // Depth along the central ray: taps of the face's planar z.
       const int x0 = static_cast<int>(std::floor(xy[u][0])), y0 = static_cast<int>(std::floor(xy[u][1]));
       const float fx = xy[u][0] - static_cast<float>(x0), fy = xy[u][1] - static_cast<float>(y0);
-      const float z00 = mosaic_z_.at<float>(y0, x0), z01 = mosaic_z_.at<float>(y0, x0 + 1);
-      const float z10 = mosaic_z_.at<float>(y0 + 1, x0), z11 = mosaic_z_.at<float>(y0 + 1, x0 + 1);
+      const float* row0 = mz.ptr<float>(y0) + x0;
+      const float* row1 = mz.ptr<float>(y0 + 1) + x0;
+      const float z00 = row0[0], z01 = row0[1], z10 = row1[0], z11 = row1[1];
       const float lo = std::min({z00, z01, z10, z11}), hi = std::max({z00, z01, z10, z11});
       double z;
       if (hi <= 1.02f * lo) {

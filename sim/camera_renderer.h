@@ -22,6 +22,19 @@
 
 namespace sb::sim {
 
+// The rendered faces of one camera at one instant, stacked in a mosaic (one per in-flight frame,
+// so that rendering the next frame can overlap resampling this one).
+struct FaceMosaic {
+  cv::Mat gray;  // CV_8UC1
+  cv::Mat z_m;   // CV_32FC1, planar depth per face
+  cv::Mat bgr;   // CV_8UC3, only with colour
+};
+
+// Per-thread scratch for CameraRenderer::resample.
+struct ResampleScratch {
+  cv::Mat accum, sample, accum_bgr, sample_bgr;
+};
+
 struct CameraImages {
   cv::Mat gray;    // CV_8UC1
   cv::Mat range_m; // CV_32FC1: distance from the camera centre along each pixel's ray
@@ -42,6 +55,15 @@ class CameraRenderer {
 
   // Renders the camera at T_world_cam with `gl`; `brightness` scales the intensity (exposure).
   void render(FaceRenderer& gl, const Transform& T_world_cam, double brightness, CameraImages* out);
+
+  // The two halves of render(), for pipelining: the GL part (must run on the GL thread) fills a
+  // mosaic; resample() (any thread, const) turns it into the camera image. With with_depth false,
+  // the depth buffer is not read back and range_m and valid are left untouched (gray is the same
+  // either way); pass the same flag to both halves.
+  FaceMosaic make_mosaic() const;
+  void render_faces(FaceRenderer& gl, const Transform& T_world_cam, bool with_depth, FaceMosaic* mosaic);
+  void resample(const FaceMosaic& mosaic, double brightness, bool with_depth, ResampleScratch* scratch,
+                CameraImages* out) const;
   // Seconds the last render spent inside FaceRenderer::render (MuJoCo + OSMesa + read-back).
   double last_face_seconds() const { return last_face_seconds_; }
 
@@ -50,13 +72,15 @@ class CameraRenderer {
   int supersample_ = 1;
   std::vector<FaceSpec> faces_;
   std::vector<int> face_row_;                 // first mosaic row of each face
-  cv::Mat mosaic_gray_, mosaic_z_, mosaic_bgr_;  // mosaic_bgr_ empty without colour
+  bool colour_ = false;
+  int mosaic_rows_ = 0, mosaic_cols_ = 0;
+  FaceMosaic mosaic_;                          // used by render()
   std::vector<cv::Mat> map_xy_, map_frac_;    // one fixed-point table per sub-ray
   cv::Mat depth_face_;                        // CV_32SC1: face of the central ray (−1 invalid)
   cv::Mat depth_xy_;                          // CV_32FC2: mosaic coordinates of the central ray
   cv::Mat range_per_z_;                       // CV_32FC1: range / planar z along the central ray
   cv::Mat valid_;                             // CV_8UC1: liftable pixels
-  cv::Mat accum_, sample_, accum_bgr_, sample_bgr_;
+  ResampleScratch scratch_;                   // used by render()
   double last_face_seconds_ = 0.0;
 };
 

@@ -18,13 +18,14 @@
 namespace sb::sim {
 namespace {
 
-constexpr int kPngCompression = 1;
 constexpr double kUnitQuaternionTol = 1e-3;  // as the reader (estimator/io/euroc_csv.h)
 
 void append(std::string& s, double v) {
+  // Shortest text that reads back to the same double (lossless, like %.17g, and several times
+  // faster: the tracks files hold millions of values).
   char buf[32];
-  const int n = std::snprintf(buf, sizeof(buf), "%.17g", v);
-  s.append(buf, static_cast<std::size_t>(n));
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  s.append(buf, r.ptr);
 }
 
 void append(std::string& s, std::int64_t v) {
@@ -71,7 +72,7 @@ void write_file(const std::filesystem::path& file, const std::string& text) {
   if (!out) throw InputError(file.string() + ": write failed");
 }
 
-void write_bytes(const std::filesystem::path& file, const std::vector<uchar>& bytes) {
+void write_bytes(const std::filesystem::path& file, const std::vector<std::uint8_t>& bytes) {
   std::ofstream out = open_out(file);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   out.close();
@@ -319,14 +320,8 @@ void DatasetWriter::write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray
   if (valid_mask) check_same_size(*valid_mask, rc, "valid mask", CV_8UC1, "CV_8UC1");
   if (bgr8) check_same_size(*bgr8, rc, "colour image", CV_8UC3, "CV_8UC3");
 
-  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, kPngCompression, cv::IMWRITE_PNG_STRATEGY,
-                                   cv::IMWRITE_PNG_STRATEGY_DEFAULT};
   const std::string name = frame_name(t_ns);
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", gray8, png, params)) {
-    throw InputError((c.dir / "data" / (name + ".png")).string() + ": PNG encoding failed");
-  }
-  write_bytes(c.dir / "data" / (name + ".png"), png);
+  write_bytes(c.dir / "data" / (name + ".png"), png_.encode(gray8));
   if (range_m) {
     if (!c.depth_dir) {
       make_dirs(c.dir / "depth");
@@ -339,20 +334,14 @@ void DatasetWriter::write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray
       make_dirs(c.dir / "mask");
       c.mask_dir = true;
     }
-    if (!cv::imencode(".png", *valid_mask, png, params)) {
-      throw InputError((c.dir / "mask" / (name + ".png")).string() + ": PNG encoding failed");
-    }
-    write_bytes(c.dir / "mask" / (name + ".png"), png);
+    write_bytes(c.dir / "mask" / (name + ".png"), png_.encode(*valid_mask));
   }
   if (bgr8) {
     if (!c.rgb_dir) {
       make_dirs(c.dir / "rgb");
       c.rgb_dir = true;
     }
-    if (!cv::imencode(".png", *bgr8, png, params)) {
-      throw InputError((c.dir / "rgb" / (name + ".png")).string() + ": PNG encoding failed");
-    }
-    write_bytes(c.dir / "rgb" / (name + ".png"), png);
+    write_bytes(c.dir / "rgb" / (name + ".png"), png_.encode(*bgr8));
   }
   c.data_csv << name << ',' << name << ".png\n";
   c.has_frame = true;

@@ -41,6 +41,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "common/types.h"
+#include "sim/png_encoder.h"
 #include "rig/rig.h"
 #include "sim/sim_types.h"
 
@@ -106,6 +107,7 @@ class DatasetWriter {
   Rig rig_;
   ImuNoise imu_;
   double camera_rate_hz_ = 0.0;
+  PngEncoder png_;
   std::vector<std::unique_ptr<CameraOut>> cameras_;
   std::ofstream imu_csv_, imu_truth_csv_, gt_csv_, landmarks_csv_;
   bool has_imu_ = false, has_gt_ = false;

@@ -28,6 +28,7 @@ FaceRenderer::FaceRenderer(const MjScene& scene, int max_width_px, int max_heigh
   mjv_defaultScene(&scn_);
   mjv_defaultCamera(&cam_);
   mjv_defaultOption(&opt_);
+  opt_.geomgroup[MjScene::kRigGeomGroup] = 0;  // the rig's own geoms stay out of its images
   mjr_defaultContext(&con_);
   mjv_makeScene(m, &scn_, 2000);
   mjr_makeContext(m, &con_, mjFONTSCALE_100);
@@ -81,19 +82,23 @@ void FaceRenderer::render(const Transform& T_world_cam, const FaceSpec& face, cv
   }
   const mjrRect viewport{0, 0, w, h};
   mjr_render(viewport, &scn_, &con_);
-  mjr_readPixels(rgb_.data(), depth_.data(), viewport, &con_);
+  const bool with_depth = !z_m.empty();
+  mjr_readPixels(rgb_.data(), with_depth ? depth_.data() : nullptr, viewport, &con_);
   // Flip rows (GL is bottom-up), convert to gray, linearise depth.
   const double a = 1.0 - n / kFarM;
   for (int r = 0; r < h; ++r) {
     const unsigned char* src = &rgb_[static_cast<std::size_t>(h - 1 - r) * w * 3];
     const float* dsrc = &depth_[static_cast<std::size_t>(h - 1 - r) * w];
     auto* g = gray.ptr<std::uint8_t>(r);
-    auto* z = z_m.ptr<float>(r);
+    auto* z = with_depth ? z_m.ptr<float>(r) : nullptr;
     auto* colour = bgr.empty() ? nullptr : bgr.ptr<cv::Vec3b>(r);
     for (int c = 0; c < w; ++c) {
       // ITU-R BT.601 luma in fixed point (the same integers on every machine).
       g[c] = static_cast<std::uint8_t>((299 * src[3 * c] + 587 * src[3 * c + 1] + 114 * src[3 * c + 2] + 500) / 1000);
       if (colour != nullptr) colour[c] = cv::Vec3b(src[3 * c + 2], src[3 * c + 1], src[3 * c]);
+    }
+    if (z == nullptr) continue;
+    for (int c = 0; c < w; ++c) {
       const double d = dsrc[c];
       z[c] = d >= 1.0 ? static_cast<float>(kFarM) : static_cast<float>(n / (1.0 - d * a));
     }

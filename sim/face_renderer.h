@@ -10,7 +10,7 @@
 // (x_lo + (c + ½)/f_px, y_lo + (r + ½)/f_px).
 // Fast defaults: no shadows, reflections, skybox, fog or haze, no MSAA (offsamples 0); the
 // headlight and all specular terms are off so that shading does not depend on the view direction
-// (faces of one camera then join without seams).
+// (faces of one camera then join without seams). Geoms of MjScene::kRigGeomGroup are not drawn.
 #pragma once
 
 #include <memory>
@@ -43,7 +43,7 @@ class FaceRenderer {
 
   // Renders one face seen from a camera at T_world_cam into gray (CV_8UC1) and z (CV_32FC1, m;
   // kFarM where nothing was hit), both height × width, written into the given views; and into
-  // `bgr` (CV_8UC3) too when it is not empty.
+  // `bgr` (CV_8UC3) too when it is not empty. An empty `z_m` skips the depth read-back.
   void render(const Transform& T_world_cam, const FaceSpec& face, cv::Mat gray, cv::Mat z_m,
               cv::Mat bgr = cv::Mat());
 

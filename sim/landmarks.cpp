@@ -8,12 +8,14 @@
 namespace sb::sim {
 namespace {
 
-// First scene hit along a unit direction, or −1.
-double cast(const MjScene& scene, const Vec3& from, const Vec3& dir) {
+// First scene hit along a unit direction, or −1; the rig's own geoms are not scene.
+double cast(const MjScene& scene, const mjData* data, const Vec3& from, const Vec3& dir) {
   const mjtNum pnt[3] = {from.x(), from.y(), from.z()};
   const mjtNum vec[3] = {dir.x(), dir.y(), dir.z()};
+  mjtByte groups[mjNGROUP];
+  for (int g = 0; g < mjNGROUP; ++g) groups[g] = g == MjScene::kRigGeomGroup ? 0 : 1;
   int geom = -1;
-  return mj_ray(scene.model(), scene.data(), pnt, vec, nullptr, 1, -1, &geom);
+  return mj_ray(scene.model(), data, pnt, vec, groups, 1, -1, &geom);
 }
 
 }  // namespace
@@ -35,7 +37,7 @@ std::vector<Landmark> sample_landmarks(const MjScene& scene, const Trajectory& t
       const double z = 2.0 * u1 - 1.0, phi = 2.0 * std::numbers::pi * u2;
       const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
       const Vec3 dir(s * std::cos(phi), s * std::sin(phi), z);
-      const double r = cast(scene, from, dir);
+      const double r = cast(scene, scene.data(), from, dir);
       if (r < min_range_m || r > max_range_m) continue;
       out.push_back({i, from + r * dir});
       break;
@@ -46,7 +48,8 @@ std::vector<Landmark> sample_landmarks(const MjScene& scene, const Trajectory& t
 
 void observe_landmarks(const MjScene& scene, const Camera& camera, const Transform& T_world_cam,
                        const std::vector<Landmark>& landmarks, double min_range_m, double max_range_m,
-                       std::vector<Observation>* out) {
+                       std::vector<Observation>* out, const mjData* data) {
+  if (data == nullptr) data = scene.data();
   out->clear();
   const Transform T_cam_world = T_world_cam.inverse(Eigen::Isometry);
   const Vec3 c = T_world_cam.translation();
@@ -56,7 +59,7 @@ void observe_landmarks(const MjScene& scene, const Camera& camera, const Transfo
     if (dist < min_range_m || dist > max_range_m) continue;
     Vec2 uv;
     if (!camera.project_to_image(p_cam, &uv)) continue;
-    const double hit = cast(scene, c, (l.p_world - c) / dist);
+    const double hit = cast(scene, data, c, (l.p_world - c) / dist);
     if (hit < 0.0 || hit < dist - (1e-3 + 1e-3 * dist)) continue;  // occluded
     out->push_back({l.id, uv});
   }

@@ -2,7 +2,7 @@
 // from poses along the trajectory in directions drawn from the landmark RNG stream, and their truth
 // observations: a landmark is observed by a camera when it projects into the image, lies within
 // [min, max] range, and a ray from the camera centre reaches it unoccluded (the first surface hit
-// is within 1 mm + 0.1 % of its distance).
+// is within 1 mm + 0.1 % of its distance). Rays ignore the rig's own geoms (MjScene::kRigGeomGroup).
 #pragma once
 
 #include <cstdint>
@@ -27,9 +27,10 @@ struct Observation {
   Vec2 uv_px;
 };
 
-// The landmarks camera `camera` at T_world_cam sees (in id order).
+// The landmarks camera `camera` at T_world_cam sees (in id order). Rays use `data` (the scene's
+// own by default; pass MjScene::copy_data() to cast from another thread).
 void observe_landmarks(const MjScene& scene, const Camera& camera, const Transform& T_world_cam,
                        const std::vector<Landmark>& landmarks, double min_range_m, double max_range_m,
-                       std::vector<Observation>* out);
+                       std::vector<Observation>* out, const mjData* data = nullptr);
 
 }  // namespace sb::sim

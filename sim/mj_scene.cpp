@@ -22,7 +22,18 @@ bool add_file(mjVFS* vfs, const std::string& name, const std::vector<uchar>& byt
   return true;
 }
 
-MjScene load(const std::string& xml, const std::string& name, const std::string& source) {
+// The scene's MJCF with the rig's mocap body added when the scene does not declare it.
+std::string with_rig_body(const std::string& xml) {
+  if (xml.find(std::string("\"") + MjScene::kRigBodyName + "\"") != std::string::npos) return xml;
+  static const std::regex worldbody_re(R"(<worldbody\s*>)");
+  std::smatch m;
+  if (!std::regex_search(xml, m, worldbody_re)) return xml;  // MuJoCo reports the malformed model
+  const std::size_t at = static_cast<std::size_t>(m.position(0) + m.length(0));
+  return xml.substr(0, at) + "<body name=\"" + MjScene::kRigBodyName + "\" mocap=\"true\"/>" + xml.substr(at);
+}
+
+MjScene load(const std::string& original_xml, const std::string& name, const std::string& source) {
+  const std::string xml = with_rig_body(original_xml);
   mjVFS vfs;
   mj_defaultVFS(&vfs);
   std::vector<uchar> xml_bytes(xml.begin(), xml.end());
@@ -54,6 +65,38 @@ MjScene load(const std::string& xml, const std::string& name, const std::string&
 }
 
 }  // namespace
+
+MjScene::MjScene(mjModel* m, mjData* d) : model_(m), data_(d) {
+  rig_body_ = mj_name2id(m, mjOBJ_BODY, kRigBodyName);
+  if (rig_body_ >= 0) rig_mocap_ = m->body_mocapid[rig_body_];
+}
+
+void MjScene::set_rig_pose(const Transform& T_world_body) {
+  if (rig_mocap_ < 0) {
+    throw InputError(std::string("MjScene: body \"") + kRigBodyName + "\" is missing or not a mocap body");
+  }
+  const Eigen::Quaterniond q(T_world_body.linear());
+  for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * rig_mocap_ + k] = T_world_body.translation()[k];
+  data_->mocap_quat[4 * rig_mocap_ + 0] = q.w();
+  data_->mocap_quat[4 * rig_mocap_ + 1] = q.x();
+  data_->mocap_quat[4 * rig_mocap_ + 2] = q.y();
+  data_->mocap_quat[4 * rig_mocap_ + 3] = q.z();
+  mj_kinematics(model_.get(), data_.get());
+}
+
+Transform MjScene::rig_pose() const {
+  if (rig_body_ < 0) throw InputError(std::string("MjScene: body \"") + kRigBodyName + "\" is missing");
+  const mjtNum* p = data_->xpos + 3 * rig_body_;
+  const mjtNum* q = data_->xquat + 4 * rig_body_;
+  Transform T = Transform::Identity();
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = Vec3(p[0], p[1], p[2]);
+  return T;
+}
+
+std::unique_ptr<mjData, MjDataDeleter> MjScene::copy_data() const {
+  return std::unique_ptr<mjData, MjDataDeleter>(mj_copyData(nullptr, model_.get(), data_.get()));
+}
 
 MjScene MjScene::from_file(const std::string& mjcf_path) {
   return load(read_text_file(mjcf_path), "scene.xml", mjcf_path);

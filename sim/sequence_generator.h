@@ -22,6 +22,11 @@ struct GenerationStats {
   double seconds_total = 0.0;
   double seconds_faces = 0.0;  // inside FaceRenderer::render (MuJoCo + OSMesa + read-back)
   int faces_rendered = 0;
+  double seconds_setup = 0.0;        // IMU, ground truth, scene, landmarks, lookup tables
+  double seconds_wait_slot = 0.0;      // render thread: waiting for the worker to free a slot
+  double seconds_remap = 0.0;          // worker: resampling the faces into images (and depth)
+  double seconds_worker_write = 0.0;   // worker: image encoding and file output
+  double seconds_worker_tracks = 0.0;  // worker: landmark visibility rays and tracks.csv
   double sequence_seconds = 0.0;  // simulated duration
 };
 

@@ -50,6 +50,10 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/trajectory_test.cpp LIBS sb::sim)
   sb_add_test(imu_synth_test LABEL unit
     SOURCES sim/imu_synth_test.cpp LIBS sb::sim)
+  sb_add_test(mj_scene_test LABEL sim
+    SOURCES sim/mj_scene_test.cpp LIBS sb::sim)
+  sb_add_test(png_encoder_test LABEL io
+    SOURCES sim/png_encoder_test.cpp LIBS sb::sim)
   sb_add_test(sequence_generator_test LABEL sim
     SOURCES sim/sequence_generator_test.cpp LIBS sb::sim)
 endif()

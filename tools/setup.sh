@@ -9,7 +9,7 @@ SB_BUILD="${SB_BUILD_DIR:-$SB_ROOT/build}"
 SB_PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev
-  libmujoco-dev libqhull-dev libosmesa6-dev
+  libmujoco-dev libqhull-dev libosmesa6-dev zlib1g-dev
   libgtest-dev libbenchmark-dev
 )
 

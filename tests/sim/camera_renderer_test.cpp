@@ -263,5 +263,30 @@ TEST(CameraRenderer, GrayOnlyRendererLeavesTheColourImageEmpty) {
   EXPECT_FALSE(img.gray.empty());
 }
 
+TEST(CameraRenderer, PipelinedHalvesGiveTheSameImageAsRender) {
+  // The generator renders faces on the GL thread and resamples them on a worker; the two halves
+  // must give exactly render()'s gray image (and, without depth, leave range/valid untouched).
+  const Camera cam = preset_camera("seeker_omni4", 1);
+  MjScene scene = MjScene::from_string(
+      "<mujoco><asset><texture name=\"t\" type=\"2d\" file=\"proc_7.png\"/>"
+      "<material name=\"m\" texture=\"t\"/></asset><worldbody>"
+      "<light directional=\"true\" dir=\"0 0 1\" diffuse=\"0.6 0.6 0.6\" ambient=\"0.4 0.4 0.4\"/>"
+      "<geom type=\"box\" size=\"4 4 0.05\" pos=\"0 0 2\" material=\"m\"/>"
+      "<geom type=\"box\" size=\"0.05 4 4\" pos=\"2 0 0\" material=\"m\"/></worldbody></mujoco>");
+  CameraRenderer renderer(cam, 2);
+  FaceRenderer gl(scene, renderer.max_face_width(), renderer.max_face_height());
+  CameraImages whole, split;
+  renderer.render(gl, Transform::Identity(), 0.8, &whole);
+  FaceMosaic mosaic = renderer.make_mosaic();
+  ResampleScratch scratch;
+  renderer.render_faces(gl, Transform::Identity(), /*with_depth=*/false, &mosaic);
+  renderer.resample(mosaic, 0.8, /*with_depth=*/false, &scratch, &split);
+  ASSERT_EQ(split.gray.size(), whole.gray.size());
+  EXPECT_EQ(cv::norm(split.gray, whole.gray, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::countNonZero(split.gray), split.gray.total() / 2);  // the walls fill most of the view
+  EXPECT_TRUE(split.range_m.empty());
+  EXPECT_TRUE(split.valid.empty());
+}
+
 }  // namespace
 }  // namespace sb::sim

@@ -8,6 +8,7 @@
 //
 //   build/tools/bench_sim [SCENARIO.yaml] [--frames N] [--supersample K] [-o OUTDIR]
 #include <chrono>
+#include <sys/resource.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +25,7 @@ using namespace sb::sim;
 
 int main(int argc, char** argv) {
   fs::path scenario_file = fs::path(SPHEREBENCH_SOURCE_DIR) / "scenarios/seeker_omni4_room.yaml";
-  int raw_frames = 40, supersample = -1;
+  int raw_frames = 100, supersample = -1;
   fs::path out = fs::temp_directory_path() / "spherebench_bench_sim";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -59,8 +60,18 @@ int main(int argc, char** argv) {
     faces_per_frame += static_cast<int>(renderers.back()->faces().size());
   }
   FaceRenderer gl(scene, w, h);
+  // The same read-back as generation: depth only when the scenario writes depth or masks.
+  const bool with_depth = sc.output.depth || sc.output.masks;
   cv::Mat gray(h, w, CV_8UC1), z(h, w, CV_32FC1);
   double raw_s = 0.0;
+  auto cpu_seconds = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  const double raw_cpu0 = cpu_seconds();
+  const auto raw_wall0 = std::chrono::steady_clock::now();
   for (int f = 0; f < raw_frames; ++f) {
     const TimeNs t = trajectory.duration_ns() * f / std::max(1, raw_frames);
     const Transform T_world_body = trajectory.at(t).T_world_body;
@@ -69,12 +80,15 @@ int main(int argc, char** argv) {
       for (const FaceSpec& face : renderers[k]->faces()) {
         const auto t0 = std::chrono::steady_clock::now();
         gl.render(T_world_cam, face, gray(cv::Rect(0, 0, face.width_px, face.height_px)),
-                  z(cv::Rect(0, 0, face.width_px, face.height_px)));
+                  with_depth ? z(cv::Rect(0, 0, face.width_px, face.height_px)) : cv::Mat());
         if (f > 0) raw_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       }
     }
   }
   const double raw_fps = (raw_frames - 1) / raw_s;
+  const double raw_cores =
+      (cpu_seconds() - raw_cpu0) / std::chrono::duration<double>(std::chrono::steady_clock::now() - raw_wall0).count();
+  const double gen_cpu0 = cpu_seconds();
 
   // The whole generation.
   fs::remove_all(out);
@@ -83,13 +97,19 @@ int main(int argc, char** argv) {
               out.c_str());
   const GenerationStats s = generate_sequence(sc, out, "bench_sim");
   const double gen_fps = s.frames / s.seconds_total;
+  const double gen_cores = (cpu_seconds() - gen_cpu0) / s.seconds_total;
   const double rt = s.sequence_seconds / s.seconds_total;
   std::printf("raw face rendering:  %d faces per frame, %.1f faces/s, %.2f frames/s\n", faces_per_frame,
               raw_fps * faces_per_frame, raw_fps);
+  std::printf("cores busy:          raw rendering %.2f, generation %.2f\n", raw_cores, gen_cores);
   std::printf("generation:          %d frames in %.1f s = %.2f frames/s, %.2fx real time (goal 0.5x)\n", s.frames,
               s.seconds_total, gen_fps, rt);
   std::printf("generation / raw:    %.1f %% of the raw face-render rate (goal 85 %%); %.1f %% of the run in faces\n",
               100.0 * gen_fps / raw_fps, 100.0 * s.seconds_faces / s.seconds_total);
+  std::printf("render thread:       setup %.2f s, faces %.2f s, waiting for the worker %.2f s\n", s.seconds_setup,
+              s.seconds_faces, s.seconds_wait_slot);
+  std::printf("worker thread:       resampling %.2f s, encoding + writing %.2f s, tracks %.2f s\n", s.seconds_remap,
+              s.seconds_worker_write, s.seconds_worker_tracks);
   std::ofstream yaml(out / "bench_sim.yaml");
   yaml << "scenario: " << sc.name << "\nsupersample: " << sc.render.supersample << "\nfaces_per_frame: "
        << faces_per_frame << "\nraw_frames_per_s: " << raw_fps << "\ngeneration_frames_per_s: " << gen_fps
