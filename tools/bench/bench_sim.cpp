@@ -63,31 +63,37 @@ int main(int argc, char** argv) {
   // The same read-back as generation: depth only when the scenario writes depth or masks.
   const bool with_depth = sc.output.depth || sc.output.masks;
   cv::Mat gray(h, w, CV_8UC1), z(h, w, CV_32FC1);
-  double raw_s = 0.0;
   auto cpu_seconds = [] {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
     return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
            1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
   };
-  const double raw_cpu0 = cpu_seconds();
-  const auto raw_wall0 = std::chrono::steady_clock::now();
-  for (int f = 0; f < raw_frames; ++f) {
-    const TimeNs t = trajectory.duration_ns() * f / std::max(1, raw_frames);
-    const Transform T_world_body = trajectory.at(t).T_world_body;
-    for (std::size_t k = 0; k < renderers.size(); ++k) {
-      const Transform T_world_cam = T_world_body * sc.rig.cameras[k].T_body_cam();
-      for (const FaceSpec& face : renderers[k]->faces()) {
-        const auto t0 = std::chrono::steady_clock::now();
-        gl.render(T_world_cam, face, gray(cv::Rect(0, 0, face.width_px, face.height_px)),
-                  with_depth ? z(cv::Rect(0, 0, face.width_px, face.height_px)) : cv::Mat());
-        if (f > 0) raw_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Frames/s of face rendering alone (the first frame, which warms up, is not timed) and the
+  // cores it kept busy. Measured before and after the generation run: this machine's speed
+  // drifts by several per cent over a minute, so the ratio uses their mean.
+  auto raw_rate = [&](double* cores) {
+    double raw_s = 0.0;
+    const double cpu0 = cpu_seconds();
+    const auto wall0 = std::chrono::steady_clock::now();
+    for (int f = 0; f < raw_frames; ++f) {
+      const TimeNs t = trajectory.duration_ns() * f / std::max(1, raw_frames);
+      const Transform T_world_body = trajectory.at(t).T_world_body;
+      for (std::size_t k = 0; k < renderers.size(); ++k) {
+        const Transform T_world_cam = T_world_body * sc.rig.cameras[k].T_body_cam();
+        for (const FaceSpec& face : renderers[k]->faces()) {
+          const auto t0 = std::chrono::steady_clock::now();
+          gl.render(T_world_cam, face, gray(cv::Rect(0, 0, face.width_px, face.height_px)),
+                    with_depth ? z(cv::Rect(0, 0, face.width_px, face.height_px)) : cv::Mat());
+          if (f > 0) raw_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
       }
     }
-  }
-  const double raw_fps = (raw_frames - 1) / raw_s;
-  const double raw_cores =
-      (cpu_seconds() - raw_cpu0) / std::chrono::duration<double>(std::chrono::steady_clock::now() - raw_wall0).count();
+    *cores = (cpu_seconds() - cpu0) / std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return (raw_frames - 1) / raw_s;
+  };
+  double raw_cores_before = 0.0, raw_cores_after = 0.0;
+  const double raw_fps_before = raw_rate(&raw_cores_before);
   const double gen_cpu0 = cpu_seconds();
 
   // The whole generation.
@@ -98,9 +104,12 @@ int main(int argc, char** argv) {
   const GenerationStats s = generate_sequence(sc, out, "bench_sim");
   const double gen_fps = s.frames / s.seconds_total;
   const double gen_cores = (cpu_seconds() - gen_cpu0) / s.seconds_total;
+  const double raw_fps_after = raw_rate(&raw_cores_after);
+  const double raw_fps = 0.5 * (raw_fps_before + raw_fps_after);
+  const double raw_cores = 0.5 * (raw_cores_before + raw_cores_after);
   const double rt = s.sequence_seconds / s.seconds_total;
-  std::printf("raw face rendering:  %d faces per frame, %.1f faces/s, %.2f frames/s\n", faces_per_frame,
-              raw_fps * faces_per_frame, raw_fps);
+  std::printf("raw face rendering:  %d faces per frame, %.1f faces/s, %.2f frames/s (%.2f before, %.2f after)\n",
+              faces_per_frame, raw_fps * faces_per_frame, raw_fps, raw_fps_before, raw_fps_after);
   std::printf("cores busy:          raw rendering %.2f, generation %.2f\n", raw_cores, gen_cores);
   std::printf("generation:          %d frames in %.1f s = %.2f frames/s, %.2fx real time (goal 0.5x)\n", s.frames,
               s.seconds_total, gen_fps, rt);
