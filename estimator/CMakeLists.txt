@@ -15,6 +15,14 @@ add_library(sb_estimator STATIC
   io/euroc_images.cpp
   config/estimator_config.cpp
   io/euroc_csv.cpp
+  common/chi2.cpp
+  eskf/imu_state.cpp
+  eskf/imu_propagator.cpp
+  eskf/bearing_measurement.cpp
+  eskf/schur_update.cpp
+  eskf/landmark_triangulation.cpp
+  eskf/eskf.cpp
+  eskf/joint_update.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -80,3 +80,11 @@ sb_add_test(cli_pano_test LABEL cli
 add_dependencies(cli_pano_test spherebench)
 sb_add_test(euroc_csv_test LABEL io
   SOURCES io/euroc_csv_test.cpp LIBS sb::estimator)
+sb_add_test(schur_update_test LABEL unit
+  SOURCES eskf/schur_update_test.cpp LIBS sb::estimator)
+sb_add_test(bearing_measurement_test LABEL unit
+  SOURCES eskf/bearing_measurement_test.cpp LIBS sb::estimator)
+if(SPHEREBENCH_BUILD_SIM)
+  sb_add_test(imu_propagator_test LABEL unit
+    SOURCES eskf/imu_propagator_test.cpp LIBS sb::sim)
+endif()

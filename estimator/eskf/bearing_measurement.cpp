@@ -1,0 +1,100 @@
+#include "eskf/bearing_measurement.h"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+#include "geometry/so3.h"
+
+namespace sb::eskf {
+
+Mat32 tangent_basis(const Vec3& z) {
+  // The axis least aligned with z seeds the basis.
+  const Vec3 a = std::abs(z.x()) < 0.6 ? Vec3::UnitX() : (std::abs(z.y()) < 0.6 ? Vec3::UnitY() : Vec3::UnitZ());
+  const Vec3 b1 = (a - a.dot(z) * z).normalized();
+  const Vec3 b2 = z.cross(b1);
+  Mat32 B;
+  B.col(0) = b1;
+  B.col(1) = b2;
+  return B;
+}
+
+bool make_bearing_observation(const Camera& camera, int cam, const Vec2& uv_px, double sigma_px,
+                              BearingObservation* out) {
+  Vec3 b;
+  Mat32 J;
+  if (!camera.unproject_from_image(uv_px, &b, &J)) return false;
+  out->cam = cam;
+  out->z_cam = b.normalized();
+  out->cov_z = sigma_px * sigma_px * J * J.transpose();
+  out->sigma_rad = std::sqrt(0.5 * out->cov_z.trace());
+  return out->sigma_rad > 0.0 && std::isfinite(out->sigma_rad);
+}
+
+bool predict_point_cam(const Mat3& R_wb, const Vec3& p_wb, const Transform& T_bc, const Vec3& p_world,
+                       Vec3* p_body, Vec3* p_cam) {
+  *p_body = R_wb.transpose() * (p_world - p_wb);
+  *p_cam = T_bc.linear().transpose() * (*p_body - T_bc.translation());
+  return p_cam->norm() > 1e-9;
+}
+
+Eigen::MatrixXd bearing_noise(const BearingObservation& obs, ResidualForm form) {
+  if (form == ResidualForm::tangent_2d) {
+    const Mat32 B = tangent_basis(obs.z_cam);
+    return B.transpose() * obs.cov_z * B;
+  }
+  const double radial = obs.sigma_rad * obs.sigma_rad;
+  return obs.cov_z + radial * obs.z_cam * obs.z_cam.transpose();
+}
+
+bool bearing_residual(const BearingObservation& obs, ResidualForm form, const Mat3& R_wb, const Vec3& p_wb,
+                      const Transform& T_bc, const Vec3& p_world, Eigen::VectorXd* r, Eigen::MatrixXd* H_pose,
+                      Eigen::MatrixXd* H_point) {
+  Vec3 p_body, p_cam;
+  if (!predict_point_cam(R_wb, p_wb, T_bc, p_world, &p_body, &p_cam)) return false;
+  const double d = p_cam.norm();
+  const Vec3 zhat = p_cam / d;
+  const Mat3 Jb = (Mat3::Identity() - zhat * zhat.transpose()) / d;  // ∂ẑ/∂p_cam (eq. 8, J_{p^C}^z)
+  const Mat3 R_cb = T_bc.linear().transpose();
+  const Mat3 R_cw = R_cb * R_wb.transpose();
+  Eigen::Matrix<double, 3, 6> Hp;
+  Hp.block<3, 3>(0, 0) = Jb * R_cb * skew(p_body);  // ∂ẑ/∂δθ: ∂p_body/∂δθ = [p_body]×
+  Hp.block<3, 3>(0, 3) = -Jb * R_cw;                 // ∂ẑ/∂δp: ∂p_body/∂δp = −R_wbᵀ
+  const Mat3 Hl = Jb * R_cw;                         // ∂ẑ/∂p_world
+  const Vec3 r3 = obs.z_cam - zhat;
+  if (form == ResidualForm::tangent_2d) {
+    const Mat32 B = tangent_basis(obs.z_cam);
+    *r = B.transpose() * r3;
+    *H_pose = B.transpose() * Hp;
+    *H_point = B.transpose() * Hl;
+  } else {
+    *r = r3;
+    *H_pose = Hp;
+    *H_point = Hl;
+  }
+  return true;
+}
+
+bool whitened_residual(const BearingObservation& obs, ResidualForm form, const Mat3& R_wb, const Vec3& p_wb,
+                       const Transform& T_bc, const Vec3& p_world, WhitenedResidual* out) {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd Hp, Hl;
+  if (!bearing_residual(obs, form, R_wb, p_wb, T_bc, p_world, &r, &Hp, &Hl)) return false;
+  const Eigen::MatrixXd R = bearing_noise(obs, form);
+  const Eigen::LLT<Eigen::MatrixXd> llt(R);
+  if (llt.info() != Eigen::Success) return false;
+  const int m = static_cast<int>(r.size());
+  out->rows = m;
+  out->r.setZero();
+  out->H_pose.setZero();
+  out->H_point.setZero();
+  out->r.head(m) = llt.matrixL().solve(r);
+  out->H_pose.topRows(m) = llt.matrixL().solve(Hp);
+  out->H_point.topRows(m) = llt.matrixL().solve(Hl);
+  Vec3 p_body, p_cam;
+  predict_point_cam(R_wb, p_wb, T_bc, p_world, &p_body, &p_cam);
+  out->angle_rad = std::atan2(obs.z_cam.cross(p_cam).norm(), obs.z_cam.dot(p_cam));
+  return true;
+}
+
+}  // namespace sb::eskf

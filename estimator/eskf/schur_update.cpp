@@ -1,0 +1,109 @@
+#include "eskf/schur_update.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace sb::eskf {
+
+bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLandmark* out) {
+  const int n = kCloneDim * num_clones;
+  MatX A = MatX::Zero(n, n);
+  VecX b = VecX::Zero(n);
+  MatX W = MatX::Zero(n, 3);
+  Mat3 V = sys.prior_information;
+  Vec3 g = Vec3::Zero();
+  double rr = 0.0;
+  int observations = 0;
+  for (std::size_t i = 0; i < sys.rows.size(); ++i) {
+    const WhitenedResidual& w = sys.rows[i];
+    const int c = kCloneDim * sys.clone[i];
+    const auto r = w.r.head(w.rows);
+    const auto Hx = w.H_pose.topRows(w.rows);
+    const auto Hl = w.H_point.topRows(w.rows);
+    A.block<6, 6>(c, c).noalias() += Hx.transpose() * Hx;
+    b.segment<6>(c).noalias() += Hx.transpose() * r;
+    W.block<6, 3>(c, 0).noalias() += Hx.transpose() * Hl;
+    V.noalias() += Hl.transpose() * Hl;
+    g.noalias() += Hl.transpose() * r;
+    rr += r.squaredNorm();
+    ++observations;
+  }
+  const Eigen::LDLT<Mat3> ldlt(V);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  // V must be well conditioned for V⁻¹ to mean anything.
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(V, Eigen::EigenvaluesOnly);
+  if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2)) || !(eig.eigenvalues()(0) > 0.0)) return false;
+  out->id = sys.id;
+  out->p_world = sys.p_world;
+  out->V_inv = ldlt.solve(Mat3::Identity());
+  out->V_inv = 0.5 * (out->V_inv + out->V_inv.transpose());
+  out->W = W;
+  out->g = g;
+  const MatX WVi = W * out->V_inv;
+  out->A_reduced = A - WVi * W.transpose();
+  out->A_reduced = 0.5 * (out->A_reduced + out->A_reduced.transpose());
+  out->b_reduced = b - WVi * g;
+  out->rr_reduced = rr - g.dot(out->V_inv * g);
+  out->dof = 2 * observations - 3;
+  return true;
+}
+
+double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv) {
+  const MatX M = P_cc_inv + e.A_reduced;
+  const Eigen::LDLT<MatX> ldlt(M);
+  return e.rr_reduced - e.b_reduced.dot(ldlt.solve(e.b_reduced));
+}
+
+EquivalentMeasurement equivalent_measurement(const MatX& A, const VecX& b, double rel_eps) {
+  EquivalentMeasurement m;
+  const Eigen::SelfAdjointEigenSolver<MatX> eig(0.5 * (A + A.transpose()));
+  const VecX& lambda = eig.eigenvalues();
+  const double lambda_max = lambda.size() > 0 ? lambda.maxCoeff() : 0.0;
+  if (!(lambda_max > 0.0)) return m;
+  std::vector<int> keep;
+  for (int i = 0; i < lambda.size(); ++i) {
+    if (lambda(i) > rel_eps * lambda_max) keep.push_back(i);
+  }
+  m.rank = static_cast<int>(keep.size());
+  m.H.resize(m.rank, A.cols());
+  m.r.resize(m.rank);
+  for (int k = 0; k < m.rank; ++k) {
+    const int i = keep[static_cast<std::size_t>(k)];
+    const double s = std::sqrt(lambda(i));
+    const auto u = eig.eigenvectors().col(i);
+    m.H.row(k) = s * u.transpose();
+    m.r(k) = u.dot(b) / s;
+  }
+  return m;
+}
+
+VecX joseph_update(const EquivalentMeasurement& m, int col_offset, MatX* P_ptr) {
+  MatX& P = *P_ptr;
+  const int n = static_cast<int>(P.rows());
+  if (m.rank == 0) return VecX::Zero(n);
+  const int c = static_cast<int>(m.H.cols());
+  const MatX PHt = P.middleCols(col_offset, c) * m.H.transpose();                    // n × rank
+  MatX S = m.H * PHt.middleRows(col_offset, c);                                       // rank × rank
+  S.diagonal().array() += 1.0;
+  const Eigen::LLT<MatX> llt(S);
+  const MatX K = llt.solve(PHt.transpose()).transpose();                              // n × rank
+  const VecX dx = K * m.r;
+  // Joseph form: (I − KH) P (I − KH)ᵀ + K Kᵀ, with H = [0 … H_eq … 0].
+  MatX IKH = MatX::Identity(n, n);
+  IKH.middleCols(col_offset, c).noalias() -= K * m.H;
+  MatX P_new = IKH * P * IKH.transpose();
+  P_new.noalias() += K * K.transpose();
+  P = 0.5 * (P_new + P_new.transpose());
+  return dx;
+}
+
+void back_substitute(const EliminatedLandmark& e, const VecX& dx_clones, const MatX& P_cc, Vec3* p_world,
+                     Mat3* cov_world) {
+  const Vec3 dl = e.V_inv * (e.g - e.W.transpose() * dx_clones);
+  *p_world = e.p_world + dl;
+  const MatX WtVi = e.W * e.V_inv;  // 6N × 3
+  const Mat3 cov = e.V_inv + WtVi.transpose() * P_cc * WtVi;
+  *cov_world = 0.5 * (cov + cov.transpose());
+}
+
+}  // namespace sb::eskf
