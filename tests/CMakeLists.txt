@@ -87,4 +87,8 @@ sb_add_test(bearing_measurement_test LABEL unit
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(imu_propagator_test LABEL unit
     SOURCES eskf/imu_propagator_test.cpp LIBS sb::sim)
+  sb_add_test(static_init_test LABEL unit
+    SOURCES eskf/static_init_test.cpp LIBS sb::sim)
+  sb_add_test(eskf_filter_test LABEL unit
+    SOURCES eskf/eskf_filter_test.cpp LIBS sb::sim)
 endif()
