@@ -22,3 +22,18 @@ features:
   cell_px: 32          # px, integer >= 4: side of a square detection grid cell
   max_per_cell: 1      # count, integer >= 1: features kept per grid cell
   border_px: 8         # px, integer >= 0: margin along the image border without detections
+
+eskf:                  # the filter (estimator/eskf/eskf.h)
+  window: 4            # clones, integer [2, 64]: sliding-window length N (SchurVINS: 4)
+  policy: once         # once | window: each observation used once (MSCKF, consistent) or re-stacked every frame (SchurVINS)
+  residual: bearing_3d # bearing_3d | tangent_2d: the paper's 3-D bearing residual or its 2-D tangent-plane form
+  pixel_sigma_px: 1    # px, > 0: feature position noise, mapped through each camera's own Jacobian
+  chi2_probability: 0.99           # (0, 1): per-landmark chi-square gate quantile (2 dof per observation - 3)
+  post_update_outlier_sigma: 4     # sigmas, > 0: the paper's post-update angular threshold
+  min_parallax_deg: 1              # deg, [0, 90): landmarks need this much parallax to be used
+  min_depth_m: 0.1                 # m, > 0: nearest usable landmark
+  max_depth_m: 200                 # m, > min_depth_m: farthest usable landmark
+  triangulation_outlier_sigma: 5   # sigmas, > 0: rays dropped while triangulating a landmark
+  max_landmarks_per_update: 0      # integer >= 0: 0 = all; else the first ones by landmark id
+  max_imu_step_s: 0.02             # s, > 0: longer IMU gaps are sub-stepped
+  gravity_mps2: 9.81               # m/s^2, > 0: gravity is (0, 0, -gravity_mps2) in the world

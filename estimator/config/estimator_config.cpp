@@ -61,12 +61,83 @@ void parse_features(const YamlNode& node, FeatureConfig& c) {
   if (node.has("border_px")) c.border_px = int_at_least(node.child("border_px"), 0);
 }
 
+double positive(const YamlNode& n, const std::string& what) {
+  const double v = n.as_double();
+  if (!(v > 0.0)) n.fail("expected " + what + " > 0, got " + shown(n));
+  return v;
+}
+
+void parse_eskf(const YamlNode& node, EskfConfig& c) {
+  if (!open_section(node, {"window", "policy", "residual", "pixel_sigma_px", "chi2_probability",
+                           "post_update_outlier_sigma", "min_parallax_deg", "min_depth_m", "max_depth_m",
+                           "triangulation_outlier_sigma", "max_landmarks_per_update", "max_imu_step_s",
+                           "gravity_mps2"})) {
+    return;
+  }
+  if (node.has("window")) c.window = int_in(node.child("window"), 2, 64);
+  if (node.has("policy")) {
+    const YamlNode n = node.child("policy");
+    const std::string v = n.as_string();
+    if (v == "once") {
+      c.policy = eskf::ObservationPolicy::once;
+    } else if (v == "window") {
+      c.policy = eskf::ObservationPolicy::window;
+    } else {
+      n.fail("expected once or window, got " + shown(n));
+    }
+  }
+  if (node.has("residual")) {
+    const YamlNode n = node.child("residual");
+    const std::string v = n.as_string();
+    if (v == "bearing_3d") {
+      c.residual = eskf::ResidualForm::bearing_3d;
+    } else if (v == "tangent_2d") {
+      c.residual = eskf::ResidualForm::tangent_2d;
+    } else {
+      n.fail("expected bearing_3d or tangent_2d, got " + shown(n));
+    }
+  }
+  if (node.has("pixel_sigma_px")) c.pixel_sigma_px = positive(node.child("pixel_sigma_px"), "a pixel sigma");
+  if (node.has("chi2_probability")) {
+    const YamlNode n = node.child("chi2_probability");
+    const double v = n.as_double();
+    if (!(v > 0.0 && v < 1.0)) n.fail("expected a probability in (0, 1), got " + shown(n));
+    c.chi2_probability = v;
+  }
+  if (node.has("post_update_outlier_sigma")) {
+    c.post_update_outlier_sigma = positive(node.child("post_update_outlier_sigma"), "a threshold in sigmas");
+  }
+  if (node.has("min_parallax_deg")) {
+    const YamlNode n = node.child("min_parallax_deg");
+    const double v = n.as_double();
+    if (!(v >= 0.0 && v < 90.0)) n.fail("expected an angle in [0, 90) degrees, got " + shown(n));
+    c.triangulation.min_parallax_deg = v;
+  }
+  if (node.has("min_depth_m")) c.triangulation.min_depth_m = positive(node.child("min_depth_m"), "a depth");
+  if (node.has("max_depth_m")) c.triangulation.max_depth_m = positive(node.child("max_depth_m"), "a depth");
+  if (c.triangulation.max_depth_m <= c.triangulation.min_depth_m) {
+    node.fail("expected max_depth_m > min_depth_m, got " + fmt(c.triangulation.max_depth_m) + " <= " +
+              fmt(c.triangulation.min_depth_m));
+  }
+  if (node.has("triangulation_outlier_sigma")) {
+    c.triangulation.outlier_sigma = positive(node.child("triangulation_outlier_sigma"), "a threshold in sigmas");
+  }
+  if (node.has("max_landmarks_per_update")) {
+    c.max_landmarks_per_update = int_at_least(node.child("max_landmarks_per_update"), 0);
+  }
+  if (node.has("max_imu_step_s")) c.propagation.max_step_s = positive(node.child("max_imu_step_s"), "a step");
+  if (node.has("gravity_mps2")) {
+    c.propagation.gravity_world = Vec3(0.0, 0.0, -positive(node.child("gravity_mps2"), "gravity"));
+  }
+}
+
 // Applies every key present in `root` over `c`.
 void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (!root.raw().IsDefined() || root.raw().IsNull()) return;  // empty document: all defaults
-  if (!open_section(root, {"panorama", "features"})) return;
+  if (!open_section(root, {"panorama", "features", "eskf"})) return;
   if (root.has("panorama")) parse_panorama(root.child("panorama"), c.panorama);
   if (root.has("features")) parse_features(root.child("features"), c.features);
+  if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
 }
 
 std::string_view trim(std::string_view s) {
@@ -99,7 +170,7 @@ bool operator==(const PanoramaConfig& a, const PanoramaConfig& b) {
 }
 
 bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
-  return a.panorama == b.panorama && a.features == b.features;
+  return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf;
 }
 
 EstimatorConfig parse_estimator_config(const std::string& text, const std::string& source) {
@@ -138,6 +209,21 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  cell_px: " << f.cell_px << "\n"
      << "  max_per_cell: " << f.max_per_cell << "\n"
      << "  border_px: " << f.border_px << "\n";
+  const EskfConfig& e = config.eskf;
+  os << "eskf:\n"
+     << "  window: " << e.window << "\n"
+     << "  policy: " << (e.policy == eskf::ObservationPolicy::once ? "once" : "window") << "\n"
+     << "  residual: " << (e.residual == eskf::ResidualForm::bearing_3d ? "bearing_3d" : "tangent_2d") << "\n"
+     << "  pixel_sigma_px: " << fmt(e.pixel_sigma_px) << "\n"
+     << "  chi2_probability: " << fmt(e.chi2_probability) << "\n"
+     << "  post_update_outlier_sigma: " << fmt(e.post_update_outlier_sigma) << "\n"
+     << "  min_parallax_deg: " << fmt(e.triangulation.min_parallax_deg) << "\n"
+     << "  min_depth_m: " << fmt(e.triangulation.min_depth_m) << "\n"
+     << "  max_depth_m: " << fmt(e.triangulation.max_depth_m) << "\n"
+     << "  triangulation_outlier_sigma: " << fmt(e.triangulation.outlier_sigma) << "\n"
+     << "  max_landmarks_per_update: " << e.max_landmarks_per_update << "\n"
+     << "  max_imu_step_s: " << fmt(e.propagation.max_step_s) << "\n"
+     << "  gravity_mps2: " << fmt(-e.propagation.gravity_world.z()) << "\n";
   return os.str();
 }
 

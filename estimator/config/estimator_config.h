@@ -3,6 +3,9 @@
 //
 //   panorama:  radius_m, fov_h_deg, fov_v_deg, width_px, height_px, optional T_body_pano
 //   features:  fast_threshold, cell_px, max_per_cell, border_px
+//   eskf:      window, policy, residual, pixel_sigma_px, chi2_probability, post_update_outlier_sigma,
+//              min_parallax_deg, min_depth_m, max_depth_m, triangulation_outlier_sigma,
+//              max_landmarks_per_update, max_imu_step_s, gravity_mps2
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
@@ -22,6 +25,7 @@
 #include <string_view>
 
 #include "common/types.h"
+#include "eskf/eskf.h"
 #include "frontend/pano_features.h"
 #include "panorama/uspm.h"
 
@@ -44,9 +48,13 @@ struct PanoramaConfig {
 // The features section is the detector's own options struct (frontend/pano_features.h).
 using FeatureConfig = FeatureOptions;
 
+// The eskf section is the filter's own options struct (eskf/eskf.h).
+using EskfConfig = eskf::EskfOptions;
+
 struct EstimatorConfig {
   PanoramaConfig panorama;
   FeatureConfig features;
+  EskfConfig eskf;
 };
 
 // Value equality (== on doubles; T_body_pano: both unset, or both set with equal matrices).

@@ -12,6 +12,17 @@
 
 namespace sb::eskf {
 
+bool operator==(const EskfOptions& a, const EskfOptions& b) {
+  const RayTriangulationOptions &ta = a.triangulation, &tb = b.triangulation;
+  return a.window == b.window && a.policy == b.policy && a.residual == b.residual &&
+         a.pixel_sigma_px == b.pixel_sigma_px && a.chi2_probability == b.chi2_probability &&
+         a.post_update_outlier_sigma == b.post_update_outlier_sigma && ta.min_parallax_deg == tb.min_parallax_deg &&
+         ta.min_depth_m == tb.min_depth_m && ta.max_depth_m == tb.max_depth_m && ta.outlier_sigma == tb.outlier_sigma &&
+         ta.iterations == tb.iterations && a.max_landmarks_per_update == b.max_landmarks_per_update &&
+         a.eigen_rel_eps == b.eigen_rel_eps && a.propagation.max_step_s == b.propagation.max_step_s &&
+         a.propagation.gravity_world == b.propagation.gravity_world;
+}
+
 Eskf::Eskf(const Rig& rig, const ImuNoise& imu_noise, const EskfOptions& options)
     : rig_(rig), options_(options), propagator_(imu_noise, options.propagation) {
   if (rig.cameras.empty()) throw InputError("eskf: the rig has no cameras");

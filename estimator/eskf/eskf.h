@@ -49,6 +49,8 @@ struct EskfOptions {
   PropagatorOptions propagation;
 };
 
+bool operator==(const EskfOptions& a, const EskfOptions& b);
+
 // One feature observation: camera `cam` sees landmark `id` at pixel uv.
 struct PixelObservation {
   int cam = 0;

@@ -216,7 +216,7 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, EstimatorConfigBadFile,
     ::testing::Values(
         BadCase{"UnknownTopLevelKey", "panorama: {}\nfeaturs: {}\n",
-                {"unknown field 'featurs'", "expected one of: panorama features"}},
+                {"unknown field 'featurs'", "expected one of: panorama features eskf"}},
         BadCase{"UnknownPanoramaKey", "panorama:\n  radius: 5\n",
                 {"panorama: unknown field 'radius'", "radius_m", "fov_h_deg", "T_body_pano"}},
         BadCase{"UnknownFeatureKey", "features:\n  threshold: 5\n",
@@ -273,8 +273,32 @@ INSTANTIATE_TEST_SUITE_P(
                 {"panorama.T_body_pano", "expected a 4x4 matrix"}},
         BadCase{"MalformedYaml", "panorama:\n  radius_m: [1, 2\n  width_px: 3\n",
                 {"malformed YAML at line"}},
+        BadCase{"EskfUnknownPolicy", "eskf:\n  policy: sometimes\n",
+                {"eskf.policy", "expected once or window", "'sometimes'"}},
+        BadCase{"EskfUnknownResidual", "eskf:\n  residual: pixel\n",
+                {"eskf.residual", "expected bearing_3d or tangent_2d", "'pixel'"}},
+        BadCase{"EskfWindowTooSmall", "eskf:\n  window: 1\n", {"eskf.window", "expected an integer in [2, 64]"}},
+        BadCase{"EskfZeroPixelSigma", "eskf:\n  pixel_sigma_px: 0\n", {"eskf.pixel_sigma_px", "> 0"}},
+        BadCase{"EskfProbabilityOne", "eskf:\n  chi2_probability: 1\n",
+                {"eskf.chi2_probability", "expected a probability in (0, 1)"}},
+        BadCase{"EskfDepthRangeInverted", "eskf:\n  min_depth_m: 5\n  max_depth_m: 2\n",
+                {"eskf", "expected max_depth_m > min_depth_m"}},
+        BadCase{"EskfUnknownKey", "eskf:\n  windows: 4\n", {"eskf: unknown field 'windows'", "window"}},
         BadCase{"MalformedYamlTab", "panorama:\n\tradius_m: 1\n", {"malformed YAML at line 2"}}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
+
+TEST(EstimatorConfig, EskfKeysParseAndRoundTrip) {
+  EstimatorConfig c = parse("eskf:\n  window: 6\n  policy: window\n  residual: tangent_2d\n  pixel_sigma_px: 0.75\n"
+                            "  chi2_probability: 0.95\n  gravity_mps2: 9.80665\n  max_imu_step_s: 0.01\n");
+  EXPECT_EQ(c.eskf.window, 6);
+  EXPECT_EQ(c.eskf.policy, eskf::ObservationPolicy::window);
+  EXPECT_EQ(c.eskf.residual, eskf::ResidualForm::tangent_2d);
+  EXPECT_EQ(c.eskf.pixel_sigma_px, 0.75);
+  EXPECT_EQ(c.eskf.propagation.gravity_world, Vec3(0, 0, -9.80665));
+  apply_override(c, "eskf.min_parallax_deg=2.5");
+  EXPECT_EQ(c.eskf.triangulation.min_parallax_deg, 2.5);
+  EXPECT_TRUE(parse(format_estimator_config(c)) == c);
+}
 
 TEST(EstimatorConfig, MissingFileNamesIt) {
   const std::filesystem::path file = test::temp_path("absent.yaml");
