@@ -24,6 +24,7 @@ add_library(sb_estimator STATIC
   eskf/eskf.cpp
   eskf/joint_update.cpp
   eskf/static_init.cpp
+  vio/truth_feature_run.cpp
 )
 add_library(sb::estimator ALIAS sb_estimator)
 target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

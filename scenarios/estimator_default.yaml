@@ -24,7 +24,7 @@ features:
   border_px: 8         # px, integer >= 0: margin along the image border without detections
 
 eskf:                  # the filter (estimator/eskf/eskf.h)
-  window: 4            # clones, integer [2, 64]: sliding-window length N (SchurVINS: 4)
+  window: 4            # clones, integer [2, 32]: sliding-window length N (SchurVINS: 4)
   policy: once         # once | window: each observation used once (MSCKF, consistent) or re-stacked every frame (SchurVINS)
   residual: bearing_3d # bearing_3d | tangent_2d: the paper's 3-D bearing residual or its 2-D tangent-plane form
   pixel_sigma_px: 1    # px, > 0: feature position noise, mapped through each camera's own Jacobian

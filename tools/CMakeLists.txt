@@ -28,6 +28,12 @@ if(SPHEREBENCH_BUILD_BENCHMARKS)
   target_include_directories(bench_triangulation PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(bench_triangulation PRIVATE sb::estimator benchmark::benchmark sb_warnings)
   if(SPHEREBENCH_BUILD_SIM)
+    add_executable(bench_eskf bench/bench_eskf.cpp)
+    target_compile_definitions(bench_eskf PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
+      SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}")
+    # The filter tests' truth-driven workload (tests/support/truth_vio.h) is the benchmark's input.
+    target_include_directories(bench_eskf PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_link_libraries(bench_eskf PRIVATE sb::sim benchmark::benchmark sb_warnings)
     add_executable(bench_sim bench/bench_sim.cpp)
     target_compile_definitions(bench_sim PRIVATE SPHEREBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_link_libraries(bench_sim PRIVATE sb::sim sb_warnings)

@@ -74,7 +74,7 @@ void parse_eskf(const YamlNode& node, EskfConfig& c) {
                            "gravity_mps2"})) {
     return;
   }
-  if (node.has("window")) c.window = int_in(node.child("window"), 2, 64);
+  if (node.has("window")) c.window = int_in(node.child("window"), 2, 32);
   if (node.has("policy")) {
     const YamlNode n = node.child("policy");
     const std::string v = n.as_string();

@@ -77,23 +77,42 @@ bool bearing_residual(const BearingObservation& obs, ResidualForm form, const Ma
 
 bool whitened_residual(const BearingObservation& obs, ResidualForm form, const Mat3& R_wb, const Vec3& p_wb,
                        const Transform& T_bc, const Vec3& p_world, WhitenedResidual* out) {
-  Eigen::VectorXd r;
-  Eigen::MatrixXd Hp, Hl;
-  if (!bearing_residual(obs, form, R_wb, p_wb, T_bc, p_world, &r, &Hp, &Hl)) return false;
-  const Eigen::MatrixXd R = bearing_noise(obs, form);
-  const Eigen::LLT<Eigen::MatrixXd> llt(R);
-  if (llt.info() != Eigen::Success) return false;
-  const int m = static_cast<int>(r.size());
-  out->rows = m;
+  // The same algebra as bearing_residual, in fixed-size matrices (this is the per-observation hot
+  // path: no heap allocation).
+  Vec3 p_body, p_cam;
+  if (!predict_point_cam(R_wb, p_wb, T_bc, p_world, &p_body, &p_cam)) return false;
+  const double d = p_cam.norm();
+  const Vec3 zhat = p_cam / d;
+  const Mat3 Jb = (Mat3::Identity() - zhat * zhat.transpose()) / d;
+  const Mat3 JR_cb = Jb * T_bc.linear().transpose();
+  const Mat3 JR_cw = JR_cb * R_wb.transpose();
+  Eigen::Matrix<double, 3, 6> Hp;
+  Hp.leftCols<3>() = JR_cb * skew(p_body);
+  Hp.rightCols<3>() = -JR_cw;
+  const Vec3 r3 = obs.z_cam - zhat;
   out->r.setZero();
   out->H_pose.setZero();
   out->H_point.setZero();
-  out->r.head(m) = llt.matrixL().solve(r);
-  out->H_pose.topRows(m) = llt.matrixL().solve(Hp);
-  out->H_point.topRows(m) = llt.matrixL().solve(Hl);
-  Vec3 p_body, p_cam;
-  predict_point_cam(R_wb, p_wb, T_bc, p_world, &p_body, &p_cam);
-  out->angle_rad = std::atan2(obs.z_cam.cross(p_cam).norm(), obs.z_cam.dot(p_cam));
+  if (form == ResidualForm::tangent_2d) {
+    const Mat32 B = tangent_basis(obs.z_cam);
+    const Eigen::LLT<Mat2> llt(B.transpose() * obs.cov_z * B);
+    if (llt.info() != Eigen::Success) return false;
+    out->rows = 2;
+    out->r.head<2>() = llt.matrixL().solve(B.transpose() * r3);
+    out->H_pose.topRows<2>() = llt.matrixL().solve(B.transpose() * Hp);
+    out->H_point.topRows<2>() = llt.matrixL().solve(B.transpose() * JR_cw);
+  } else {
+    const double radial = obs.sigma_rad * obs.sigma_rad;
+    const Eigen::LLT<Mat3> llt(obs.cov_z + radial * obs.z_cam * obs.z_cam.transpose());
+    if (llt.info() != Eigen::Success) return false;
+    out->rows = 3;
+    out->r = llt.matrixL().solve(r3);
+    out->H_pose = llt.matrixL().solve(Hp);
+    out->H_point = llt.matrixL().solve(JR_cw);
+  }
+  // The angle between z and ẑ, as the chord |z − ẑ| (equal to the angle to 1e-4 relative below 3°,
+  // and monotonic in it everywhere).
+  out->angle_rad = r3.norm();
   return true;
 }
 

@@ -50,7 +50,7 @@ struct WhitenedResidual {
   Eigen::Matrix<double, 3, 1> r;
   Eigen::Matrix<double, 3, 6> H_pose;
   Eigen::Matrix<double, 3, 3> H_point;
-  double angle_rad = 0.0;  // the angle between z and ẑ (the paper's post-update threshold uses it)
+  double angle_rad = 0.0;  // |z − ẑ|: the angle between z and ẑ (chord; the paper's threshold uses it)
 };
 
 // The predicted point in the camera frame; false when it is at the camera centre.

@@ -26,7 +26,7 @@ bool operator==(const EskfOptions& a, const EskfOptions& b) {
 Eskf::Eskf(const Rig& rig, const ImuNoise& imu_noise, const EskfOptions& options)
     : rig_(rig), options_(options), propagator_(imu_noise, options.propagation) {
   if (rig.cameras.empty()) throw InputError("eskf: the rig has no cameras");
-  if (options_.window < 2) throw InputError("eskf: window must be at least 2 clones");
+  if (options_.window < 2 || options_.window > 32) throw InputError("eskf: window must be 2 to 32 clones");
   if (!(options_.pixel_sigma_px > 0.0)) throw InputError("eskf: pixel_sigma_px must be > 0");
   if (!(options_.chi2_probability > 0.0 && options_.chi2_probability < 1.0)) {
     throw InputError("eskf: chi2_probability must be in (0, 1)");
@@ -127,7 +127,6 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
   ++frame_counter_;
 
   // Observations → tracks.
-  std::set<int> seen_now;
   for (const PixelObservation& o : observations) {
     if (o.cam < 0 || o.cam >= static_cast<int>(rig_.cameras.size())) {
       throw InputError("eskf: observation of landmark " + std::to_string(o.id) + " names camera " +
@@ -142,7 +141,6 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     Track& t = tracks_[o.id];
     t.observations.push_back({frame, t_ns, b});
     t.last_frame = frame;
-    seen_now.insert(o.id);
   }
 
   // Which landmarks update now.
@@ -150,15 +148,14 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
   const long oldest = clones_.front().frame;
   std::vector<int> selected;
   for (const auto& [id, track] : tracks_) {
-    std::set<long> frames;
-    for (const TrackObservation& o : track.observations) frames.insert(o.frame);
-    if (frames.size() < 2) continue;
-    const bool observed_now = seen_now.count(id) > 0;
+    // Observations are appended frame by frame: two frames iff the first and last differ.
+    if (track.observations.empty() || track.observations.front().frame == track.observations.back().frame) continue;
+    const bool observed_now = track.last_frame == frame;
     if (options_.policy == ObservationPolicy::window) {
       if (observed_now) selected.push_back(id);
     } else {
       const bool ends = !observed_now;
-      const bool about_to_lose = window_full && *frames.begin() == oldest;
+      const bool about_to_lose = window_full && track.observations.front().frame == oldest;
       if (ends || about_to_lose) selected.push_back(id);
     }
   }
@@ -171,14 +168,14 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
   const int nc = static_cast<int>(clones_.size());
   const int nx = kCloneDim * nc;
   MatX P_cc = P_.bottomRightCorner(nx, nx);
-  const Eigen::LDLT<MatX> P_cc_ldlt(P_cc);
-  const MatX P_cc_inv = P_cc_ldlt.solve(MatX::Identity(nx, nx));
+  std::map<std::uint64_t, MatX> P_ss_inv;  // inverse marginal covariance per clone subset (bit mask)
   MatX A = MatX::Zero(nx, nx);
   VecX b = VecX::Zero(nx);
-  std::vector<EliminatedLandmark> accepted;
+  std::size_t accepted_count = 0;  // pool_[0 … accepted_count) are this frame's accepted landmarks
   std::vector<std::vector<std::size_t>> accepted_obs;  // indices into the track's observations
   std::vector<Ray> rays;
   std::vector<bool> inlier;
+  MatX chi2_workspace;
   for (const int id : selected) {
     Track& track = tracks_[id];
     rays.clear();
@@ -200,7 +197,8 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     sys.id = id;
     sys.p_world = p_world;
     std::vector<std::size_t> used;
-    std::set<long> used_frames;
+    long first_frame = -1;
+    bool two_frames = false;
     for (std::size_t i = 0; i < track.observations.size(); ++i) {
       const TrackObservation& o = track.observations[i];
       if (!inlier[i]) {
@@ -217,13 +215,15 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
       sys.clone.push_back(slot);
       sys.rows.push_back(w);
       used.push_back(i);
-      used_frames.insert(o.frame);
+      if (first_frame < 0) first_frame = o.frame;
+      two_frames = two_frames || o.frame != first_frame;
     }
-    if (used_frames.size() < 2) {
+    if (!two_frames) {
       ++result.landmarks_untriangulated;
       continue;
     }
-    EliminatedLandmark e;
+    if (pool_.size() <= accepted_count) pool_.resize(accepted_count + 1);
+    EliminatedLandmark& e = pool_[accepted_count];
     if (!eliminate_landmark(sys, nc, &e)) {
       ++result.landmarks_untriangulated;
       continue;
@@ -233,7 +233,15 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
         chi2_threshold_.push_back(d == 0 ? 0.0 : chi2_quantile(options_.chi2_probability, static_cast<double>(d)));
       }
     }
-    const double chi2 = landmark_chi2(e, P_cc_inv);
+    // The gate on the marginal of the landmark's own clones (inverse cached per clone subset).
+    std::uint64_t mask = 0;
+    for (const int slot : e.slots) mask |= std::uint64_t{1} << slot;
+    auto cached = P_ss_inv.find(mask);
+    if (cached == P_ss_inv.end()) {
+      const MatX P_ss = gather_slots(P_cc, e.slots);
+      cached = P_ss_inv.emplace(mask, P_ss.llt().solve(MatX::Identity(P_ss.rows(), P_ss.cols()))).first;
+    }
+    const double chi2 = landmark_chi2_on_slots(e, cached->second, &chi2_workspace);
     if (e.dof > 0 && chi2 > chi2_threshold_[static_cast<std::size_t>(e.dof)]) {
       ++result.landmarks_rejected_chi2;
       for (const std::size_t i : used) {
@@ -248,13 +256,13 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     A += e.A_reduced;
     b += e.b_reduced;
     result.observations_used += static_cast<int>(used.size());
-    accepted.push_back(std::move(e));
+    ++accepted_count;
     accepted_obs.push_back(std::move(used));
   }
-  result.landmarks_used = static_cast<int>(accepted.size());
+  result.landmarks_used = static_cast<int>(accepted_count);
 
   // The update.
-  if (!accepted.empty()) {
+  if (accepted_count > 0) {
     const EquivalentMeasurement m = equivalent_measurement(A, b, options_.eigen_rel_eps);
     result.update_rank = m.rank;
     if (m.rank > 0) {
@@ -263,12 +271,13 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
       ++stats_.updates;
       const VecX dx_c = dx.tail(nx);
       P_cc = P_.bottomRightCorner(nx, nx);
-      for (std::size_t j = 0; j < accepted.size(); ++j) {
+      for (std::size_t j = 0; j < accepted_count; ++j) {
+        const EliminatedLandmark& lm = pool_[j];
         LandmarkEstimate est;
-        back_substitute(accepted[j], dx_c, P_cc, &est.p_world, &est.cov);
-        map_[accepted[j].id] = est;
+        back_substitute(lm, dx_c, P_cc, &est.p_world, &est.cov);
+        map_[lm.id] = est;
         // The paper's post-update angular threshold.
-        Track& track = tracks_[accepted[j].id];
+        Track& track = tracks_[lm.id];
         std::vector<bool> drop(track.observations.size(), false);
         for (const std::size_t i : accepted_obs[j]) {
           const TrackObservation& o = track.observations[i];
@@ -279,7 +288,7 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
           const double angle = std::atan2(o.bearing.z_cam.cross(p_cam).norm(), o.bearing.z_cam.dot(p_cam));
           if (angle > options_.post_update_outlier_sigma * o.bearing.sigma_rad) {
             drop[i] = true;
-            result.rejected.push_back({o.t_ns, o.bearing.cam, accepted[j].id});
+            result.rejected.push_back({o.t_ns, o.bearing.cam, lm.id});
           }
         }
         if (options_.policy == ObservationPolicy::window) {

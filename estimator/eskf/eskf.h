@@ -147,6 +147,7 @@ class Eskf {
   std::map<int, LandmarkEstimate> map_;
   std::vector<Transform> T_body_cam_;
   std::vector<double> chi2_threshold_;  // by dof, filled on demand
+  std::vector<EliminatedLandmark> pool_;  // reused across frames (no per-landmark allocation)
   EskfStats stats_;
 };
 

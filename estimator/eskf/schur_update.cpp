@@ -1,5 +1,7 @@
 #include "eskf/schur_update.h"
 
+#include <algorithm>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -7,9 +9,13 @@ namespace sb::eskf {
 
 bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLandmark* out) {
   const int n = kCloneDim * num_clones;
-  MatX A = MatX::Zero(n, n);
-  VecX b = VecX::Zero(n);
-  MatX W = MatX::Zero(n, 3);
+  // Accumulated straight into *out, whose matrices keep their storage between calls.
+  MatX& A = out->A_reduced;
+  VecX& b = out->b_reduced;
+  MatX& W = out->W;
+  A.setZero(n, n);
+  b.setZero(n);
+  W.setZero(n, 3);
   Mat3 V = sys.prior_information;
   Vec3 g = Vec3::Zero();
   double rr = 0.0;
@@ -28,30 +34,62 @@ bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLan
     rr += r.squaredNorm();
     ++observations;
   }
-  const Eigen::LDLT<Mat3> ldlt(V);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
-  // V must be well conditioned for V⁻¹ to mean anything.
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(V, Eigen::EigenvaluesOnly);
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(V);
+  // V must be well conditioned for V⁻¹ to mean anything (parallax).
   if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2)) || !(eig.eigenvalues()(0) > 0.0)) return false;
   out->id = sys.id;
   out->p_world = sys.p_world;
-  out->V_inv = ldlt.solve(Mat3::Identity());
-  out->V_inv = 0.5 * (out->V_inv + out->V_inv.transpose());
-  out->W = W;
+  out->V_inv = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
   out->g = g;
-  const MatX WVi = W * out->V_inv;
-  out->A_reduced = A - WVi * W.transpose();
-  out->A_reduced = 0.5 * (out->A_reduced + out->A_reduced.transpose());
-  out->b_reduced = b - WVi * g;
+  // A' = A − W V⁻¹ Wᵀ and b' = b − W V⁻¹ g, a rank-3 correction (V⁻¹ = L Lᵀ, WL: n × 3).
+  const Mat3 L = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
+  thread_local Eigen::Matrix<double, Eigen::Dynamic, 3> WL;
+  WL.noalias() = W * L;
+  A.noalias() -= WL * WL.transpose();
+  b.noalias() -= WL * (L.transpose() * g);
   out->rr_reduced = rr - g.dot(out->V_inv * g);
+  out->slots.assign(sys.clone.begin(), sys.clone.end());
+  std::sort(out->slots.begin(), out->slots.end());
+  out->slots.erase(std::unique(out->slots.begin(), out->slots.end()), out->slots.end());
   out->dof = 2 * observations - 3;
   return true;
 }
 
-double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv) {
-  const MatX M = P_cc_inv + e.A_reduced;
-  const Eigen::LDLT<MatX> ldlt(M);
-  return e.rr_reduced - e.b_reduced.dot(ldlt.solve(e.b_reduced));
+double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv, MatX* workspace) {
+  MatX local;
+  MatX& M = workspace ? *workspace : local;
+  M = P_cc_inv + e.A_reduced;  // positive definite: P_cc⁻¹ is, A'_j is semi-definite
+  const Eigen::LLT<Eigen::Ref<MatX>> llt(M);  // in place
+  return e.rr_reduced - e.b_reduced.dot(llt.solve(e.b_reduced));
+}
+
+MatX gather_slots(const MatX& M, const std::vector<int>& slots) {
+  const int k = static_cast<int>(slots.size());
+  MatX out(kCloneDim * k, kCloneDim * k);
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j)
+      out.block<6, 6>(kCloneDim * i, kCloneDim * j) = M.block<6, 6>(kCloneDim * slots[static_cast<std::size_t>(i)],
+                                                                    kCloneDim * slots[static_cast<std::size_t>(j)]);
+  return out;
+}
+
+double landmark_chi2_on_slots(const EliminatedLandmark& e, const MatX& P_ss_inv, MatX* workspace) {
+  const int k = static_cast<int>(e.slots.size());
+  MatX local;
+  MatX& M = workspace ? *workspace : local;
+  M = P_ss_inv;
+  thread_local VecX b;
+  b.resize(kCloneDim * k);
+  for (int i = 0; i < k; ++i) {
+    const int si = kCloneDim * e.slots[static_cast<std::size_t>(i)];
+    b.segment<6>(kCloneDim * i) = e.b_reduced.segment<6>(si);
+    for (int j = 0; j < k; ++j) {
+      M.block<6, 6>(kCloneDim * i, kCloneDim * j) +=
+          e.A_reduced.block<6, 6>(si, kCloneDim * e.slots[static_cast<std::size_t>(j)]);
+    }
+  }
+  const Eigen::LLT<Eigen::Ref<MatX>> llt(M);
+  return e.rr_reduced - b.dot(llt.solve(b));
 }
 
 EquivalentMeasurement equivalent_measurement(const MatX& A, const VecX& b, double rel_eps) {
@@ -101,8 +139,22 @@ void back_substitute(const EliminatedLandmark& e, const VecX& dx_clones, const M
                      Mat3* cov_world) {
   const Vec3 dl = e.V_inv * (e.g - e.W.transpose() * dx_clones);
   *p_world = e.p_world + dl;
-  const MatX WtVi = e.W * e.V_inv;  // 6N × 3
-  const Mat3 cov = e.V_inv + WtVi.transpose() * P_cc * WtVi;
+  // W is zero outside the landmark's clones: the covariance term needs only their block of P_cc.
+  const int k = static_cast<int>(e.slots.size());
+  thread_local Eigen::Matrix<double, Eigen::Dynamic, 3> WVi;
+  WVi.resize(kCloneDim * k, 3);
+  for (int i = 0; i < k; ++i) {
+    WVi.middleRows<6>(kCloneDim * i) = e.W.middleRows<6>(kCloneDim * e.slots[static_cast<std::size_t>(i)]) * e.V_inv;
+  }
+  Mat3 cov = e.V_inv;
+  for (int i = 0; i < k; ++i) {
+    for (int j = 0; j < k; ++j) {
+      cov.noalias() += WVi.middleRows<6>(kCloneDim * i).transpose() *
+                       P_cc.block<6, 6>(kCloneDim * e.slots[static_cast<std::size_t>(i)],
+                                        kCloneDim * e.slots[static_cast<std::size_t>(j)]) *
+                       WVi.middleRows<6>(kCloneDim * j);
+    }
+  }
   *cov_world = 0.5 * (cov + cov.transpose());
 }
 

@@ -46,14 +46,22 @@ struct EliminatedLandmark {
   VecX b_reduced;     // 6N: b_j − W V⁻¹ g
   double rr_reduced = 0.0;  // rᵀr − gᵀV⁻¹g
   int dof = 0;        // 2·observations − 3
+  std::vector<int> slots;  // the clones it is observed in (sorted): A', b', W vanish outside them
 };
 
 // Reduces one landmark over a window of `num_clones`; false when V is not invertible (the rows
 // do not fix the point: no parallax).
 bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLandmark* out);
 
-// χ²_j of an eliminated landmark against the clones' prior covariance, given P_cc⁻¹.
-double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv);
+// χ²_j of an eliminated landmark against the clones' prior covariance, given P_cc⁻¹; `workspace`
+// (any size; resized once) avoids an allocation per landmark.
+double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv, MatX* workspace = nullptr);
+// The same, exactly, from the marginal covariance of the landmark's own clones only: P_ss_inv is
+// the inverse of P_cc restricted to e.slots (A'_j is zero outside them, and the marginal is all the
+// gate needs), so the system is 6|S| instead of 6N.
+double landmark_chi2_on_slots(const EliminatedLandmark& e, const MatX& P_ss_inv, MatX* workspace = nullptr);
+// Gathers the rows/columns of `slots` (6 each) from a clone-space matrix.
+MatX gather_slots(const MatX& M, const std::vector<int>& slots);
 
 struct EquivalentMeasurement {
   MatX H;       // rank × 6N

@@ -156,13 +156,20 @@ std::vector<GroundTruthState> read_ground_truth_csv(const std::filesystem::path&
   return out;
 }
 
-std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file) {
+std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file, long* duplicates_skipped) {
   CsvReader csv(file, "an EuRoC imu0/data.csv with 7 columns, gyro first");
   std::vector<ImuSample> out;
   int last_line = 0;
+  if (duplicates_skipped) *duplicates_skipped = 0;
   while (csv.next(7, kImuColumns)) {
     ImuSample s;
     s.t_ns = csv.timestamp(0);
+    if (duplicates_skipped && !out.empty() && s.t_ns == out.back().t_ns) {
+      csv.vec3(1);  // still validated
+      csv.vec3(4);
+      ++*duplicates_skipped;
+      continue;
+    }
     csv.check_increasing(s.t_ns, out.empty(), out.empty() ? 0 : out.back().t_ns, last_line);
     s.gyro_radps = csv.vec3(1);
     s.accel_mps2 = csv.vec3(4);

@@ -58,7 +58,9 @@ struct Landmark {
 };
 
 std::vector<GroundTruthState> read_ground_truth_csv(const std::filesystem::path& file);
-std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file);
+// With `duplicates_skipped`, a row repeating the previous timestamp is skipped (the first one is
+// kept) and counted instead of being an error; its fields are still validated.
+std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file, long* duplicates_skipped = nullptr);
 std::vector<TrackObservation> read_tracks_csv(const std::filesystem::path& file);
 std::vector<Landmark> read_landmarks_csv(const std::filesystem::path& file);
 

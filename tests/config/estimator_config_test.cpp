@@ -277,7 +277,7 @@ INSTANTIATE_TEST_SUITE_P(
                 {"eskf.policy", "expected once or window", "'sometimes'"}},
         BadCase{"EskfUnknownResidual", "eskf:\n  residual: pixel\n",
                 {"eskf.residual", "expected bearing_3d or tangent_2d", "'pixel'"}},
-        BadCase{"EskfWindowTooSmall", "eskf:\n  window: 1\n", {"eskf.window", "expected an integer in [2, 64]"}},
+        BadCase{"EskfWindowTooSmall", "eskf:\n  window: 1\n", {"eskf.window", "expected an integer in [2, 32]"}},
         BadCase{"EskfZeroPixelSigma", "eskf:\n  pixel_sigma_px: 0\n", {"eskf.pixel_sigma_px", "> 0"}},
         BadCase{"EskfProbabilityOne", "eskf:\n  chi2_probability: 1\n",
                 {"eskf.chi2_probability", "expected a probability in (0, 1)"}},

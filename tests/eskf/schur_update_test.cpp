@@ -240,6 +240,16 @@ TEST(SchurUpdate, Chi2GateEqualsTheExplicitNullSpaceForm) {
     worst = std::max(worst, std::abs(woodbury - explicit_chi2) / explicit_chi2);
   }
   std::printf("[ figures ] chi2 gate, Woodbury vs explicit null-space form: %.2e relative\n", worst);
+  // The gate from the marginal of the landmark's own clones is the same number.
+  double worst_slots = 0.0;
+  for (const LandmarkSystem& s : pr.systems) {
+    EliminatedLandmark e;
+    ASSERT_TRUE(eliminate_landmark(s, kClones, &e));
+    const MatX P_ss = gather_slots(P_cc, e.slots);
+    const double on_slots = landmark_chi2_on_slots(e, P_ss.inverse());
+    worst_slots = std::max(worst_slots, std::abs(on_slots - landmark_chi2(e, P_cc_inv)) / landmark_chi2(e, P_cc_inv));
+  }
+  EXPECT_LT(worst_slots, 1e-9);
   EXPECT_LT(worst, 1e-9);
 }
 

@@ -132,6 +132,19 @@ TEST(EurocCsvErrors, DuplicateTimestamps) {
                                                   {l.string() + ": line 2: landmark id 1 repeats"}));
 }
 
+TEST(EurocCsv, ImuDuplicatesCanBeSkippedAndCounted) {
+  const auto i = write("imu_dup.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,2,0,0,0,0,9.8\n10,3,0,0,0,0,9.8\n");
+  long skipped = -1;
+  const std::vector<ImuSample> imu = read_imu_csv(i, &skipped);
+  ASSERT_EQ(imu.size(), 2u);
+  EXPECT_EQ(skipped, 1);
+  EXPECT_EQ(imu[0].gyro_radps.x(), 1.0);  // the first of the repeated rows is kept
+  EXPECT_EQ(imu[1].t_ns, 10);
+  // A skipped row is still validated.
+  const auto bad = write("imu_dup_nan.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,nan,0,0,0,0,9.8\n");
+  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(bad, &skipped); }, {bad.string() + ": line 3"}));
+}
+
 TEST(EurocCsvErrors, NanReading) {
   const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n10,0,nan,0,0,0,9.8\n");
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i); },
