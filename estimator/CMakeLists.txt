@@ -15,6 +15,15 @@ add_library(sb_estimator STATIC
   io/euroc_images.cpp
   config/estimator_config.cpp
   io/euroc_csv.cpp
+  eval/text_table.cpp
+  eval/trajectory.cpp
+  eval/pose_covariance.cpp
+  eval/alignment.cpp
+  eval/chi2.cpp
+  eval/metrics.cpp
+  eval/plot.cpp
+  eval/evaluation.cpp
+  eval/eval_report.cpp
   common/chi2.cpp
   eskf/imu_state.cpp
   eskf/imu_propagator.cpp

@@ -91,4 +91,20 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES eskf/static_init_test.cpp LIBS sb::sim)
   sb_add_test(eskf_filter_test LABEL unit
     SOURCES eskf/eskf_filter_test.cpp LIBS sb::sim)
+  sb_add_test(cli_vio_test LABEL cli
+    SOURCES tools/cli_vio_test.cpp LIBS sb::sim)
+  add_dependencies(cli_vio_test spherebench)
 endif()
+sb_add_test(eval_alignment_test LABEL unit
+  SOURCES eval/alignment_test.cpp LIBS sb::estimator)
+sb_add_test(eval_metrics_test LABEL unit
+  SOURCES eval/metrics_test.cpp LIBS sb::estimator)
+sb_add_test(eval_chi2_test LABEL unit
+  SOURCES eval/chi2_test.cpp LIBS sb::estimator)
+sb_add_test(eval_trajectory_io_test LABEL io
+  SOURCES eval/trajectory_io_test.cpp LIBS sb::estimator)
+sb_add_test(eval_plot_test LABEL unit
+  SOURCES eval/plot_test.cpp LIBS sb::estimator)
+sb_add_test(cli_eval_test LABEL cli
+  SOURCES eval/cli_eval_test.cpp LIBS sb::estimator)
+add_dependencies(cli_eval_test spherebench)

@@ -3,6 +3,8 @@ add_executable(spherebench
   spherebench/main.cpp
   spherebench/cmd_camera.cpp
   spherebench/cmd_pano.cpp
+  spherebench/cmd_eval.cpp
+  spherebench/cmd_vio.cpp
 )
 target_compile_definitions(spherebench PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
   SPHEREBENCH_VERSION="${PROJECT_VERSION}")

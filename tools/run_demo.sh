@@ -4,8 +4,9 @@
 # scenario (scenarios/seeker_omni4_room.yaml: 20 s in the room) is generated into
 # build/demo_sequence/ (EuRoC/ASL layout, Kalibr files, truth), and one of its frames goes through
 # the panorama and cross-camera triangulation (build/demo_pano/); with the real EuRoC slice in
-# ../shared a real frame does too. When the filter lands, this same command will run the estimator
-# on the sequence and print its errors against truth.
+# ../shared a real frame does too. Then the estimator (the Sphere-VIO ESKF) runs on the sequence's
+# truth landmark tracks with 1 px noise (spherebench vio --truth-features; the image front-end is
+# later work) and prints its errors against truth (build/demo_vio/).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 sb_setup
@@ -19,7 +20,7 @@ printf '%s\n' "cam0 0 0 2" "cam0 1.7320508 0 1" "cam0 1.9696155 0 -0.3472964" "c
   "cam0 1.8793852 0 -0.6840403" | "$SB" camera project seeker_omni4
 
 echo
-echo "[demo] generating the default sequence (about half a minute on 2 cores):"
+echo "[demo] generating the default sequence (about 20 s on 2 cores):"
 rm -rf "$SB_BUILD/demo_sequence"
 "$SB" sim "$SB_ROOT/scenarios/seeker_omni4_room.yaml" -o "$SB_BUILD/demo_sequence"
 echo
@@ -34,3 +35,8 @@ if [ -d "$EUROC" ]; then
     --set panorama.width_px=1200 --set panorama.height_px=800 --set panorama.radius_m=3 2>/dev/null
   echo "[demo] see $SB_BUILD/demo_pano/features.png (features coloured by depth) and features.csv"
 fi
+
+echo
+echo "[demo] the estimator on the sequence's truth tracks with 1 px noise, against ground truth:"
+"$SB" vio "$SB_BUILD/demo_sequence" --truth-features --pixel-sigma 1 --seed 1 -o "$SB_BUILD/demo_vio" --quiet
+echo "[demo] see $SB_BUILD/demo_vio/vio.yaml and $SB_BUILD/demo_vio/eval/*.png (trajectory, error, NEES)"

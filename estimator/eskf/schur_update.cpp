@@ -34,7 +34,8 @@ bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLan
     rr += r.squaredNorm();
     ++observations;
   }
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(V);
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  eig.computeDirect(V);  // closed form for 3×3
   // V must be well conditioned for V⁻¹ to mean anything (parallax).
   if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2)) || !(eig.eigenvalues()(0) > 0.0)) return false;
   out->id = sys.id;

@@ -8,6 +8,7 @@
 #include <set>
 #include <tuple>
 
+#include "eval/chi2.h"
 #include "support/truth_vio.h"
 
 namespace sb::eskf {
@@ -85,9 +86,10 @@ MonteCarlo monte_carlo(ObservationPolicy policy, int runs, double duration_s) {
     m.nees_theta += t[i] / n;
     m.nees_pos += p[i] / n;
     m.nees_full += f[i] / n;
-    // 20 runs of a 3-dof error: the run average lies in [2.02, 4.17] with 95 % probability.
-    m.inside_theta += (t[i] >= 2.02 && t[i] <= 4.17) ? 1.0 / n : 0.0;
-    m.inside_pos += (p[i] >= 2.02 && p[i] <= 4.17) ? 1.0 / n : 0.0;
+    // The run average of a 3-dof NEES lies in its 95 % interval (20 runs: [2.02, 4.16]).
+    const eval::Chi2Interval b = eval::averaged_nees_interval(3, runs);
+    m.inside_theta += (t[i] >= b.lower && t[i] <= b.upper) ? 1.0 / n : 0.0;
+    m.inside_pos += (p[i] >= b.lower && p[i] <= b.upper) ? 1.0 / n : 0.0;
   }
   m.rmse_pos_m = std::sqrt(se / static_cast<double>(samples));
   return m;
@@ -100,14 +102,15 @@ TEST(EskfConsistency, OnceModeNeesIsInsideTheChiSquareBoundsOverTwentySeeds) {
               "RMSE %.4f m\n",
               once.nees_theta, once.nees_pos, once.nees_full, 100 * once.inside_theta, 100 * once.inside_pos,
               once.rmse_pos_m);
-  // Issue 5 §9: the average NEES of 20 runs of a 3-dof error inside [2.02, 4.17]; for 15 dof the
-  // bounds are [12.7, 17.5] (design note, table of 95 % bounds).
-  EXPECT_GE(once.nees_theta, 2.02);
-  EXPECT_LE(once.nees_theta, 4.17);
-  EXPECT_GE(once.nees_pos, 2.02);
-  EXPECT_LE(once.nees_pos, 4.17);
-  EXPECT_GE(once.nees_full, 12.7);
-  EXPECT_LE(once.nees_full, 17.5);
+  // Issue 5 §9: the average NEES of 20 runs of a 3-dof error inside its 95 % χ² bounds, [2.02,
+  // 4.16] (the issue rounds the upper one to 4.17); for the 15-dof state [12.7, 17.5].
+  const eval::Chi2Interval b3 = eval::averaged_nees_interval(3, 20), b15 = eval::averaged_nees_interval(15, 20);
+  EXPECT_GE(once.nees_theta, b3.lower);
+  EXPECT_LE(once.nees_theta, b3.upper);
+  EXPECT_GE(once.nees_pos, b3.lower);
+  EXPECT_LE(once.nees_pos, b3.upper);
+  EXPECT_GE(once.nees_full, b15.lower);
+  EXPECT_LE(once.nees_full, b15.upper);
   // Frame by frame the run average falls inside the bounds 95 % of the time for a consistent
   // filter; successive frames are correlated, so allow down to 80 %.
   EXPECT_GE(once.inside_theta, 0.8);

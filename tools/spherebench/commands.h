@@ -17,5 +17,7 @@ struct Streams {
 int run_camera(const std::vector<std::string>& args, Streams io);
 int run_pano(const std::vector<std::string>& args, Streams io);
 int run_sim(const std::vector<std::string>& args, Streams io);
+int run_eval(const std::vector<std::string>& args, Streams io);
+int run_vio(const std::vector<std::string>& args, Streams io);
 
 }  // namespace sb::cli

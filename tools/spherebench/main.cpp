@@ -1,4 +1,4 @@
-// spherebench: one program, git-style subcommands (camera; later sim, pano, vio, eval, study).
+// spherebench: one program, git-style subcommands (camera, sim, pano, vio, eval; later study).
 #include <iostream>
 #include <string>
 #include <vector>
@@ -17,6 +17,8 @@ constexpr const char* kUsage =
     "  camera    inspect rigs, project and unproject points through camera models\n"
     "  sim       generate a synthetic multi-camera sequence (EuRoC/ASL + Kalibr + truth)\n"
     "  pano      panorama, features and cross-camera triangulation of one dataset frame\n"
+    "  vio       run the estimator on a sequence (--truth-features: the simulator's truth tracks)\n"
+    "  eval      ATE, RPE and NEES of an estimated trajectory against ground truth\n"
     "\n"
     "Run 'spherebench <command> --help' for a command's options.\n";
 
@@ -42,6 +44,8 @@ int main(int argc, char** argv) {
   try {
     if (command == "camera") return sb::cli::run_camera(args, io);
     if (command == "pano") return sb::cli::run_pano(args, io);
+    if (command == "eval") return sb::cli::run_eval(args, io);
+    if (command == "vio") return sb::cli::run_vio(args, io);
 #ifdef SPHEREBENCH_HAVE_SIM
     if (command == "sim") return sb::cli::run_sim(args, io);
 #else

@@ -1,0 +1,316 @@
+// spherebench eval, run as a user runs it: on trajectories written here whose errors are known
+// exactly, across the three file formats, on bad flags and files, and on the real EuRoC ground
+// truths in ../shared.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include "eval/metrics.h"
+#include "eval/pose_covariance.h"
+#include "eval/trajectory.h"
+#include "eval_test_util.h"
+#include "rig/rig_test_util.h"
+
+namespace sb::eval {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+RunResult run_eval(const std::string& args) {
+  const fs::path out = test::temp_path("stdout.txt"), err = test::temp_path("stderr.txt");
+  const std::string cmd = std::string(SPHEREBENCH_BIN) + " eval " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = test::read_text(out);
+  r.err = test::read_text(err);
+  return r;
+}
+
+std::string fmt17(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+// EuRoC ground truth (17 columns, quaternion w first), %.17g.
+void write_euroc_csv(const fs::path& file, const std::vector<StampedPose>& poses) {
+  std::string text = "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], "
+                     "v_x, v_y, v_z, bw_x, bw_y, bw_z, ba_x, ba_y, ba_z\n";
+  for (const StampedPose& p : poses) {
+    const Eigen::Quaterniond q(p.T_world_body.linear());
+    const Vec3 t = p.T_world_body.translation();
+    text += std::to_string(p.t_ns);
+    for (double v : {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z()}) {
+      text += ',';
+      text += fmt17(v);
+    }
+    text += ",0,0,0,0,0,0,0,0,0\n";
+  }
+  test::write_text(file, text);
+}
+
+// TUM-VI mocap (8 columns, quaternion w first), %.17g.
+void write_mocap_csv(const fs::path& file, const std::vector<StampedPose>& poses) {
+  std::string text = "#timestamp [ns], p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z []\n";
+  for (const StampedPose& p : poses) {
+    const Eigen::Quaterniond q(p.T_world_body.linear());
+    const Vec3 t = p.T_world_body.translation();
+    text += std::to_string(p.t_ns);
+    for (double v : {t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z()}) {
+      text += ',';
+      text += fmt17(v);
+    }
+    text += "\n";
+  }
+  test::write_text(file, text);
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(test::read_text(file));
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
+    rows.push_back(cols);
+  }
+  return rows;
+}
+
+TEST(CliEval, HelpDescribesEveryOption) {
+  const RunResult r = run_eval("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const char* s : {"usage: spherebench eval", "--gt PATH", "--est PATH", "-o OUTDIR", "--align", "posyaw",
+                        "--max-dt", "--rpe-lengths", "--covariance", "eval.yaml", "errors.csv", "aligned_trajectory.tum",
+                        "nees.png"}) {
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+  }
+}
+
+TEST(CliEval, FullRunReportsTheKnownErrorsInEveryOutput) {
+  // The estimate is the truth 5 cm off in the world (a 3-4-5 triangle) and tilted 2° about the
+  // body x axis; its covariance says σθ = 1° and σp = 5 cm per axis. So, without alignment:
+  // ATE 0.05 m and 2°, NEES orientation (2/1)² = 4, position (5/5)² = 1, pose 5.
+  const auto gt = test::lissajous_trajectory();
+  auto est = gt;
+  for (StampedPose& p : est) {
+    p.T_world_body.translation() += Vec3(0.03, -0.04, 0.0);
+    p.T_world_body.linear() = p.T_world_body.linear() * test::rot_x(2.0 * kDeg);
+  }
+  const fs::path dataset = test::temp_path("gt_dataset");
+  fs::remove_all(dataset);
+  write_euroc_csv(dataset / "mav0" / "state_groundtruth_estimate0" / "data.csv", gt);
+  const fs::path est_file = test::temp_path("est.tum");
+  write_tum_trajectory(est_file, est);
+  std::vector<PoseCovariance> cov;
+  for (const StampedPose& p : est) {
+    PoseCovariance c;
+    c.t_ns = p.t_ns;
+    c.P_dtheta_dp.setZero();
+    c.P_dtheta_dp.diagonal() << Vec3::Constant(kDeg * kDeg), Vec3::Constant(0.05 * 0.05);
+    cov.push_back(c);
+  }
+  const fs::path cov_file = test::temp_path("pose_covariance.csv");
+  write_pose_covariance_csv(cov_file, cov);
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+
+  const RunResult r = run_eval(std::string("--gt ") + dataset.string() + " --est " + est_file.string() +
+                               " --align none --rpe-lengths 1,2,5 --covariance " + cov_file.string() + " -o " +
+                               out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* s : {"401 matched", "ATE translation [m]   rmse 0.05 ", "ATE rotation [deg]    rmse 2 ",
+                        "NEES orientation mean 4 (expected 3", "NEES position    mean 1 (expected 3",
+                        "NEES pose        mean 5 (expected 6"}) {
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+  }
+
+  // eval.yaml. Tolerances: positions subtract to ~1e-15 m; angles go through the exact TUM text and
+  // a quaternion (1e-16 rad on 0.035 rad), so NEES ratios are exact to ~1e-13.
+  const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string());
+  EXPECT_EQ(y["inputs"]["gt_format"].as<std::string>(), "euroc_ground_truth");
+  EXPECT_EQ(y["inputs"]["est_format"].as<std::string>(), "tum");
+  EXPECT_EQ(y["poses"]["matched"].as<int>(), 401);
+  EXPECT_EQ(y["alignment"]["mode"].as<std::string>(), "none");
+  EXPECT_EQ(y["alignment"]["scale"].as<double>(), 1.0);
+  for (const char* k : {"rmse", "mean", "median", "max"}) {
+    EXPECT_NEAR(y["ate"]["translation_m"][k].as<double>(), 0.05, 1e-14) << k;
+    EXPECT_NEAR(y["ate"]["rotation_deg"][k].as<double>(), 2.0, 1e-9) << k;
+  }
+  ASSERT_EQ(y["rpe"].size(), 3u);
+  const double lengths[] = {1.0, 2.0, 5.0};
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(y["rpe"][i]["length_m"].as<double>(), lengths[i]);
+    EXPECT_GT(y["rpe"][i]["translation_m"]["count"].as<int>(), 100);
+  }
+  const double nees[][2] = {{4.0, 3.0}, {1.0, 3.0}, {5.0, 6.0}};
+  const char* kinds[] = {"orientation", "position", "pose"};
+  for (int i = 0; i < 3; ++i) {
+    const YAML::Node n = y["nees"][kinds[i]];
+    EXPECT_NEAR(n["mean"].as<double>(), nees[i][0], 1e-9 * nees[i][0]) << kinds[i];
+    EXPECT_EQ(n["dof"].as<double>(), nees[i][1]) << kinds[i];
+    EXPECT_EQ(n["count"].as<int>(), 401);
+    EXPECT_EQ(n["fraction_inside"].as<double>(), 1.0) << kinds[i];  // every value inside its 95 % band
+    const Chi2Interval b = chi2_interval(static_cast<int>(nees[i][1]));
+    EXPECT_EQ(n["per_pose_95"][0].as<double>(), b.lower);
+    EXPECT_EQ(n["per_pose_95"][1].as<double>(), b.upper);
+  }
+
+  // errors.csv: one row per matched pose, t_ns and the five per-pose figures.
+  const auto rows = read_csv(out / "errors.csv");
+  ASSERT_EQ(rows.size(), 401u);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    ASSERT_EQ(rows[k].size(), 6u);
+    EXPECT_EQ(std::stoll(rows[k][0]), gt[k].t_ns);
+    EXPECT_NEAR(std::stod(rows[k][1]), 0.05, 1e-14);
+    EXPECT_NEAR(std::stod(rows[k][2]), 2.0, 1e-9);
+    EXPECT_NEAR(std::stod(rows[k][3]), 4.0, 1e-9);
+    EXPECT_NEAR(std::stod(rows[k][4]), 1.0, 1e-9);
+    EXPECT_NEAR(std::stod(rows[k][5]), 5.0, 1e-9);
+  }
+
+  // The aligned trajectory (alignment none: the estimate itself, bit for bit in position).
+  const auto aligned = read_trajectory(out / "aligned_trajectory.tum");
+  ASSERT_EQ(aligned.size(), est.size());
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    EXPECT_EQ(aligned[k].T_world_body.translation(), est[k].T_world_body.translation());
+  }
+
+  // The figures.
+  const std::pair<const char*, cv::Size> pngs[] = {{"trajectory_xy.png", {800, 800}},
+                                                   {"translation_error.png", {960, 540}},
+                                                   {"nees.png", {960, 1200}}};
+  for (const auto& [name, size] : pngs) {
+    const cv::Mat img = cv::imread((out / name).string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty()) << name;
+    EXPECT_EQ(img.size(), size) << name;
+  }
+}
+
+TEST(CliEval, Se3AlignmentRecoversTheEstimateFrameAcrossFormats) {
+  // The estimate (EuRoC CSV) is exact but expressed in a frame rotated and shifted from the truth's
+  // (TUM-VI mocap folder): se3 alignment finds the frame and leaves no error.
+  const auto gt = test::lissajous_trajectory();
+  const Mat3 R0 = test::rot_z(1.2) * test::rot_y(0.3);
+  const Vec3 t0(-5.0, 2.0, 0.7);
+  const auto est = test::transformed(gt, R0.transpose(), -(R0.transpose() * t0));  // truth = R0·est + t0
+  const fs::path dataset = test::temp_path("tumvi");
+  fs::remove_all(dataset);
+  write_mocap_csv(dataset / "mav0" / "mocap0" / "data.csv", gt);
+  const fs::path est_file = test::temp_path("est.csv");
+  write_euroc_csv(est_file, est);
+  const fs::path out = test::temp_path("out");
+  const RunResult r = run_eval(std::string("--gt ") + dataset.string() + " --est " + est_file.string() + " --align se3 -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string());
+  EXPECT_EQ(y["inputs"]["gt_format"].as<std::string>(), "tumvi_mocap");
+  EXPECT_EQ(y["inputs"]["est_format"].as<std::string>(), "euroc_ground_truth");
+  EXPECT_TRUE(y["nees"].IsNull());
+  // Exact data printed with %.17g: the fit is exact to ~1e-15; 1e-9 as in the alignment tests.
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(y["alignment"]["R"][i][j].as<double>(), R0(i, j), 1e-9);
+    EXPECT_NEAR(y["alignment"]["t_m"][i].as<double>(), t0[i], 1e-9);
+  }
+  EXPECT_LT(y["ate"]["translation_m"]["max"].as<double>(), 1e-9);
+  EXPECT_LT(y["ate"]["rotation_deg"]["max"].as<double>(), 1e-9);
+  // Default RPE lengths: 10–50 % of the travelled length, 2 significant digits.
+  const auto expected = default_rpe_lengths(y["trajectory_length_m"].as<double>());
+  ASSERT_EQ(y["rpe"].size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(y["rpe"][i]["length_m"].as<double>(), expected[i]);
+  EXPECT_FALSE(fs::exists(out / "nees.png"));
+}
+
+TEST(CliEval, BadFlagsExitWith2AndSayWhy) {
+  const fs::path f = test::temp_path("t.tum");
+  test::write_text(f, "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n3 1 1 0 0 0 0 1\n");
+  const std::string io = std::string(" --gt ") + f.string() + " --est " + f.string() + " -o " + test::temp_path("out").string();
+  const std::pair<std::string, const char*> cases[] = {
+      {io + " --frobnicate", "unknown option '--frobnicate'"},
+      {io + " --align SE3", "unknown alignment 'SE3' (expected se3, sim3, posyaw or none)"},
+      {io + " --max-dt -0.1", "--max-dt (seconds): expected a positive number, got '-0.1'"},
+      {io + " --rpe-lengths 1,,2", "--rpe-lengths (comma-separated lengths in metres): expected a positive number, got ''"},
+      {io + " --max-dt", "option --max-dt needs a value"},
+      {std::string("--gt ") + f.string() + " -o x", "eval needs --gt PATH, --est PATH and -o OUTDIR"},
+      {io + " extra", "unexpected argument 'extra'"},
+  };
+  for (const auto& [args, message] : cases) {
+    const RunResult r = run_eval(args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(std::string("spherebench eval: error: ") + message), std::string::npos)
+        << args << "\n" << r.err;
+  }
+}
+
+TEST(CliEval, BadFilesExitWith2NamingFileAndLine) {
+  const fs::path gt = test::temp_path("gt.tum"), bad = test::temp_path("bad.tum");
+  test::write_text(gt, "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n3 1 1 0 0 0 0 1\n");
+  test::write_text(bad, "# t x y z qx qy qz qw\n1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n");
+  const std::string out = std::string(" -o ") + test::temp_path("out").string();
+  RunResult r = run_eval(std::string("--gt ") + gt.string() + " --est " + bad.string() + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(bad.string() + ": line 3: expected 8 space-separated fields"), std::string::npos) << r.err;
+  r = run_eval(std::string("--gt ") + test::temp_path("absent.csv").string() + " --est " + gt.string() + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("absent.csv: file not found"), std::string::npos) << r.err;
+  // Times that never meet.
+  const fs::path later = test::temp_path("later.tum");
+  test::write_text(later, "100 0 0 0 0 0 0 1\n101 1 0 0 0 0 0 1\n102 1 1 0 0 0 0 1\n");
+  r = run_eval(std::string("--gt ") + gt.string() + " --est " + later.string() + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no estimate pose has a ground-truth pose within 0.02 s"), std::string::npos) << r.err;
+  // A covariance file of another run.
+  const fs::path cov = test::temp_path("cov.csv");
+  write_pose_covariance_csv(cov, {PoseCovariance{999, Mat6::Identity()}});
+  r = run_eval(std::string("--gt ") + gt.string() + " --est " + gt.string() + " --covariance " + cov.string() + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no covariance timestamp equals the timestamp of a matched estimate pose"), std::string::npos)
+      << r.err;
+}
+
+TEST(CliEval, RealEurocRecomputedTruthAgainstOriginalAslTruth) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  // ../shared/data/README.md: the vicon2gt ground truth differs from the original ASL one by a
+  // near-constant ~4.3 cm position offset (another reference point). Without alignment the ATE is
+  // that offset; a rigid alignment cannot remove a body-frame lever arm, so it stays centimetres.
+  const fs::path data = test::shared_dir() / "data" / "euroc_v101_micro";
+  const std::string args = std::string("--est ") + data.string() + " --gt " +
+                           (data / "extras" / "V1_01_easy_original_groundtruth.tum.txt").string() + " -o ";
+  const fs::path out_none = test::temp_path("none"), out_se3 = test::temp_path("se3");
+  RunResult r = run_eval(args + out_none.string() + " --align none");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node none = YAML::LoadFile((out_none / "eval.yaml").string());
+  r = run_eval(args + out_se3.string() + " --align se3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node se3 = YAML::LoadFile((out_se3 / "eval.yaml").string());
+  // 2895 estimate poses at 20 Hz over 145 s; the 200 Hz original starts 1.04 s later.
+  EXPECT_EQ(none["poses"]["est"].as<int>(), 2895);
+  EXPECT_EQ(none["poses"]["gt"].as<int>(), 28712);
+  EXPECT_GT(none["poses"]["matched"].as<int>(), 2800);
+  const double ate_none = none["ate"]["translation_m"]["rmse"].as<double>();
+  const double ate_se3 = se3["ate"]["translation_m"]["rmse"].as<double>();
+  EXPECT_NEAR(ate_none, 0.043, 0.003);
+  EXPECT_LT(ate_se3, ate_none);  // se3 is optimal over a superset of `none`
+  EXPECT_GT(ate_se3, 0.02);
+  std::printf("[ figures  ] EuRoC V1_01 vicon2gt vs original ASL truth: %d matched, ATE none %.4f m / %.3f deg, "
+              "se3 %.4f m / %.3f deg\n",
+              none["poses"]["matched"].as<int>(), ate_none, none["ate"]["rotation_deg"]["rmse"].as<double>(), ate_se3,
+              se3["ate"]["rotation_deg"]["rmse"].as<double>());
+}
+
+}  // namespace
+}  // namespace sb::eval

@@ -1,0 +1,165 @@
+// `spherebench vio --truth-features` end to end: a short sequence rendered by the real simulator
+// (MuJoCo + OSMesa, the default scenario shortened), the filter on its truth tracks with pixel
+// noise, the files it writes and their figures, determinism, and its errors for bad input.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/scenario.h"
+#include "sim/sequence_generator.h"
+
+namespace sb {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path test_path(const std::string& what) {
+  return fs::path(::testing::TempDir()) /
+         ("sb_cli_vio_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + what);
+}
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+int run(const std::string& args, std::string* err = nullptr) {
+  const std::string log = test_path("stderr.txt").string();
+  const int status = std::system((std::string(SPHEREBENCH_BIN) + " vio " + args + " >/dev/null 2>" + log).c_str());
+  if (err) *err = read(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The default scenario shortened to 1.2 s at rest + 2 s of motion (65 frames × 4 cameras),
+// generated once for the suite.
+class CliVio : public ::testing::Test {
+ protected:
+  static fs::path sequence() {
+    static const fs::path dir = [] {
+      const fs::path root = fs::path(SPHEREBENCH_RIGS_DIR).parent_path();
+      std::string text = read(root / "scenarios" / "seeker_omni4_room.yaml");
+      auto set = [&](const std::string& key, const std::string& value) {
+        const std::size_t at = text.find(key + ":");
+        const std::size_t end = text.find_first_of("#\n", at);
+        text.replace(at, end - at, key + ": " + value + " ");
+      };
+      set("duration_s", "2.0");
+      set("static_start_s", "1.2");
+      const fs::path base = fs::path(::testing::TempDir()) / ("sb_cli_vio_sequence_" + std::to_string(getpid()));
+      fs::remove_all(base);
+      fs::create_directories(base);
+      std::ofstream(base / "scenario.yaml") << text;
+      sim::ScenarioDirs dirs;
+      dirs.rigs_dir = SPHEREBENCH_RIGS_DIR;
+      dirs.models_dir = root / "models";
+      sim::generate_sequence(sim::load_scenario(base / "scenario.yaml", dirs), base / "seq", "test");
+      return base / "seq";
+    }();
+    return dir;
+  }
+};
+
+TEST_F(CliVio, HelpDescribesTheOutputs) {
+  const std::string out = test_path("help.txt").string();
+  const int status = std::system((std::string(SPHEREBENCH_BIN) + " vio --help >" + out).c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const std::string text = read(out);
+  for (const char* s : {"--truth-features", "--pixel-sigma", "--seed", "trajectory.tum", "nees.csv", "vio.yaml"}) {
+    EXPECT_NE(text.find(s), std::string::npos) << s;
+  }
+}
+
+TEST_F(CliVio, TruthFeatureRunWritesEveryOutputAndTracksTheTruth) {
+  const fs::path out = test_path("out");
+  fs::remove_all(out);
+  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet -o " + out.string()), 0);
+  for (const char* f : {"trajectory.tum", "pose_covariance.csv", "covariance_diag.csv", "nees.csv", "vio.yaml",
+                        "eval/eval.yaml", "eval/errors.csv", "eval/trajectory_xy.png", "eval/nees.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  }
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["frames"].as<int>(), 65);
+  const double ate = y["ate_rmse_m"].as<double>();
+  std::printf("[ figures ] 3.2 s default-rig sequence, 1 px: ATE %.4f m, mean NEES orientation %.2f position %.2f, "
+              "%d landmark updates, %.2f ms/frame median\n",
+              ate, y["mean_nees"]["orientation"].as<double>(), y["mean_nees"]["position"].as<double>(),
+              y["stats"]["landmarks_used"].as<int>(), y["time_per_frame_ms"]["median"].as<double>());
+  // From truth, 2 s of motion with four fisheyes and ~1000 tracked landmarks at 1 px: millimetres;
+  // 1 cm would already mean a broken update.
+  EXPECT_LT(ate, 0.01);
+  EXPECT_GT(y["stats"]["landmarks_used"].as<int>(), 1000);
+  // One row per frame in the per-frame files (plus the header line).
+  std::istringstream nees(read(out / "nees.csv"));
+  int rows = 0;
+  for (std::string line; std::getline(nees, line);) rows += line.empty() || line[0] == '#' ? 0 : 1;
+  EXPECT_EQ(rows, 65);
+}
+
+TEST_F(CliVio, SameSeedGivesTheSameBytesAndAnotherSeedDoesNot) {
+  const fs::path a = test_path("a"), b = test_path("b"), c = test_path("c");
+  for (const fs::path& p : {a, b, c}) fs::remove_all(p);
+  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --seed 7 -o " + a.string()), 0);
+  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --seed 7 -o " + b.string()), 0);
+  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --seed 8 -o " + c.string()), 0);
+  EXPECT_EQ(read(a / "trajectory.tum"), read(b / "trajectory.tum"));
+  EXPECT_EQ(read(a / "pose_covariance.csv"), read(b / "pose_covariance.csv"));
+  EXPECT_NE(read(a / "trajectory.tum"), read(c / "trajectory.tum"));
+}
+
+TEST_F(CliVio, StaticInitialisationFromTheRestingStartWorks) {
+  const fs::path out = test_path("static");
+  fs::remove_all(out);
+  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --init static -o " + out.string()), 0);
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  // Gravity from 1 s at rest, yaw and position fixed by the first pose; the unknown accelerometer
+  // bias tilts the start by ~b/g: a few centimetres over 3 s at most.
+  EXPECT_LT(y["ate_rmse_m"].as<double>(), 0.05);
+}
+
+TEST_F(CliVio, WithoutTruthFeaturesItSaysTheFrontEndIsLaterWork) {
+  std::string err;
+  // Checked before anything is read: any folder name will do.
+  EXPECT_EQ(run(test_path("no_sequence").string() + " -o " + test_path("x").string(), &err), 2);
+  EXPECT_NE(err.find("only --truth-features is implemented"), std::string::npos) << err;
+}
+
+TEST_F(CliVio, MissingTracksNameTheFile) {
+  const fs::path copy = test_path("seq_without_tracks");
+  fs::remove_all(copy);
+  fs::create_directories(copy);
+  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  fs::remove(copy / "mav0" / "cam2" / "tracks.csv");
+  std::string err;
+  EXPECT_EQ(run(copy.string() + " --truth-features -o " + test_path("x").string(), &err), 2);
+  EXPECT_NE(err.find("cam2/tracks.csv"), std::string::npos) << err;
+}
+
+TEST_F(CliVio, MissingSequenceFolderIsNamed) {
+  std::string err;
+  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features -o " + test_path("x").string(), &err), 2);
+  EXPECT_NE(err.find("no such sequence folder"), std::string::npos) << err;
+}
+
+TEST_F(CliVio, BadFlagValuesAreErrors) {
+  // Flags are checked before the sequence is read.
+  std::string err;
+  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features --pixel-sigma -1 -o " + test_path("x").string(), &err), 2);
+  EXPECT_NE(err.find("--pixel-sigma"), std::string::npos) << err;
+  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features --init moving -o " + test_path("x").string(), &err), 2);
+  EXPECT_NE(err.find("--init: expected truth or static"), std::string::npos) << err;
+  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features --set eskf.policy=sometimes -o " + test_path("x").string(),
+                &err),
+            2);
+  EXPECT_NE(err.find("eskf.policy"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace sb
