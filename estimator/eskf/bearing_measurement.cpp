@@ -28,14 +28,7 @@ bool make_bearing_observation(const Camera& camera, int cam, const Vec2& uv_px, 
   out->z_cam = b.normalized();
   out->cov_z = sigma_px * sigma_px * J * J.transpose();
   out->sigma_rad = std::sqrt(0.5 * out->cov_z.trace());
-  if (!(out->sigma_rad > 0.0) || !std::isfinite(out->sigma_rad)) return false;
-  const Eigen::LLT<Mat3> llt3(out->cov_z + out->sigma_rad * out->sigma_rad * out->z_cam * out->z_cam.transpose());
-  const Mat32 B = tangent_basis(out->z_cam);
-  const Eigen::LLT<Mat2> llt2(B.transpose() * out->cov_z * B);
-  if (llt3.info() != Eigen::Success || llt2.info() != Eigen::Success) return false;
-  out->whiten_3d = llt3.matrixL().solve(Mat3::Identity());
-  out->whiten_2d = llt2.matrixL().solve(B.transpose());
-  return true;
+  return out->sigma_rad > 0.0 && std::isfinite(out->sigma_rad);
 }
 
 bool predict_point_cam(const Mat3& R_wb, const Vec3& p_wb, const Transform& T_bc, const Vec3& p_world,
@@ -100,16 +93,25 @@ bool whitened_residual(const BearingObservation& obs, ResidualForm form, const M
   out->r.setZero();
   out->H_pose.setZero();
   out->H_point.setZero();
+  // Whitening by the inverse Cholesky factor of R (a small triangular inverse, then plain
+  // fixed-size products).
   if (form == ResidualForm::tangent_2d) {
+    const Mat32 B = tangent_basis(obs.z_cam);
+    const Eigen::LLT<Mat2> llt(B.transpose() * obs.cov_z * B);
+    if (llt.info() != Eigen::Success) return false;
+    const Mat23 Wt = llt.matrixL().solve(Mat2::Identity()) * B.transpose();
     out->rows = 2;
-    out->r.head<2>().noalias() = obs.whiten_2d * r3;
-    out->H_pose.topRows<2>().noalias() = obs.whiten_2d * Hp;
-    out->H_point.topRows<2>().noalias() = obs.whiten_2d * JR_cw;
+    out->r.head<2>().noalias() = Wt * r3;
+    out->H_pose.topRows<2>().noalias() = Wt * Hp;
+    out->H_point.topRows<2>().noalias() = Wt * JR_cw;
   } else {
+    const Eigen::LLT<Mat3> llt(obs.cov_z + obs.sigma_rad * obs.sigma_rad * obs.z_cam * obs.z_cam.transpose());
+    if (llt.info() != Eigen::Success) return false;
+    const Mat3 Wt = llt.matrixL().solve(Mat3::Identity());
     out->rows = 3;
-    out->r.noalias() = obs.whiten_3d * r3;
-    out->H_pose.noalias() = obs.whiten_3d * Hp;
-    out->H_point.noalias() = obs.whiten_3d * JR_cw;
+    out->r.noalias() = Wt * r3;
+    out->H_pose.noalias() = Wt * Hp;
+    out->H_point.noalias() = Wt * JR_cw;
   }
   // The angle between z and ẑ, as the chord |z − ẑ| (equal to the angle to 1e-4 relative below 3°,
   // and monotonic in it everywhere).

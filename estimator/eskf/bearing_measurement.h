@@ -37,10 +37,6 @@ struct BearingObservation {
   Vec3 z_cam = Vec3::UnitZ();       // unit bearing
   Mat3 cov_z = Mat3::Zero();        // Σ_z = J_u Σ_uv J_uᵀ (rank 2)
   double sigma_rad = 0.0;           // √(tr Σ_z / 2): the mean angular σ of this observation
-  // Whitening of the residual, fixed once per observation: R = L Lᵀ → L⁻¹ (3-D form), and
-  // L₂⁻¹ Bᵀ with Bᵀ Σ_z B = L₂ L₂ᵀ (tangent form).
-  Mat3 whiten_3d = Mat3::Identity();
-  Mat23 whiten_2d = Mat23::Zero();
 };
 
 // False when the pixel does not lift through the model (outside its domain or the image).

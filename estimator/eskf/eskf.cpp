@@ -253,8 +253,7 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
       }
       continue;
     }
-    A += e.A_reduced;
-    b += e.b_reduced;
+    accumulate(e, &A, &b);
     result.observations_used += static_cast<int>(used.size());
     ++accepted_count;
     accepted_obs.push_back(std::move(used));

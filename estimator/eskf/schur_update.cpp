@@ -1,6 +1,7 @@
 #include "eskf/schur_update.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -8,8 +9,16 @@
 namespace sb::eskf {
 
 bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLandmark* out) {
-  const int n = kCloneDim * num_clones;
-  // Accumulated straight into *out, whose matrices keep their storage between calls.
+  // The clones it is seen in, and each slot's compact block.
+  out->slots.assign(sys.clone.begin(), sys.clone.end());
+  std::sort(out->slots.begin(), out->slots.end());
+  out->slots.erase(std::unique(out->slots.begin(), out->slots.end()), out->slots.end());
+  if (!out->slots.empty() && (out->slots.front() < 0 || out->slots.back() >= num_clones)) return false;
+  constexpr int kMaxClones = 64;
+  if (num_clones > kMaxClones) throw std::invalid_argument("eliminate_landmark: at most 64 clones");
+  int block[kMaxClones];
+  for (std::size_t k = 0; k < out->slots.size(); ++k) block[out->slots[k]] = static_cast<int>(k);
+  const int n = kCloneDim * static_cast<int>(out->slots.size());
   MatX& A = out->A_reduced;
   VecX& b = out->b_reduced;
   MatX& W = out->W;
@@ -22,7 +31,7 @@ bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLan
   int observations = 0;
   for (std::size_t i = 0; i < sys.rows.size(); ++i) {
     const WhitenedResidual& w = sys.rows[i];
-    const int c = kCloneDim * sys.clone[i];
+    const int c = kCloneDim * block[sys.clone[i]];
     const auto r = w.r.head(w.rows);
     const auto Hx = w.H_pose.topRows(w.rows);
     const auto Hl = w.H_point.topRows(w.rows);
@@ -49,19 +58,28 @@ bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLan
   A.noalias() -= WL * WL.transpose();
   b.noalias() -= WL * (L.transpose() * g);
   out->rr_reduced = rr - g.dot(out->V_inv * g);
-  out->slots.assign(sys.clone.begin(), sys.clone.end());
-  std::sort(out->slots.begin(), out->slots.end());
-  out->slots.erase(std::unique(out->slots.begin(), out->slots.end()), out->slots.end());
   out->dof = 2 * observations - 3;
   return true;
 }
 
-double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv, MatX* workspace) {
-  MatX local;
-  MatX& M = workspace ? *workspace : local;
-  M = P_cc_inv + e.A_reduced;  // positive definite: P_cc⁻¹ is, A'_j is semi-definite
-  const Eigen::LLT<Eigen::Ref<MatX>> llt(M);  // in place
-  return e.rr_reduced - e.b_reduced.dot(llt.solve(e.b_reduced));
+void accumulate(const EliminatedLandmark& e, MatX* A, VecX* b) {
+  const int k = static_cast<int>(e.slots.size());
+  for (int i = 0; i < k; ++i) {
+    const int si = kCloneDim * e.slots[static_cast<std::size_t>(i)];
+    b->segment<6>(si) += e.b_reduced.segment<6>(kCloneDim * i);
+    for (int j = 0; j < k; ++j) {
+      A->block<6, 6>(si, kCloneDim * e.slots[static_cast<std::size_t>(j)]) +=
+          e.A_reduced.block<6, 6>(kCloneDim * i, kCloneDim * j);
+    }
+  }
+}
+
+double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv) {
+  MatX M = P_cc_inv;
+  VecX b = VecX::Zero(P_cc_inv.rows());
+  accumulate(e, &M, &b);
+  const Eigen::LLT<MatX> llt(M);  // positive definite: P_cc⁻¹ is, A'_j is semi-definite
+  return e.rr_reduced - b.dot(llt.solve(b));
 }
 
 MatX gather_slots(const MatX& M, const std::vector<int>& slots) {
@@ -75,22 +93,11 @@ MatX gather_slots(const MatX& M, const std::vector<int>& slots) {
 }
 
 double landmark_chi2_on_slots(const EliminatedLandmark& e, const MatX& P_ss_inv, MatX* workspace) {
-  const int k = static_cast<int>(e.slots.size());
   MatX local;
   MatX& M = workspace ? *workspace : local;
-  M = P_ss_inv;
-  thread_local VecX b;
-  b.resize(kCloneDim * k);
-  for (int i = 0; i < k; ++i) {
-    const int si = kCloneDim * e.slots[static_cast<std::size_t>(i)];
-    b.segment<6>(kCloneDim * i) = e.b_reduced.segment<6>(si);
-    for (int j = 0; j < k; ++j) {
-      M.block<6, 6>(kCloneDim * i, kCloneDim * j) +=
-          e.A_reduced.block<6, 6>(si, kCloneDim * e.slots[static_cast<std::size_t>(j)]);
-    }
-  }
-  const Eigen::LLT<Eigen::Ref<MatX>> llt(M);
-  return e.rr_reduced - b.dot(llt.solve(b));
+  M = P_ss_inv + e.A_reduced;
+  const Eigen::LLT<Eigen::Ref<MatX>> llt(M);  // in place
+  return e.rr_reduced - e.b_reduced.dot(llt.solve(e.b_reduced));
 }
 
 EquivalentMeasurement equivalent_measurement(const MatX& A, const VecX& b, double rel_eps) {
@@ -138,15 +145,16 @@ VecX joseph_update(const EquivalentMeasurement& m, int col_offset, MatX* P_ptr) 
 
 void back_substitute(const EliminatedLandmark& e, const VecX& dx_clones, const MatX& P_cc, Vec3* p_world,
                      Mat3* cov_world) {
-  const Vec3 dl = e.V_inv * (e.g - e.W.transpose() * dx_clones);
-  *p_world = e.p_world + dl;
-  // W is zero outside the landmark's clones: the covariance term needs only their block of P_cc.
   const int k = static_cast<int>(e.slots.size());
-  thread_local Eigen::Matrix<double, Eigen::Dynamic, 3> WVi;
-  WVi.resize(kCloneDim * k, 3);
+  Vec3 Wt_dx = Vec3::Zero();
   for (int i = 0; i < k; ++i) {
-    WVi.middleRows<6>(kCloneDim * i) = e.W.middleRows<6>(kCloneDim * e.slots[static_cast<std::size_t>(i)]) * e.V_inv;
+    Wt_dx.noalias() += e.W.middleRows<6>(kCloneDim * i).transpose() *
+                       dx_clones.segment<6>(kCloneDim * e.slots[static_cast<std::size_t>(i)]);
   }
+  *p_world = e.p_world + e.V_inv * (e.g - Wt_dx);
+  // Σ_l = V⁻¹ + V⁻¹ Wᵀ P_SS W V⁻¹ over the landmark's own clones.
+  thread_local Eigen::Matrix<double, Eigen::Dynamic, 3> WVi;
+  WVi.noalias() = e.W * e.V_inv;
   Mat3 cov = e.V_inv;
   for (int i = 0; i < k; ++i) {
     for (int j = 0; j < k; ++j) {

@@ -35,30 +35,32 @@ struct LandmarkSystem {
   Mat3 prior_information = Mat3::Zero();  // Λ₀ at p_world (zero: a flat prior)
 };
 
-// The reduced blocks of one landmark.
+// The reduced blocks of one landmark, in the compact coordinates of the clones it is observed in:
+// slot i of the window is block k where slots[k] == i (A', b', W vanish outside those clones).
 struct EliminatedLandmark {
   int id = 0;
   Vec3 p_world = Vec3::Zero();
+  std::vector<int> slots;  // the window slots it is observed in, sorted
   Mat3 V_inv = Mat3::Zero();
-  MatX W;             // 6N × 3
+  MatX W;             // 6|S| × 3
   Vec3 g = Vec3::Zero();
-  MatX A_reduced;     // 6N × 6N: A_j − W V⁻¹ Wᵀ
-  VecX b_reduced;     // 6N: b_j − W V⁻¹ g
+  MatX A_reduced;     // 6|S| × 6|S|: A_j − W V⁻¹ Wᵀ
+  VecX b_reduced;     // 6|S|: b_j − W V⁻¹ g
   double rr_reduced = 0.0;  // rᵀr − gᵀV⁻¹g
   int dof = 0;        // 2·observations − 3
-  std::vector<int> slots;  // the clones it is observed in (sorted): A', b', W vanish outside them
 };
 
-// Reduces one landmark over a window of `num_clones`; false when V is not invertible (the rows
-// do not fix the point: no parallax).
+// Reduces one landmark (its rows name window slots < num_clones); false when V is not
+// invertible (the rows do not fix the point: no parallax). *out's matrices keep their storage.
 bool eliminate_landmark(const LandmarkSystem& sys, int num_clones, EliminatedLandmark* out);
+// A' += A'_j and b' += b'_j in window coordinates (6N).
+void accumulate(const EliminatedLandmark& e, MatX* A, VecX* b);
 
-// χ²_j of an eliminated landmark against the clones' prior covariance, given P_cc⁻¹; `workspace`
-// (any size; resized once) avoids an allocation per landmark.
-double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv, MatX* workspace = nullptr);
+// χ²_j of an eliminated landmark against the clones' prior covariance, given P_cc⁻¹ (6N).
+double landmark_chi2(const EliminatedLandmark& e, const MatX& P_cc_inv);
 // The same, exactly, from the marginal covariance of the landmark's own clones only: P_ss_inv is
-// the inverse of P_cc restricted to e.slots (A'_j is zero outside them, and the marginal is all the
-// gate needs), so the system is 6|S| instead of 6N.
+// the inverse of P_cc restricted to e.slots (A'_j is zero outside them, and the marginal is all
+// the gate needs), so the system is 6|S|. `workspace` avoids an allocation per landmark.
 double landmark_chi2_on_slots(const EliminatedLandmark& e, const MatX& P_ss_inv, MatX* workspace = nullptr);
 // Gathers the rows/columns of `slots` (6 each) from a clone-space matrix.
 MatX gather_slots(const MatX& M, const std::vector<int>& slots);

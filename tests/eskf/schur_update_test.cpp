@@ -89,8 +89,7 @@ SchurResult schur(const Problem& pr, double rel_eps) {
   for (const LandmarkSystem& s : pr.systems) {
     EliminatedLandmark e;
     EXPECT_TRUE(eliminate_landmark(s, kClones, &e));
-    A += e.A_reduced;
-    b += e.b_reduced;
+    accumulate(e, &A, &b);
     eliminated.push_back(e);
   }
   SchurResult out;
@@ -188,7 +187,8 @@ TEST(SchurUpdate, VisionOnlyInformationHasTheSixDimensionalGaugeNullSpace) {
   for (const LandmarkSystem& sys : pr.systems) {
     EliminatedLandmark e;
     ASSERT_TRUE(eliminate_landmark(sys, kClones, &e));
-    A += e.A_reduced;
+    VecX unused = VecX::Zero(kCloneDim * kClones);
+    accumulate(e, &A, &unused);
   }
   const Eigen::SelfAdjointEigenSolver<MatX> eig(A);
   const VecX& l = eig.eigenvalues();

@@ -167,8 +167,7 @@ void BM_SchurUpdate(benchmark::State& state) {
     VecX b = VecX::Zero(nx);
     for (std::size_t j = 0; j < pr.systems.size(); ++j) {
       eliminate_landmark(pr.systems[j], 4, &e[j]);
-      A += e[j].A_reduced;
-      b += e[j].b_reduced;
+      accumulate(e[j], &A, &b);
     }
     MatX P = pr.P;
     const VecX dx = joseph_update(equivalent_measurement(A, b), kImuDim, &P);
