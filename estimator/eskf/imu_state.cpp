@@ -4,6 +4,17 @@
 
 namespace sb::eskf {
 
+ImuState imu_state_from(const GroundTruthState& g) {
+  ImuState x;
+  x.t_ns = g.t_ns;
+  x.R_world_body = g.q_world_body.normalized().toRotationMatrix();
+  x.p_world = g.p_world;
+  x.v_world = g.v_world;
+  x.accel_bias = g.accel_bias;
+  x.gyro_bias = g.gyro_bias;
+  return x;
+}
+
 ImuState boxplus(const ImuState& x, const Vec15& dx) {
   ImuState y = x;
   y.R_world_body = x.R_world_body * so3_exp(dx.segment<3>(kTheta));

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "common/types.h"
+#include "io/euroc_csv.h"
 
 namespace sb::eskf {
 
@@ -29,6 +30,9 @@ struct ImuState {
   Vec3 accel_bias = Vec3::Zero();
   Vec3 gyro_bias = Vec3::Zero();
 };
+
+// The state of a ground-truth row (EuRoC state_groundtruth_estimate0 / the simulator's truth).
+ImuState imu_state_from(const GroundTruthState& truth);
 
 // x ⊞ δx for the IMU part (δx in the order above).
 ImuState boxplus(const ImuState& x, const Vec15& dx);

@@ -108,16 +108,7 @@ TEST(ImuPropagator, SampleCovarianceOfNoisyRunsMatchesThePropagatedCovariance) {
     ImuBuffer buffer;
     for (const sim::ImuRecord& r : synth.generate(0, t_end + 20'000'000)) buffer.add(r.measured);
     const GroundTruthState g0 = synth.ground_truth_at(0), g1 = synth.ground_truth_at(t_end);
-    auto state = [](const GroundTruthState& g) {
-      ImuState x;
-      x.t_ns = g.t_ns;
-      x.R_world_body = g.q_world_body.normalized().toRotationMatrix();
-      x.p_world = g.p_world;
-      x.v_world = g.v_world;
-      x.accel_bias = g.accel_bias;
-      x.gyro_bias = g.gyro_bias;
-      return x;
-    };
+    const auto state = [](const GroundTruthState& g) { return imu_state_from(g); };
     Mat15 Phi;
     const ImuState x = propagator.propagate(state(g0), buffer, t_end, run == 0 ? &Phi : nullptr, run == 0 ? &P : nullptr);
     errors.push_back(boxminus(state(g1), x));

@@ -49,14 +49,8 @@ struct TruthVio {
   std::vector<TruthVioFrame> frames;
 
   eskf::ImuState truth_at(TimeNs t_ns) const {
-    const GroundTruthState g = synth->ground_truth_at(t_ns);
-    eskf::ImuState x;
+    eskf::ImuState x = eskf::imu_state_from(synth->ground_truth_at(t_ns));
     x.t_ns = t_ns;
-    x.R_world_body = g.q_world_body.normalized().toRotationMatrix();
-    x.p_world = g.p_world;
-    x.v_world = g.v_world;
-    x.accel_bias = g.accel_bias;
-    x.gyro_bias = g.gyro_bias;
     return x;
   }
 };
