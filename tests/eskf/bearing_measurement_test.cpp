@@ -109,10 +109,12 @@ void check_jacobians(ResidualForm form) {
   EXPECT_LT(worst, 1e-6);        // issue 5 §9: relative 1e-6
 }
 
-TEST(BearingMeasurement, JacobiansMatchNumericalDifferentiationIn3d) { check_jacobians(ResidualForm::bearing_3d); }
+TEST(BearingMeasurement, JacobiansMatchNumericalDifferentiationIn3d) {
+  EXPECT_NO_FATAL_FAILURE(check_jacobians(ResidualForm::bearing_3d));
+}
 
 TEST(BearingMeasurement, JacobiansMatchNumericalDifferentiationInTheTangentPlane) {
-  check_jacobians(ResidualForm::tangent_2d);
+  EXPECT_NO_FATAL_FAILURE(check_jacobians(ResidualForm::tangent_2d));
 }
 
 TEST(BearingMeasurement, PinholeCentrePixelHasSigmaOverFocalLength) {
@@ -181,10 +183,12 @@ void check_whitened_chi2(ResidualForm form) {
   EXPECT_NEAR(mean, 2.0, 0.05);
 }
 
-TEST(BearingMeasurement, WhitenedNoiseIsChiSquareWithTwoDofIn3d) { check_whitened_chi2(ResidualForm::bearing_3d); }
+TEST(BearingMeasurement, WhitenedNoiseIsChiSquareWithTwoDofIn3d) {
+  EXPECT_NO_FATAL_FAILURE(check_whitened_chi2(ResidualForm::bearing_3d));
+}
 
 TEST(BearingMeasurement, WhitenedNoiseIsChiSquareWithTwoDofInTheTangentPlane) {
-  check_whitened_chi2(ResidualForm::tangent_2d);
+  EXPECT_NO_FATAL_FAILURE(check_whitened_chi2(ResidualForm::tangent_2d));
 }
 
 }  // namespace

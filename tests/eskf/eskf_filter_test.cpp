@@ -49,9 +49,15 @@ void check_zero_noise(const std::string& preset) {
   EXPECT_LT(e_on.pos_m, 10.0 * e_off.pos_m + 1e-6);
 }
 
-TEST(EskfClosedLoop, ZeroNoiseStaysAtTruthForEurocStereo) { check_zero_noise("euroc_stereo"); }
-TEST(EskfClosedLoop, ZeroNoiseStaysAtTruthForSeekerOmni4) { check_zero_noise("seeker_omni4"); }
-TEST(EskfClosedLoop, ZeroNoiseStaysAtTruthForHeteroMix) { check_zero_noise("hetero_mix"); }
+TEST(EskfClosedLoop, ZeroNoiseStaysAtTruthForEurocStereo) {
+  EXPECT_NO_FATAL_FAILURE(check_zero_noise("euroc_stereo"));
+}
+TEST(EskfClosedLoop, ZeroNoiseStaysAtTruthForSeekerOmni4) {
+  EXPECT_NO_FATAL_FAILURE(check_zero_noise("seeker_omni4"));
+}
+TEST(EskfClosedLoop, ZeroNoiseStaysAtTruthForHeteroMix) {
+  EXPECT_NO_FATAL_FAILURE(check_zero_noise("hetero_mix"));
+}
 
 struct MonteCarlo {
   double nees_theta = 0.0, nees_pos = 0.0, nees_full = 0.0;  // time averages of the run averages

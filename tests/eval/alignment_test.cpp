@@ -50,19 +50,19 @@ void expect_recovers(const Case& c, AlignMode mode, const Mat3& R0, const Vec3& 
 TEST(Alignment, Se3RecoversAppliedRotationAndTranslation) {
   const Mat3 R0 = test::rot_z(0.7) * test::rot_y(-0.3) * test::rot_x(0.2);
   const Vec3 t0(4.0, -2.0, 1.5);
-  expect_recovers(make_case(R0, t0, 1.0), AlignMode::se3, R0, t0, 1.0);
+  EXPECT_NO_FATAL_FAILURE(expect_recovers(make_case(R0, t0, 1.0), AlignMode::se3, R0, t0, 1.0));
 }
 
 TEST(Alignment, Sim3RecoversAppliedRotationTranslationAndScale) {
   const Mat3 R0 = test::rot_x(-1.2) * test::rot_z(2.5);
   const Vec3 t0(-3.0, 0.5, 7.0);
-  expect_recovers(make_case(R0, t0, 2.5), AlignMode::sim3, R0, t0, 2.5);
+  EXPECT_NO_FATAL_FAILURE(expect_recovers(make_case(R0, t0, 2.5), AlignMode::sim3, R0, t0, 2.5));
 }
 
 TEST(Alignment, PosYawRecoversAppliedYawAndTranslation) {
   const Mat3 R0 = test::rot_z(-2.1);
   const Vec3 t0(1.0, 2.0, -0.5);
-  expect_recovers(make_case(R0, t0, 1.0), AlignMode::posyaw, R0, t0, 1.0);
+  EXPECT_NO_FATAL_FAILURE(expect_recovers(make_case(R0, t0, 1.0), AlignMode::posyaw, R0, t0, 1.0));
 }
 
 TEST(Alignment, NoisyEstimateAlignsCloseToTheAppliedTransform) {
