@@ -15,6 +15,8 @@ option(SPHEREBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SPHEREBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPHEREBENCH_WERROR "Treat warnings as errors" OFF)
 
+include(GNUInstallDirs)
+
 # Dependencies: Debian 12 packages only, found through find_package / pkg-config.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ccalib features2d)
@@ -23,8 +25,10 @@ if(NOT TARGET yaml-cpp::yaml-cpp)
   add_library(yaml-cpp::yaml-cpp ALIAS yaml-cpp)
 endif()
 find_package(Threads REQUIRED)
+find_package(CLI11 2.1 REQUIRED CONFIG)
 
-# Warnings and sanitizers are carried by an interface target linked PRIVATE, never global flags.
+# Warnings and sanitizers are carried by interface targets linked PRIVATE, never global flags; they
+# belong to this build only and are not part of the installed link interface.
 add_library(sb_warnings INTERFACE)
 target_compile_options(sb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${SPHEREBENCH_WERROR}>:-Werror>)
@@ -35,16 +39,44 @@ if(SPHEREBENCH_SANITIZE)
   target_link_options(sb_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Where the committed presets live; the CLI and tests resolve preset names against it.
+# One library of the layered architecture: target sb_<layer>, alias sb::<layer>, installed and
+# exported as SphereBench::<layer>. Its headers live under <this folder>/spherebench/<layer>/ and
+# are included as "spherebench/<layer>/...", in the source tree and once installed alike.
+function(sb_add_library layer)
+  add_library(sb_${layer} STATIC ${ARGN})
+  add_library(sb::${layer} ALIAS sb_${layer})
+  set_target_properties(sb_${layer} PROPERTIES EXPORT_NAME ${layer} OUTPUT_NAME spherebench_${layer}
+    POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(sb_${layer} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(sb_${layer} PRIVATE $<BUILD_INTERFACE:sb_warnings>
+    PUBLIC $<BUILD_INTERFACE:sb_sanitize>)
+  set_property(GLOBAL APPEND PROPERTY SB_LAYERS ${layer})
+  set_property(GLOBAL PROPERTY SB_LAYER_DIR_${layer} ${CMAKE_CURRENT_SOURCE_DIR}/spherebench/${layer})
+endfunction()
+
+# Data the programs read (rig presets, MuJoCo scenes, scenarios): installed under
+# share/spherebench/, and found at run time relative to the program (<bin>/../share/spherebench).
+# The build tree mirrors that layout with links back to the sources, so no path is compiled in.
+set(SPHEREBENCH_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/spherebench)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/${SPHEREBENCH_DATA_SUBDIR})
+foreach(data_dir rigs models scenarios)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${data_dir}
+    ${PROJECT_BINARY_DIR}/${SPHEREBENCH_DATA_SUBDIR}/${data_dir} SYMBOLIC)
+endforeach()
+# Tests and benchmarks are not installed; they read the sources' data and ../shared directly.
 set(SPHEREBENCH_RIGS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/rigs")
 set(SPHEREBENCH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
 
 add_subdirectory(estimator)
-if(SPHEREBENCH_BUILD_SIM)
-  add_subdirectory(sim)
-endif()
+add_subdirectory(sim)
 add_subdirectory(tools)
 if(SPHEREBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+include(tools/cmake/SphereBenchLayers.cmake)
+sb_check_layers()
+include(tools/cmake/SphereBenchInstall.cmake)

@@ -1,43 +1,52 @@
-# The estimator library: camera models, rigs and configuration now; panorama, triangulation and
-# the filter as they land. Depends only on Eigen, OpenCV and yaml-cpp — never MuJoCo or OSMesa.
-add_library(sb_estimator STATIC
-  camera/camera.cpp
-  config/yaml_reader.cpp
-  rig/kalibr_io.cpp
-  rig/euroc_io.cpp
-  rig/rig_presets.cpp
-  panorama/uspm.cpp
-  panorama/pano_stitcher.cpp
-  frontend/pano_features.cpp
-  panorama/inverse_depth_range.cpp
-  triangulation/triangulate.cpp
-  triangulation/cross_camera_matcher.cpp
-  io/euroc_images.cpp
-  config/estimator_config.cpp
-  io/euroc_csv.cpp
-  eval/text_table.cpp
-  eval/trajectory.cpp
-  eval/pose_covariance.cpp
-  eval/alignment.cpp
-  eval/chi2.cpp
-  eval/metrics.cpp
-  eval/plot.cpp
-  eval/evaluation.cpp
-  eval/eval_report.cpp
-  common/chi2.cpp
-  eskf/imu_state.cpp
-  eskf/imu_propagator.cpp
-  eskf/bearing_measurement.cpp
-  eskf/schur_update.cpp
-  eskf/landmark_triangulation.cpp
-  eskf/eskf.cpp
-  eskf/joint_update.cpp
-  eskf/static_init.cpp
-  vio/truth_feature_run.cpp
+# The estimator side: three libraries whose link lines are the layering, lowest first. None of them
+# depends on MuJoCo or OSMesa.
+#   sb::core  spherebench/core/  common types and records, geometry, camera models, rigs and their
+#                                calibration files, dataset and table readers, the YAML reader
+#   sb::eval  spherebench/eval/  trajectories, alignment, ATE/RPE/NEES, reports and plots
+#   sb::vio   spherebench/vio/   panorama, front-end features, triangulation, the ESKF, the runs
+#                                that drive them, and the estimator configuration above them all
+sb_add_library(core
+  spherebench/core/camera/camera.cpp
+  spherebench/core/common/chi2.cpp
+  spherebench/core/io/data_dirs.cpp
+  spherebench/core/io/euroc_csv.cpp
+  spherebench/core/io/euroc_images.cpp
+  spherebench/core/io/text_table.cpp
+  spherebench/core/io/yaml_reader.cpp
+  spherebench/core/rig/euroc_io.cpp
+  spherebench/core/rig/kalibr_io.cpp
+  spherebench/core/rig/rig_presets.cpp
 )
-add_library(sb::estimator ALIAS sb_estimator)
-target_include_directories(sb_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sb_estimator
-  PUBLIC Eigen3::Eigen yaml-cpp::yaml-cpp ${OpenCV_LIBS}
-  PRIVATE sb_warnings sb_sanitize)
-target_link_libraries(sb_estimator INTERFACE sb_sanitize)
+target_link_libraries(sb_core PUBLIC Eigen3::Eigen yaml-cpp::yaml-cpp ${OpenCV_LIBS})
+
+sb_add_library(eval
+  spherebench/eval/alignment.cpp
+  spherebench/eval/chi2.cpp
+  spherebench/eval/eval_report.cpp
+  spherebench/eval/evaluation.cpp
+  spherebench/eval/metrics.cpp
+  spherebench/eval/plot.cpp
+  spherebench/eval/pose_covariance.cpp
+  spherebench/eval/trajectory.cpp
+)
+target_link_libraries(sb_eval PUBLIC sb::core)
+
+sb_add_library(vio
+  spherebench/vio/config/estimator_config.cpp
+  spherebench/vio/eskf/bearing_measurement.cpp
+  spherebench/vio/eskf/eskf.cpp
+  spherebench/vio/eskf/imu_propagator.cpp
+  spherebench/vio/eskf/imu_state.cpp
+  spherebench/vio/eskf/joint_update.cpp
+  spherebench/vio/eskf/landmark_triangulation.cpp
+  spherebench/vio/eskf/schur_update.cpp
+  spherebench/vio/eskf/static_init.cpp
+  spherebench/vio/frontend/pano_features.cpp
+  spherebench/vio/panorama/inverse_depth_range.cpp
+  spherebench/vio/panorama/pano_stitcher.cpp
+  spherebench/vio/panorama/uspm.cpp
+  spherebench/vio/pipeline/truth_feature_run.cpp
+  spherebench/vio/triangulation/cross_camera_matcher.cpp
+  spherebench/vio/triangulation/triangulate.cpp
+)
+target_link_libraries(sb_vio PUBLIC sb::eval sb::core)

@@ -1,26 +1,38 @@
-# The simulator: MuJoCo scenes rendered off-screen through OSMesa. Uses the estimator's camera
-# models (the same code, not a copy).
-find_package(mujoco 2.2 REQUIRED CONFIG)
-find_package(PkgConfig REQUIRED)
-find_package(ZLIB REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-
-add_library(sb_sim STATIC
-  osmesa_context.cpp
-  procedural_texture.cpp
-  mj_scene.cpp
-  face_renderer.cpp
-  camera_renderer.cpp
-  landmarks.cpp
-  sequence_generator.cpp
-  scenario.cpp
-  dataset_writer.cpp
-  png_encoder.cpp
-  trajectory.cpp
-  imu_synth.cpp
+# The simulator side, lowest first:
+#   sb::motion  spherebench/motion/  trajectories and IMU synthesis (Eigen and sb::core only; always
+#                                    built, since the filter's tests drive it with exact motion)
+#   sb::render  spherebench/render/  OSMesa context, MuJoCo scene, face and camera renderers,
+#                                    landmark visibility
+#   sb::sim     spherebench/sim/     scenario files, sequence generation, the EuRoC/Kalibr writer
+sb_add_library(motion
+  spherebench/motion/imu_synth.cpp
+  spherebench/motion/trajectory.cpp
 )
-add_library(sb::sim ALIAS sb_sim)
-target_include_directories(sb_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(sb_sim
-  PUBLIC sb::estimator mujoco::mujoco PkgConfig::OSMESA Threads::Threads
-  PRIVATE ZLIB::ZLIB sb_warnings sb_sanitize)
+target_link_libraries(sb_motion PUBLIC sb::core)
+
+if(SPHEREBENCH_BUILD_SIM)
+  find_package(mujoco 2.2 REQUIRED CONFIG)
+  find_package(PkgConfig REQUIRED)
+  find_package(ZLIB REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+  sb_add_library(render
+    spherebench/render/camera_renderer.cpp
+    spherebench/render/face_renderer.cpp
+    spherebench/render/landmarks.cpp
+    spherebench/render/mj_scene.cpp
+    spherebench/render/osmesa_context.cpp
+    spherebench/render/procedural_texture.cpp
+  )
+  target_link_libraries(sb_render PUBLIC sb::motion sb::core mujoco::mujoco PkgConfig::OSMESA
+    Threads::Threads)
+
+  sb_add_library(sim
+    spherebench/sim/dataset_writer.cpp
+    spherebench/sim/png_encoder.cpp
+    spherebench/sim/scenario.cpp
+    spherebench/sim/sequence_generator.cpp
+  )
+  target_link_libraries(sb_sim PUBLIC sb::render sb::motion sb::core Threads::Threads
+    PRIVATE ZLIB::ZLIB)
+endif()

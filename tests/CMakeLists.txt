@@ -2,7 +2,6 @@
 # spherebench binary), sim (renders with MuJoCo + OSMesa).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-
 function(sb_add_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -19,23 +18,22 @@ function(sb_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" ENVIRONMENT "${env}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
-
 sb_add_test(camera_properties_test LABEL unit
-  SOURCES camera/camera_properties_test.cpp LIBS sb::estimator)
+  SOURCES camera/camera_properties_test.cpp LIBS sb::core)
 sb_add_test(opencv_crosscheck_test LABEL unit
-  SOURCES camera/opencv_crosscheck_test.cpp LIBS sb::estimator)
+  SOURCES camera/opencv_crosscheck_test.cpp LIBS sb::core)
 sb_add_test(rig_presets_test LABEL io
-  SOURCES rig/rig_presets_test.cpp LIBS sb::estimator)
+  SOURCES rig/rig_presets_test.cpp LIBS sb::core)
 sb_add_test(kalibr_io_test LABEL io
-  SOURCES rig/kalibr_io_test.cpp LIBS sb::estimator)
+  SOURCES rig/kalibr_io_test.cpp LIBS sb::core)
 sb_add_test(euroc_io_test LABEL io
-  SOURCES rig/euroc_io_test.cpp LIBS sb::estimator)
+  SOURCES rig/euroc_io_test.cpp LIBS sb::core)
 sb_add_test(rig_errors_test LABEL io
-  SOURCES rig/rig_errors_test.cpp LIBS sb::estimator)
+  SOURCES rig/rig_errors_test.cpp LIBS sb::core)
 sb_add_test(camera_validation_test LABEL unit
-  SOURCES camera/camera_validation_test.cpp LIBS sb::estimator)
+  SOURCES camera/camera_validation_test.cpp LIBS sb::core)
 sb_add_test(cli_camera_test LABEL cli
-  SOURCES tools/cli_camera_test.cpp LIBS sb::estimator)
+  SOURCES tools/cli_camera_test.cpp LIBS sb::core)
 add_dependencies(cli_camera_test spherebench)
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(osmesa_context_test LABEL sim
@@ -46,10 +44,6 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/scenario_test.cpp LIBS sb::sim)
   sb_add_test(dataset_writer_test LABEL io
     SOURCES sim/dataset_writer_test.cpp LIBS sb::sim)
-  sb_add_test(trajectory_test LABEL unit
-    SOURCES sim/trajectory_test.cpp LIBS sb::sim)
-  sb_add_test(imu_synth_test LABEL unit
-    SOURCES sim/imu_synth_test.cpp LIBS sb::sim)
   sb_add_test(mj_scene_test LABEL sim
     SOURCES sim/mj_scene_test.cpp LIBS sb::sim)
   sb_add_test(png_encoder_test LABEL io
@@ -58,53 +52,68 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/sequence_generator_test.cpp LIBS sb::sim)
 endif()
 sb_add_test(uspm_test LABEL unit
-  SOURCES panorama/uspm_test.cpp LIBS sb::estimator)
+  SOURCES panorama/uspm_test.cpp LIBS sb::vio)
 sb_add_test(rigid_test LABEL unit
-  SOURCES rig/rigid_test.cpp LIBS sb::estimator)
+  SOURCES rig/rigid_test.cpp LIBS sb::core)
 sb_add_test(pano_stitcher_test LABEL unit
-  SOURCES panorama/pano_stitcher_test.cpp LIBS sb::estimator)
+  SOURCES panorama/pano_stitcher_test.cpp LIBS sb::vio)
 sb_add_test(inverse_depth_range_test LABEL unit
-  SOURCES panorama/inverse_depth_range_test.cpp LIBS sb::estimator)
+  SOURCES panorama/inverse_depth_range_test.cpp LIBS sb::vio)
 sb_add_test(triangulation_test LABEL unit
-  SOURCES triangulation/triangulation_test.cpp LIBS sb::estimator)
+  SOURCES triangulation/triangulation_test.cpp LIBS sb::vio)
 sb_add_test(pano_features_test LABEL unit
-  SOURCES frontend/pano_features_test.cpp LIBS sb::estimator)
+  SOURCES frontend/pano_features_test.cpp LIBS sb::vio)
 sb_add_test(euroc_images_test LABEL io
-  SOURCES io/euroc_images_test.cpp LIBS sb::estimator)
+  SOURCES io/euroc_images_test.cpp LIBS sb::core)
 sb_add_test(estimator_config_test LABEL io
-  SOURCES config/estimator_config_test.cpp LIBS sb::estimator)
+  SOURCES config/estimator_config_test.cpp LIBS sb::vio)
 sb_add_test(cross_camera_matcher_test LABEL unit
-  SOURCES triangulation/cross_camera_matcher_test.cpp LIBS sb::estimator)
+  SOURCES triangulation/cross_camera_matcher_test.cpp LIBS sb::vio)
 sb_add_test(cli_pano_test LABEL cli
-  SOURCES tools/cli_pano_test.cpp LIBS sb::estimator)
+  SOURCES tools/cli_pano_test.cpp LIBS sb::vio)
 add_dependencies(cli_pano_test spherebench)
 sb_add_test(euroc_csv_test LABEL io
-  SOURCES io/euroc_csv_test.cpp LIBS sb::estimator)
-sb_add_test(schur_update_test LABEL unit
-  SOURCES eskf/schur_update_test.cpp LIBS sb::estimator)
-sb_add_test(bearing_measurement_test LABEL unit
-  SOURCES eskf/bearing_measurement_test.cpp LIBS sb::estimator)
+  SOURCES io/euroc_csv_test.cpp LIBS sb::core)
 if(SPHEREBENCH_BUILD_SIM)
-  sb_add_test(imu_propagator_test LABEL unit
-    SOURCES eskf/imu_propagator_test.cpp LIBS sb::sim)
-  sb_add_test(static_init_test LABEL unit
-    SOURCES eskf/static_init_test.cpp LIBS sb::sim)
-  sb_add_test(eskf_filter_test LABEL unit
-    SOURCES eskf/eskf_filter_test.cpp LIBS sb::sim)
   sb_add_test(cli_vio_test LABEL cli
     SOURCES tools/cli_vio_test.cpp LIBS sb::sim)
   add_dependencies(cli_vio_test spherebench)
 endif()
+# Exact motion and the filter: sb::vio and sb::motion only, never the renderer (checked at configure
+# time through SB_RENDER_FREE_TARGETS).
+sb_add_test(trajectory_test LABEL unit
+  SOURCES sim/trajectory_test.cpp LIBS sb::motion)
+sb_add_test(imu_synth_test LABEL unit
+  SOURCES sim/imu_synth_test.cpp LIBS sb::motion)
+sb_add_test(imu_propagator_test LABEL unit
+  SOURCES eskf/imu_propagator_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(static_init_test LABEL unit
+  SOURCES eskf/static_init_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(eskf_filter_test LABEL unit
+  SOURCES eskf/eskf_filter_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(schur_update_test LABEL unit
+  SOURCES eskf/schur_update_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(bearing_measurement_test LABEL unit
+  SOURCES eskf/bearing_measurement_test.cpp LIBS sb::vio sb::motion)
+set_property(GLOBAL APPEND PROPERTY SB_RENDER_FREE_TARGETS trajectory_test imu_synth_test
+  imu_propagator_test static_init_test eskf_filter_test schur_update_test bearing_measurement_test)
 sb_add_test(eval_alignment_test LABEL unit
-  SOURCES eval/alignment_test.cpp LIBS sb::estimator)
+  SOURCES eval/alignment_test.cpp LIBS sb::eval)
 sb_add_test(eval_metrics_test LABEL unit
-  SOURCES eval/metrics_test.cpp LIBS sb::estimator)
+  SOURCES eval/metrics_test.cpp LIBS sb::eval)
 sb_add_test(eval_chi2_test LABEL unit
-  SOURCES eval/chi2_test.cpp LIBS sb::estimator)
+  SOURCES eval/chi2_test.cpp LIBS sb::eval)
 sb_add_test(eval_trajectory_io_test LABEL io
-  SOURCES eval/trajectory_io_test.cpp LIBS sb::estimator)
+  SOURCES eval/trajectory_io_test.cpp LIBS sb::eval)
 sb_add_test(eval_plot_test LABEL unit
-  SOURCES eval/plot_test.cpp LIBS sb::estimator)
+  SOURCES eval/plot_test.cpp LIBS sb::eval)
 sb_add_test(cli_eval_test LABEL cli
-  SOURCES eval/cli_eval_test.cpp LIBS sb::estimator)
+  SOURCES eval/cli_eval_test.cpp LIBS sb::eval)
 add_dependencies(cli_eval_test spherebench)
+
+# A downstream project builds and runs against a staged `cmake --install` of this tree.
+add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
+  -DSB_BUILD_DIR=${PROJECT_BINARY_DIR} -DSB_CONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+  -DSB_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS io TIMEOUT 300)

@@ -6,38 +6,33 @@ add_executable(spherebench
   spherebench/cmd_eval.cpp
   spherebench/cmd_vio.cpp
 )
-target_compile_definitions(spherebench PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
-  SPHEREBENCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(spherebench PRIVATE sb::estimator sb_warnings sb_sanitize)
+target_compile_definitions(spherebench PRIVATE SPHEREBENCH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(spherebench PRIVATE sb::vio sb::eval sb::core sb_warnings sb_sanitize)
 if(SPHEREBENCH_BUILD_SIM)
   # The simulator subcommands; without the simulator the program still builds with the others.
   target_sources(spherebench PRIVATE spherebench/cmd_sim.cpp)
-  target_compile_definitions(spherebench PRIVATE SPHEREBENCH_HAVE_SIM
-    SPHEREBENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
+  target_compile_definitions(spherebench PRIVATE SPHEREBENCH_HAVE_SIM)
   target_link_libraries(spherebench PRIVATE sb::sim)
 endif()
 
 if(SPHEREBENCH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(bench_camera bench/bench_camera.cpp)
-  target_link_libraries(bench_camera PRIVATE sb::estimator benchmark::benchmark sb_warnings)
-  add_executable(bench_panorama bench/bench_panorama.cpp)
-  target_compile_definitions(bench_panorama PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}")
-  target_link_libraries(bench_panorama PRIVATE sb::estimator benchmark::benchmark sb_warnings)
-  add_executable(bench_triangulation bench/bench_triangulation.cpp)
-  target_compile_definitions(bench_triangulation PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}")
-  # The analytic sphere scene of the tests is the benchmark's input too.
-  target_include_directories(bench_triangulation PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(bench_triangulation PRIVATE sb::estimator benchmark::benchmark sb_warnings)
+  function(sb_add_benchmark name)
+    cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+    add_executable(${name} bench/${name}.cpp)
+    target_compile_definitions(${name} PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
+      SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}" SPHEREBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    # Benchmarks reuse the tests' workloads (tests/support).
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark sb_warnings)
+  endfunction()
+  sb_add_benchmark(bench_camera LIBS sb::core)
+  sb_add_benchmark(bench_panorama LIBS sb::vio)
+  sb_add_benchmark(bench_triangulation LIBS sb::vio)
+  # The filter's benchmark drives it with exact motion only: no renderer.
+  sb_add_benchmark(bench_eskf LIBS sb::vio sb::motion)
+  set_property(GLOBAL APPEND PROPERTY SB_RENDER_FREE_TARGETS bench_eskf)
   if(SPHEREBENCH_BUILD_SIM)
-    add_executable(bench_eskf bench/bench_eskf.cpp)
-    target_compile_definitions(bench_eskf PRIVATE SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
-      SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}")
-    # The filter tests' truth-driven workload (tests/support/truth_vio.h) is the benchmark's input.
-    target_include_directories(bench_eskf PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-    target_link_libraries(bench_eskf PRIVATE sb::sim benchmark::benchmark sb_warnings)
-    add_executable(bench_sim bench/bench_sim.cpp)
-    target_compile_definitions(bench_sim PRIVATE SPHEREBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    target_link_libraries(bench_sim PRIVATE sb::sim sb_warnings)
+    sb_add_benchmark(bench_sim LIBS sb::sim)
   endif()
 endif()

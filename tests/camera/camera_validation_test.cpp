@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "camera/camera.h"
+#include "spherebench/core/camera/camera.h"
 
 namespace sb {
 namespace {

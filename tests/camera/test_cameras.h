@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "camera/camera.h"
+#include "spherebench/core/camera/camera.h"
 
 namespace sb::test {
 

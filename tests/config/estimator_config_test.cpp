@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "config/estimator_config.h"
+#include "spherebench/vio/config/estimator_config.h"
 #include "rig/rig_test_util.h"
 
 namespace sb {

@@ -10,11 +10,11 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "common/counter_rng.h"
-#include "eskf/bearing_measurement.h"
-#include "geometry/so3.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/common/counter_rng.h"
+#include "spherebench/vio/eskf/bearing_measurement.h"
+#include "spherebench/core/geometry/so3.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/numeric_jacobian.h"
 #include "support/test_paths.h"
 

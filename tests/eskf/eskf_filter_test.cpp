@@ -8,7 +8,7 @@
 #include <set>
 #include <tuple>
 
-#include "eval/chi2.h"
+#include "spherebench/eval/chi2.h"
 #include "support/truth_vio.h"
 
 namespace sb::eskf {

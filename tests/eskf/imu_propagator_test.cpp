@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "common/error.h"
-#include "eskf/imu_propagator.h"
-#include "geometry/so3.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/vio/eskf/imu_propagator.h"
+#include "spherebench/core/geometry/so3.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/truth_vio.h"
 
 namespace sb::eskf {

@@ -8,12 +8,12 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
-#include "common/counter_rng.h"
-#include "eskf/joint_update.h"
-#include "eskf/schur_update.h"
-#include "geometry/so3.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/common/counter_rng.h"
+#include "spherebench/vio/eskf/joint_update.h"
+#include "spherebench/vio/eskf/schur_update.h"
+#include "spherebench/core/geometry/so3.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/test_paths.h"
 
 namespace sb::eskf {

@@ -5,9 +5,9 @@
 
 #include <cstdio>
 
-#include "common/error.h"
-#include "eskf/static_init.h"
-#include "geometry/so3.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/vio/eskf/static_init.h"
+#include "spherebench/core/geometry/so3.h"
 #include "support/truth_vio.h"
 
 namespace sb::eskf {

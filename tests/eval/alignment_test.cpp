@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <numbers>
 
-#include "eval/alignment.h"
-#include "eval/metrics.h"
+#include "spherebench/eval/alignment.h"
+#include "spherebench/eval/metrics.h"
 #include "eval_test_util.h"
 #include "rig/rig_test_util.h"
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "eval/chi2.h"
+#include "spherebench/eval/chi2.h"
 
 namespace sb::eval {
 namespace {

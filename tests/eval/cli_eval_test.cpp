@@ -12,9 +12,9 @@
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
-#include "eval/metrics.h"
-#include "eval/pose_covariance.h"
-#include "eval/trajectory.h"
+#include "spherebench/eval/metrics.h"
+#include "spherebench/eval/pose_covariance.h"
+#include "spherebench/eval/trajectory.h"
 #include "eval_test_util.h"
 #include "rig/rig_test_util.h"
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "geometry/so3.h"
-#include "eval/trajectory.h"
+#include "spherebench/core/geometry/so3.h"
+#include "spherebench/eval/trajectory.h"
 
 namespace sb::test {
 

@@ -5,8 +5,8 @@
 #include <Eigen/Cholesky>
 #include <numbers>
 
-#include "eval/evaluation.h"
-#include "eval/metrics.h"
+#include "spherebench/eval/evaluation.h"
+#include "spherebench/eval/metrics.h"
 #include "eval_test_util.h"
 
 namespace sb::eval {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
-#include "eval/plot.h"
+#include "spherebench/eval/plot.h"
 #include "rig/rig_test_util.h"
 
 namespace sb::eval {

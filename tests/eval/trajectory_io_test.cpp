@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <string>
 
-#include "eval/pose_covariance.h"
-#include "eval/trajectory.h"
+#include "spherebench/eval/pose_covariance.h"
+#include "spherebench/eval/trajectory.h"
 #include "eval_test_util.h"
 #include "rig/rig_test_util.h"
 

@@ -5,10 +5,10 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 
-#include "frontend/pano_features.h"
-#include "panorama/pano_stitcher.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/vio/frontend/pano_features.h"
+#include "spherebench/vio/panorama/pano_stitcher.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/sphere_scene.h"
 #include "support/test_paths.h"
 

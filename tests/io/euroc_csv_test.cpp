@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "io/euroc_csv.h"
+#include "spherebench/core/io/euroc_csv.h"
 #include "rig/rig_test_util.h"
 
 namespace sb {

@@ -11,8 +11,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "io/euroc_images.h"
-#include "rig/euroc_io.h"
+#include "spherebench/core/io/euroc_images.h"
+#include "spherebench/core/rig/euroc_io.h"
 #include "rig/rig_test_util.h"
 
 namespace sb {

@@ -1,7 +1,7 @@
 // The adaptive inverse-depth range (HOFA, eqs. tan_theta and fov_constraint) against brute-force
 // sampling of depths, the paper's tangent comparison where it fails, the two-interval case, the
 // degenerate geometries and the true inverse depth of random points.
-#include "panorama/inverse_depth_range.h"
+#include "spherebench/vio/panorama/inverse_depth_range.h"
 
 #include <gtest/gtest.h>
 

@@ -6,10 +6,10 @@
 #include <numbers>
 #include <random>
 
-#include "common/error.h"
-#include "panorama/uspm.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/vio/panorama/uspm.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/numeric_jacobian.h"
 #include "support/test_paths.h"
 

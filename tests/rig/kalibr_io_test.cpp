@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "rig/rig_test_util.h"
 
 namespace sb {

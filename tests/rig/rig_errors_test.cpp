@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <string>
 
-#include "rig/euroc_io.h"
-#include "rig/kalibr_io.h"
+#include "spherebench/core/rig/euroc_io.h"
+#include "spherebench/core/rig/kalibr_io.h"
 #include "rig/rig_test_util.h"
 
 namespace sb {

@@ -14,10 +14,10 @@
 #include <string_view>
 #include <vector>
 
-#include "common/error.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/test_paths.h"
 
 namespace sb::test {

@@ -1,9 +1,9 @@
 // Calibration rotations are projected onto SO(3) for geometry.
 #include <gtest/gtest.h>
 
-#include "geometry/rigid.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/geometry/rigid.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/test_paths.h"
 
 namespace sb {

@@ -8,9 +8,9 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
-#include "sim/camera_renderer.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/render/camera_renderer.h"
 #include "support/test_paths.h"
 
 namespace sb::sim {

@@ -18,13 +18,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "io/euroc_csv.h"
-#include "io/euroc_images.h"
-#include "rig/euroc_io.h"
-#include "rig/kalibr_io.h"
+#include "spherebench/core/io/euroc_csv.h"
+#include "spherebench/core/io/euroc_images.h"
+#include "spherebench/core/rig/euroc_io.h"
+#include "spherebench/core/rig/kalibr_io.h"
 #include "rig/rig_test_util.h"
-#include "sim/dataset_writer.h"
-#include "sim/scenario.h"
+#include "spherebench/sim/dataset_writer.h"
+#include "spherebench/sim/scenario.h"
 
 namespace sb::sim {
 namespace {

@@ -1,7 +1,7 @@
 // IMU synthesis: noise-free truth integrates back to the trajectory, the accelerometer sees +g at
 // rest, the Kalibr noise has the specified statistics, the counter-based streams are
 // deterministic and independent, the lever arm adds its terms, and the camera clock.
-#include "sim/imu_synth.h"
+#include "spherebench/motion/imu_synth.h"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "common/error.h"
-#include "sim/sim_random.h"
-#include "sim/trajectory.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/motion/sim_random.h"
+#include "spherebench/motion/trajectory.h"
 
 namespace sb::sim {
 namespace {

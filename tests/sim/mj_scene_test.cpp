@@ -3,9 +3,9 @@
 // by the landmark rays.
 #include <gtest/gtest.h>
 
-#include "sim/camera_renderer.h"
-#include "sim/landmarks.h"
-#include "sim/mj_scene.h"
+#include "spherebench/render/camera_renderer.h"
+#include "spherebench/render/landmarks.h"
+#include "spherebench/render/mj_scene.h"
 
 namespace sb::sim {
 namespace {

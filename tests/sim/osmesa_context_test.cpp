@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "sim/osmesa_context.h"
+#include "spherebench/render/osmesa_context.h"
 
 namespace sb::sim {
 namespace {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "sim/png_encoder.h"
-#include "sim/sim_random.h"
+#include "spherebench/sim/png_encoder.h"
+#include "spherebench/motion/sim_random.h"
 
 namespace sb::sim {
 namespace {

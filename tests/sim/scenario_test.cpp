@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "rig/rig_presets.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "rig/rig_test_util.h"
-#include "sim/scenario.h"
+#include "spherebench/sim/scenario.h"
 
 namespace sb::sim {
 namespace {

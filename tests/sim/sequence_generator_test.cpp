@@ -10,11 +10,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "io/euroc_csv.h"
-#include "rig/kalibr_io.h"
-#include "sim/dataset_writer.h"
-#include "sim/scenario.h"
-#include "sim/sequence_generator.h"
+#include "spherebench/core/io/euroc_csv.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/sim/dataset_writer.h"
+#include "spherebench/sim/scenario.h"
+#include "spherebench/sim/sequence_generator.h"
 #include "support/test_paths.h"
 
 namespace sb::sim {

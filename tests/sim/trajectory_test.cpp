@@ -1,6 +1,6 @@
 // Trajectories: exact derivatives, smoothness at the static → moving transition and at spline
 // knots, the static segment, waypoint interpolation, heading and validation.
-#include "sim/trajectory.h"
+#include "spherebench/motion/trajectory.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "common/error.h"
-#include "sim/sim_random.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/motion/sim_random.h"
 
 namespace sb::sim {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "camera/camera.h"
+#include "spherebench/core/camera/camera.h"
 
 namespace sb::test {
 

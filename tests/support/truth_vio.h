@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "common/counter_rng.h"
-#include "eskf/eskf.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
-#include "sim/imu_synth.h"
-#include "sim/trajectory.h"
+#include "spherebench/core/common/counter_rng.h"
+#include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/motion/imu_synth.h"
+#include "spherebench/motion/trajectory.h"
 #include "support/test_paths.h"
 
 namespace sb::test {

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <sys/wait.h>
 
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/test_paths.h"
 
 namespace sb {

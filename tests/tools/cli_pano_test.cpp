@@ -9,9 +9,9 @@
 #include <sstream>
 #include <sys/wait.h>
 
-#include "panorama/uspm.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/vio/panorama/uspm.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/sphere_scene.h"
 #include "support/test_paths.h"
 

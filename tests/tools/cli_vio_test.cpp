@@ -11,8 +11,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/scenario.h"
-#include "sim/sequence_generator.h"
+#include "spherebench/sim/scenario.h"
+#include "spherebench/sim/sequence_generator.h"
 
 namespace sb {
 namespace {

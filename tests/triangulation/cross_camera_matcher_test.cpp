@@ -4,13 +4,13 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "frontend/pano_features.h"
-#include "panorama/pano_stitcher.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/vio/frontend/pano_features.h"
+#include "spherebench/vio/panorama/pano_stitcher.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 #include "support/sphere_scene.h"
 #include "support/test_paths.h"
-#include "triangulation/cross_camera_matcher.h"
+#include "spherebench/vio/triangulation/cross_camera_matcher.h"
 
 namespace sb {
 namespace {

@@ -16,9 +16,9 @@
 #include <random>
 #include <vector>
 
-#include "camera/camera.h"
+#include "spherebench/core/camera/camera.h"
 #include "support/numeric_jacobian.h"
-#include "triangulation/triangulate.h"
+#include "spherebench/vio/triangulation/triangulate.h"
 
 namespace sb {
 namespace {

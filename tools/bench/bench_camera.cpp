@@ -9,7 +9,7 @@
 #include <opencv2/ccalib/omnidir.hpp>
 #include <random>
 
-#include "camera/camera.h"
+#include "spherebench/core/camera/camera.h"
 
 namespace {
 

@@ -15,8 +15,8 @@
 #include <memory>
 #include <set>
 
-#include "eskf/joint_update.h"
-#include "geometry/so3.h"
+#include "spherebench/vio/eskf/joint_update.h"
+#include "spherebench/core/geometry/so3.h"
 #include "support/truth_vio.h"
 
 namespace {

@@ -10,9 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "panorama/pano_stitcher.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/vio/panorama/pano_stitcher.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 
 namespace {
 

@@ -14,10 +14,10 @@
 #include <fstream>
 #include <string>
 
-#include "sim/camera_renderer.h"
-#include "sim/scenario.h"
-#include "sim/sequence_generator.h"
-#include "sim/trajectory.h"
+#include "spherebench/render/camera_renderer.h"
+#include "spherebench/sim/scenario.h"
+#include "spherebench/sim/sequence_generator.h"
+#include "spherebench/motion/trajectory.h"
 
 namespace fs = std::filesystem;
 using namespace sb;

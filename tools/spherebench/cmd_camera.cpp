@@ -9,9 +9,10 @@
 #include <vector>
 
 #include "commands.h"
-#include "common/error.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/io/data_dirs.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
 
 namespace sb::cli {
 namespace {
@@ -162,7 +163,7 @@ int run_camera(const std::vector<std::string>& args, Streams io) {
   }
   if (sub == "list") {
     for (const std::string& name : rig_preset_names()) {
-      io.out << name << "  " << rig_preset_camchain(SPHEREBENCH_RIGS_DIR, name).string() << "\n";
+      io.out << name << "  " << rig_preset_camchain(find_data_dirs().rigs, name).string() << "\n";
     }
     return 0;
   }
@@ -175,7 +176,7 @@ int run_camera(const std::vector<std::string>& args, Streams io) {
     if (sub == "info" && args[i] == "--yaml") yaml = true;
     else throw InputError("unknown option '" + args[i] + "' for 'camera " + sub + "'");
   }
-  const std::filesystem::path file = resolve_rig_argument(SPHEREBENCH_RIGS_DIR, args[1]);
+  const std::filesystem::path file = resolve_rig_argument(find_data_dirs().rigs, args[1]);
   const Rig rig = load_kalibr_camchain(file);
   if (sub == "info") {
     print_info(rig, file.string(), yaml, io.out);

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "commands.h"
-#include "common/error.h"
-#include "eval/eval_report.h"
-#include "eval/evaluation.h"
-#include "eval/pose_covariance.h"
-#include "eval/trajectory.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/eval/eval_report.h"
+#include "spherebench/eval/evaluation.h"
+#include "spherebench/eval/pose_covariance.h"
+#include "spherebench/eval/trajectory.h"
 
 namespace sb::cli {
 namespace {

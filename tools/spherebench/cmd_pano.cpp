@@ -11,15 +11,16 @@
 #include <vector>
 
 #include "commands.h"
-#include "common/error.h"
-#include "config/estimator_config.h"
-#include "frontend/pano_features.h"
-#include "io/euroc_images.h"
-#include "panorama/pano_stitcher.h"
-#include "rig/euroc_io.h"
-#include "rig/kalibr_io.h"
-#include "rig/rig_presets.h"
-#include "triangulation/cross_camera_matcher.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/io/data_dirs.h"
+#include "spherebench/vio/config/estimator_config.h"
+#include "spherebench/vio/frontend/pano_features.h"
+#include "spherebench/core/io/euroc_images.h"
+#include "spherebench/vio/panorama/pano_stitcher.h"
+#include "spherebench/core/rig/euroc_io.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/vio/triangulation/cross_camera_matcher.h"
 
 namespace sb::cli {
 namespace {
@@ -123,7 +124,7 @@ int run_pano(const std::vector<std::string>& args, Streams io) {
   std::filesystem::path rig_file;
   Rig rig;
   if (!rig_arg.empty()) {
-    rig_file = resolve_rig_argument(SPHEREBENCH_RIGS_DIR, rig_arg);
+    rig_file = resolve_rig_argument(find_data_dirs().rigs, rig_arg);
     rig = load_kalibr_camchain(rig_file);
   } else if (std::filesystem::is_regular_file(std::filesystem::path(dataset) / "camchain-imucam.yaml")) {
     rig_file = std::filesystem::path(dataset) / "camchain-imucam.yaml";

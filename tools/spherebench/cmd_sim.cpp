@@ -9,9 +9,10 @@
 #include <opencv2/core/version.hpp>
 
 #include "commands.h"
-#include "common/error.h"
-#include "sim/scenario.h"
-#include "sim/sequence_generator.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/io/data_dirs.h"
+#include "spherebench/sim/scenario.h"
+#include "spherebench/sim/sequence_generator.h"
 
 namespace sb::cli {
 namespace {
@@ -66,9 +67,10 @@ int run_sim(const std::vector<std::string>& args, Streams io) {
     io.err << kUsage;
     throw InputError("sim needs SCENARIO.yaml and -o OUTDIR");
   }
+  const DataDirs data = find_data_dirs();
   sim::ScenarioDirs dirs;
-  dirs.rigs_dir = SPHEREBENCH_RIGS_DIR;
-  dirs.models_dir = SPHEREBENCH_MODELS_DIR;
+  dirs.rigs_dir = data.rigs;
+  dirs.models_dir = data.models;
   const sim::Scenario scenario = sim::load_scenario(scenario_file, dirs);
   double last_print_s = -1.0;
   auto progress = [&](int done, int total, const sim::GenerationStats& s) {

@@ -12,14 +12,14 @@
 #include <vector>
 
 #include "commands.h"
-#include "common/error.h"
-#include "config/estimator_config.h"
-#include "eval/eval_report.h"
-#include "eval/evaluation.h"
-#include "eval/pose_covariance.h"
-#include "eval/text_table.h"
-#include "eval/trajectory.h"
-#include "vio/truth_feature_run.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/vio/config/estimator_config.h"
+#include "spherebench/eval/eval_report.h"
+#include "spherebench/eval/evaluation.h"
+#include "spherebench/eval/pose_covariance.h"
+#include "spherebench/core/io/text_table.h"
+#include "spherebench/eval/trajectory.h"
+#include "spherebench/vio/pipeline/truth_feature_run.h"
 
 namespace sb::cli {
 namespace {
@@ -63,7 +63,7 @@ std::string fmt(double v, const char* f = "%.6g") {
   return buf;
 }
 
-std::string shortest(double v) { return eval::format_shortest(v); }
+std::string shortest(double v) { return format_shortest(v); }
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -197,13 +197,13 @@ int run_vio(const std::vector<std::string>& args, Streams io) {
       std::string line = std::to_string(r.t_ns);
       for (int i = 0; i < 15; ++i) {
         line += ',';
-        eval::append_shortest(line, r.P(i, i));
+        append_shortest(line, r.P(i, i));
       }
       diag << line << '\n';
       line = std::to_string(r.t_ns);
       for (const double v : {r.nees_theta, r.nees_pos, r.nees_full, r.err_pos_m, r.err_theta_rad * 180.0 / std::numbers::pi}) {
         line += ',';
-        eval::append_shortest(line, v);
+        append_shortest(line, v);
       }
       nees << line << '\n';
     }

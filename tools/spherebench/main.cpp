@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "common/error.h"
+#include "spherebench/core/common/error.h"
 
 namespace {
 

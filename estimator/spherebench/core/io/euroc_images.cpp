@@ -1,0 +1,263 @@
+#include "spherebench/core/io/euroc_images.h"
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string_view>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/rig/euroc_io.h"
+
+namespace sb {
+namespace {
+
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+[[noreturn]] void fail_line(const std::filesystem::path& csv, int line, const std::string& what) {
+  throw InputError(csv.string() + ": line " + std::to_string(line) + ": " + what);
+}
+
+std::string depth_name(int depth) {
+  switch (depth) {
+    case CV_8U: return "8-bit unsigned";
+    case CV_8S: return "8-bit signed";
+    case CV_16U: return "16-bit unsigned";
+    case CV_16S: return "16-bit signed";
+    case CV_32S: return "32-bit integer";
+    case CV_32F: return "32-bit float";
+    case CV_64F: return "64-bit float";
+    default: return "depth " + std::to_string(depth);
+  }
+}
+
+}  // namespace
+
+EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir)
+    : csv_(camera_dir / "data.csv") {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(csv_, ec)) {
+    throw InputError(csv_.string() + ": file not found (expected the image list of an EuRoC/ASL "
+                                     "camera folder: '#timestamp [ns],filename' rows)");
+  }
+  std::ifstream in(csv_, std::ios::binary);
+  if (!in) throw InputError(csv_.string() + ": cannot open file for reading");
+  const std::filesystem::path data_dir = camera_dir / "data";
+
+  std::string raw;
+  int line = 0;
+  int prev_line = 0;
+  TimeNs last_t = 0;
+  while (std::getline(in, raw)) {
+    ++line;
+    const std::string_view text = trim(raw);
+    if (text.empty() || text.front() == '#') continue;
+    const std::size_t comma = text.find(',');
+    if (comma == std::string_view::npos || text.find(',', comma + 1) != std::string_view::npos) {
+      const auto fields = static_cast<int>(std::count(text.begin(), text.end(), ',')) + 1;
+      fail_line(csv_, line, "expected 2 comma-separated fields 'timestamp_ns,filename', got " +
+                                std::to_string(fields) + " in '" + std::string(text) + "'");
+    }
+    const std::string_view t_text = trim(text.substr(0, comma));
+    const std::string_view name = trim(text.substr(comma + 1));
+    TimeNs t = 0;
+    const auto [ptr, err] = std::from_chars(t_text.data(), t_text.data() + t_text.size(), t);
+    if (t_text.empty() || err != std::errc() || ptr != t_text.data() + t_text.size() || t < 0 ||
+        t_text.front() == '-') {
+      fail_line(csv_, line, "expected a non-negative integer timestamp in nanoseconds, got '" +
+                                std::string(t_text) + "'");
+    }
+    if (name.empty()) fail_line(csv_, line, "expected a non-empty image filename after the timestamp");
+    if (rows_listed_ > 0 && t <= last_t) {
+      std::ostringstream os;
+      os << "timestamp " << t << (t == last_t ? " repeats" : " is less than") << " timestamp "
+         << last_t << " at line " << prev_line << " (expected strictly increasing timestamps)";
+      fail_line(csv_, line, os.str());
+    }
+    last_t = t;
+    prev_line = line;
+    ++rows_listed_;
+    std::filesystem::path file = data_dir / std::string(name);
+    if (!std::filesystem::is_regular_file(file, ec)) {
+      warnings_.push_back(csv_.string() + ": line " + std::to_string(line) + ": image file " +
+                          file.string() + " not found; row skipped");
+      continue;
+    }
+    entries_.push_back(EurocImageEntry{t, std::move(file), line});
+  }
+  if (rows_listed_ == 0) {
+    throw InputError(csv_.string() + ": no image rows (expected 't_ns,filename' rows after the header)");
+  }
+}
+
+EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig) {
+  if (rig.cameras.empty()) throw InputError(dataset.string() + ": the rig has no cameras");
+  const std::filesystem::path mav0 = resolve_mav0(dataset);
+  const std::size_t n = rig.cameras.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string label = "cam" + std::to_string(k);
+    const std::filesystem::path dir = mav0 / label;
+    if (!std::filesystem::is_directory(dir)) {
+      throw InputError(dir.string() + ": camera folder not found (the rig has " + std::to_string(n) +
+                       " cameras, expected mav0/cam0 … mav0/cam" + std::to_string(n - 1) + ")");
+    }
+    streams_.emplace_back(dir);
+    cameras_.push_back(CameraInfo{label, rig.cameras[k].camera.width_px(),
+                                  rig.cameras[k].camera.height_px(), false});
+    const auto& w = streams_.back().warnings();
+    warnings_.insert(warnings_.end(), w.begin(), w.end());
+  }
+
+  // Intersection of the (sorted, strictly increasing) timestamp lists: advance a cursor per camera.
+  std::vector<std::size_t> pos(n, 0), matched(n, 0);
+  for (;;) {
+    bool done = false;
+    TimeNs t_max = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& e = streams_[k].entries();
+      if (pos[k] >= e.size()) { done = true; break; }
+      t_max = std::max(t_max, e[pos[k]].t_ns);
+    }
+    if (done) break;
+    bool all_equal = true;
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& e = streams_[k].entries();
+      while (pos[k] < e.size() && e[pos[k]].t_ns < t_max) ++pos[k];
+      if (pos[k] >= e.size() || e[pos[k]].t_ns != t_max) all_equal = false;
+    }
+    if (!all_equal) continue;
+    t_ns_.push_back(t_max);
+    for (std::size_t k = 0; k < n; ++k) {
+      files_.push_back(streams_[k].entries()[pos[k]].file);
+      ++matched[k];
+      ++pos[k];
+    }
+  }
+  unmatched_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    unmatched_[k] = streams_[k].entries().size() - matched[k];
+    if (unmatched_[k] > 0) {
+      warnings_.push_back(streams_[k].csv_file().string() + ": " + std::to_string(unmatched_[k]) +
+                          " timestamp(s) not present in every camera; dropped from the synchronised frames");
+    }
+  }
+  if (t_ns_.empty()) {
+    std::string msg = mav0.string() + ": no timestamp is common to all " + std::to_string(n) +
+                      " cameras (expected identical t_ns in every camK/data.csv);";
+    for (std::size_t k = 0; k < n; ++k) {
+      msg += " " + cameras_[k].label + " has " + std::to_string(streams_[k].entries().size()) + " images";
+      msg += k + 1 < n ? "," : "";
+    }
+    throw InputError(msg);
+  }
+}
+
+const std::filesystem::path& EurocFrames::image_file(std::size_t frame, int cam) const {
+  if (frame >= size() || cam < 0 || cam >= num_cameras()) {
+    throw std::out_of_range("EurocFrames::image_file: frame or camera index out of range");
+  }
+  return files_[frame * streams_.size() + static_cast<std::size_t>(cam)];
+}
+
+std::optional<std::size_t> EurocFrames::find(TimeNs t) const {
+  const auto it = std::lower_bound(t_ns_.begin(), t_ns_.end(), t);
+  if (it == t_ns_.end() || *it != t) return std::nullopt;
+  return static_cast<std::size_t>(it - t_ns_.begin());
+}
+
+std::optional<std::size_t> EurocFrames::find_nearest(TimeNs t, TimeNs tolerance_ns) const {
+  if (tolerance_ns < 0) throw std::invalid_argument("EurocFrames::find_nearest: tolerance_ns < 0");
+  const auto it = std::lower_bound(t_ns_.begin(), t_ns_.end(), t);
+  std::optional<std::size_t> best;
+  TimeNs best_d = 0;
+  // The earlier candidate first, so that a tie keeps it.
+  if (it != t_ns_.begin()) {
+    const auto i = static_cast<std::size_t>(it - t_ns_.begin()) - 1;
+    best = i;
+    best_d = t - t_ns_[i];
+  }
+  if (it != t_ns_.end()) {
+    const TimeNs d = *it - t;
+    if (!best || d < best_d) {
+      best = static_cast<std::size_t>(it - t_ns_.begin());
+      best_d = d;
+    }
+  }
+  if (!best || best_d > tolerance_ns) return std::nullopt;
+  return best;
+}
+
+void EurocFrames::load(std::size_t frame, std::vector<cv::Mat>& images) {
+  if (frame >= size()) {
+    throw std::out_of_range("EurocFrames::load: frame " + std::to_string(frame) + " of " +
+                            std::to_string(size()));
+  }
+  images.resize(streams_.size());
+  for (std::size_t k = 0; k < streams_.size(); ++k) {
+    CameraInfo& cam = cameras_[k];
+    const std::filesystem::path& file = files_[frame * streams_.size() + k];
+    const std::string where = file.string() + ": " + cam.label + ": ";
+    {
+      std::ifstream in(file, std::ios::binary);
+      if (!in) throw InputError(where + "cannot open image file for reading");
+      in.seekg(0, std::ios::end);
+      const std::streamoff bytes = in.tellg();
+      in.seekg(0, std::ios::beg);
+      if (bytes <= 0) throw InputError(where + "image file is empty (expected an 8-bit grayscale image)");
+      buffer_.resize(static_cast<std::size_t>(bytes));
+      if (!in.read(reinterpret_cast<char*>(buffer_.data()), bytes)) {
+        throw InputError(where + "cannot read image file");
+      }
+    }
+    // Decoded into a fresh Mat, not straight into images[k]: imdecode(buf, flags, &dst) leaves dst
+    // untouched (the previous frame's pixels) when no decoder accepts the bytes or the header is
+    // bad, and returns dst, so such a failure would go unnoticed.
+    cv::Mat decoded;
+    try {
+      decoded = cv::imdecode(buffer_, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception& e) {
+      throw InputError(where + "cannot decode image (expected a readable 8-bit grayscale image): " + e.what());
+    }
+    if (decoded.empty()) {
+      throw InputError(where + "cannot decode image: corrupt or not an image file (expected a readable "
+                               "8-bit grayscale image, e.g. PNG)");
+    }
+    if (decoded.depth() != CV_8U) {
+      throw InputError(where + "image is " + depth_name(decoded.depth()) + " with " +
+                       std::to_string(decoded.channels()) + " channel(s), expected 8-bit grayscale");
+    }
+    if (decoded.channels() != 1 && decoded.channels() != 3 && decoded.channels() != 4) {
+      throw InputError(where + "image has " + std::to_string(decoded.channels()) +
+                       " channels, expected 1 (8-bit grayscale)");
+    }
+    if (decoded.cols != cam.width_px || decoded.rows != cam.height_px) {
+      std::ostringstream os;
+      os << where << "image is " << decoded.cols << "x" << decoded.rows << " px, expected "
+         << cam.width_px << "x" << cam.height_px << " (the rig's " << cam.label << " resolution)";
+      throw InputError(os.str());
+    }
+    // Into the caller's Mat: copyTo / cvtColor reuse its buffer when size and type match.
+    if (decoded.channels() == 1) {
+      decoded.copyTo(images[k]);
+    } else {
+      if (!cam.warned_color) {
+        warnings_.push_back(where + "image has " + std::to_string(decoded.channels()) +
+                            " channels; converted to gray (further images of " + cam.label +
+                            " are converted without a warning)");
+        cam.warned_color = true;
+      }
+      cv::cvtColor(decoded, images[k], decoded.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+    }
+  }
+}
+
+}  // namespace sb

@@ -1,0 +1,116 @@
+// Reading camera frames from an EuRoC/ASL dataset folder (mav0/camK/data.csv + mav0/camK/data/).
+//
+// data.csv: lines starting with '#' are headers/comments (EuRoC: "#timestamp [ns],filename"),
+// blank lines are ignored, CRLF line ends and spaces around fields are tolerated. Every other line
+// must be "t_ns,filename": exactly two fields, t_ns a non-negative integer (int64 ns), a non-empty
+// filename (relative to camK/data/). Timestamps must be strictly increasing. Any violation is an
+// InputError "<data.csv>: line N: <what was expected>". A row whose image file does not exist is
+// skipped and recorded as a warning (real recordings have such gaps: the EuRoC V1_01 slice lists
+// 4 cam1 rows without a file); warnings are collected for the caller to print, never logged.
+//
+// EurocFrames synchronises the cameras: a frame is a timestamp present in ALL cameras, matched
+// exactly (t_ns equality; EuRoC/ASL stereo and the SphereBench simulator write identical stamps
+// for all cameras). A timestamp missing from any camera is dropped; the drops are counted per
+// camera (unmatched()) and summarised in one warning per affected camera.
+//
+// Images are decoded with OpenCV's IMREAD_UNCHANGED (the file read into a reused byte buffer,
+// cv::imdecode into a fresh Mat — decoding straight into an existing Mat cannot report a corrupt
+// file, OpenCV then leaves the old pixels in place — then copied into the caller's Mat, whose
+// buffer is reused). Accepted: 8-bit 1-channel. 8-bit 3-channel (BGR) or 4-channel (BGRA) images
+// are converted to gray and recorded as one warning per camera (the first time it happens);
+// any other depth or channel count, an unreadable or corrupt file, or a size other than the rig
+// camera's resolution is an InputError naming the camera, the file and what was expected.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "spherebench/core/common/types.h"
+#include "spherebench/core/rig/rig.h"
+
+namespace sb {
+
+struct EurocImageEntry {
+  TimeNs t_ns = 0;
+  std::filesystem::path file;  // camK/data/<filename>, as joined from the dataset path
+  int line = 0;                // 1-based line in data.csv
+};
+
+// One camera's image list: mav0/camK/data.csv with the rows whose file exists.
+class EurocCameraStream {
+ public:
+  // `camera_dir` is mav0/camK. Throws InputError on a missing or malformed data.csv.
+  explicit EurocCameraStream(const std::filesystem::path& camera_dir);
+
+  const std::filesystem::path& csv_file() const { return csv_; }
+  // The rows whose image exists, in file (= time) order.
+  const std::vector<EurocImageEntry>& entries() const { return entries_; }
+  // Rows listed in data.csv (including those skipped for a missing file).
+  std::size_t rows_listed() const { return rows_listed_; }
+  std::size_t missing_files() const { return rows_listed_ - entries_.size(); }
+  // One message per skipped row, naming data.csv, the line and the missing file.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  std::filesystem::path csv_;
+  std::vector<EurocImageEntry> entries_;
+  std::size_t rows_listed_ = 0;
+  std::vector<std::string> warnings_;
+};
+
+// The synchronised multi-camera frame index of a dataset.
+class EurocFrames {
+ public:
+  // Reads mav0/cam0 … mav0/cam{N-1}/data.csv, N = rig.cameras.size(); the rig gives the expected
+  // image sizes. `dataset` may be the folder holding mav0/ or mav0/ itself. Throws InputError when
+  // a camera folder or data.csv is missing or malformed, or when no timestamp is common to all
+  // cameras.
+  EurocFrames(const std::filesystem::path& dataset, const Rig& rig);
+
+  int num_cameras() const { return static_cast<int>(streams_.size()); }
+  std::size_t size() const { return t_ns_.size(); }
+  TimeNs t_ns(std::size_t frame) const { return t_ns_.at(frame); }
+  const std::vector<TimeNs>& timestamps() const { return t_ns_; }
+  const std::filesystem::path& image_file(std::size_t frame, int cam) const;
+
+  // The frame with exactly this timestamp.
+  std::optional<std::size_t> find(TimeNs t_ns) const;
+  // The frame nearest to t_ns with |t − t_frame| ≤ tolerance_ns (inclusive); on a tie the earlier
+  // frame. Nothing when no frame is that close (also outside the recording). tolerance_ns ≥ 0.
+  std::optional<std::size_t> find_nearest(TimeNs t_ns, TimeNs tolerance_ns) const;
+
+  // Decodes frame `frame` of every camera into images[0 … N-1] (resized to N), reusing the Mats'
+  // buffers when size and type match — so a Mat shared with images[k] is overwritten; clone() to
+  // keep a frame. Every image comes out CV_8UC1 at the rig camera's resolution, else InputError
+  // (after which the vector's contents are unspecified).
+  void load(std::size_t frame, std::vector<cv::Mat>& images);
+
+  const EurocCameraStream& stream(int cam) const { return streams_.at(cam); }
+  // Rows of camera `cam` (with an existing file) whose timestamp is not in every camera.
+  std::size_t unmatched(int cam) const { return unmatched_.at(cam); }
+  // Everything worth telling the user, in order: missing files, unmatched timestamps, colour
+  // images converted to gray (added by load()).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  struct CameraInfo {
+    std::string label;  // camK
+    int width_px = 0, height_px = 0;
+    bool warned_color = false;
+  };
+  std::vector<EurocCameraStream> streams_;
+  std::vector<CameraInfo> cameras_;
+  std::vector<TimeNs> t_ns_;
+  // files_[frame * N + cam]
+  std::vector<std::filesystem::path> files_;
+  std::vector<std::size_t> unmatched_;
+  std::vector<std::string> warnings_;
+  std::vector<unsigned char> buffer_;  // file bytes, reused across loads
+};
+
+}  // namespace sb

@@ -1,0 +1,75 @@
+// Strict line-by-line reading of the numeric text tables SphereBench reads (datasets, trajectories and
+// covariance files), and lossless number formatting for the tables it writes.
+//
+// Rules, as spherebench/core/io/euroc_csv.h: lines starting with '#' and blank lines are skipped; CRLF
+// line ends and spaces around fields are tolerated; numbers are parsed with std::from_chars (a
+// value printed shortest or with %.17g reads back bit for bit), NaN and inf are rejected, and every
+// failure is an InputError "<file>: line N: <what was expected>". Rows are split either at commas
+// (CSV) or at runs of spaces and tabs (TUM text).
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spherebench/core/common/types.h"
+
+namespace sb {
+
+enum class FieldSeparator { comma, whitespace };
+
+class TextTableReader {
+ public:
+  // Opens `file`; a missing file is an InputError saying what was `expected` there.
+  TextTableReader(const std::filesystem::path& file, std::string_view expected);
+
+  // Advances to the next data line (neither blank nor a comment) and splits it at `separator`;
+  // false at the end of the file.
+  bool next(FieldSeparator separator);
+  // The current data line, trimmed.
+  std::string_view text() const { return text_; }
+  std::size_t field_count() const { return fields_.size(); }
+  // Fails unless the current row has `expected` fields ("... (columns), got N").
+  void expect_fields(std::size_t expected, std::string_view columns) const;
+
+  // Non-negative integer nanoseconds.
+  TimeNs timestamp_ns(std::size_t i) const;
+  // Non-negative decimal seconds, converted to integer nanoseconds exactly for plain decimals
+  // ("1403636579.763555584"); digits beyond the ninth decimal round to the nearest nanosecond.
+  // Exponent notation is accepted through a double (about 0.2 µs resolution at 1.4e9 s).
+  TimeNs timestamp_s(std::size_t i) const;
+  // A finite number.
+  double number(std::size_t i) const;
+  Vec3 vec3(std::size_t first) const { return Vec3(number(first), number(first + 1), number(first + 2)); }
+
+  int line() const { return line_; }
+  const std::filesystem::path& file() const { return file_; }
+  [[noreturn]] void fail(const std::string& what) const;
+  // Fails unless t is strictly greater than the previous row's timestamp (when there is one).
+  void check_increasing(TimeNs t);
+
+ private:
+  std::string column(std::size_t i) const { return "column " + std::to_string(i + 1) + ": "; }
+
+  std::filesystem::path file_;
+  std::ifstream in_;
+  std::string raw_;
+  std::string_view text_;
+  std::vector<std::string_view> fields_;
+  FieldSeparator separator_ = FieldSeparator::comma;
+  int line_ = 0;
+  bool have_last_ = false;
+  TimeNs last_t_ = 0;
+  int last_line_ = 0;
+};
+
+// Appends the shortest text that reads back as the same double (std::to_chars).
+void append_shortest(std::string& s, double v);
+std::string format_shortest(double v);
+// Integer nanoseconds as exact decimal seconds, nine decimals: 1403636579763555584 →
+// "1403636579.763555584".
+std::string format_seconds_exact(TimeNs t_ns);
+
+}  // namespace sb

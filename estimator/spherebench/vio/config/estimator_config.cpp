@@ -1,0 +1,263 @@
+#include "spherebench/vio/config/estimator_config.h"
+
+#include <cstdio>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "spherebench/core/io/yaml_reader.h"
+
+namespace sb {
+namespace {
+
+constexpr int kMaxPanoramaPx = 16384;
+
+std::string fmt(double v) { return format_double17(v); }
+std::string shown(const YamlNode& n) { return n.shown(); }
+
+bool open_section(const YamlNode& node, std::initializer_list<std::string_view> allowed) {
+  return node.open_section(allowed);
+}
+
+int int_in(const YamlNode& n, int lo, int hi) { return n.as_int_in(lo, hi); }
+
+int int_at_least(const YamlNode& n, int lo) {
+  const int v = n.as_int();
+  if (v < lo) n.fail("expected an integer >= " + std::to_string(lo) + ", got " + shown(n));
+  return v;
+}
+
+double degrees_in(const YamlNode& n, double hi) {
+  const double v = n.as_double();
+  if (!(v > 0.0 && v <= hi)) n.fail("expected a value in (0, " + fmt(hi) + "] degrees, got " + shown(n));
+  return v;
+}
+
+void parse_panorama(const YamlNode& node, PanoramaConfig& c) {
+  if (!open_section(node, {"radius_m", "fov_h_deg", "fov_v_deg", "width_px", "height_px", "T_body_pano"})) {
+    return;
+  }
+  if (node.has("radius_m")) {
+    const YamlNode n = node.child("radius_m");
+    const double v = n.as_double();
+    if (!(v > 0.0)) n.fail("expected a radius > 0 metres, got " + shown(n));
+    c.radius_m = v;
+  }
+  if (node.has("fov_h_deg")) c.fov_h_deg = degrees_in(node.child("fov_h_deg"), 360.0);
+  if (node.has("fov_v_deg")) c.fov_v_deg = degrees_in(node.child("fov_v_deg"), 180.0);
+  if (node.has("width_px")) c.width_px = int_in(node.child("width_px"), 1, kMaxPanoramaPx);
+  if (node.has("height_px")) c.height_px = int_in(node.child("height_px"), 1, kMaxPanoramaPx);
+  if (node.has("T_body_pano")) {
+    const YamlNode n = node.child("T_body_pano");
+    c.T_body_pano = checked_rigid_transform(n.as_matrix4(), n);
+  }
+}
+
+void parse_features(const YamlNode& node, FeatureConfig& c) {
+  if (!open_section(node, {"fast_threshold", "cell_px", "max_per_cell", "border_px"})) return;
+  if (node.has("fast_threshold")) c.fast_threshold = int_in(node.child("fast_threshold"), 1, 255);
+  if (node.has("cell_px")) c.cell_px = int_at_least(node.child("cell_px"), 4);
+  if (node.has("max_per_cell")) c.max_per_cell = int_at_least(node.child("max_per_cell"), 1);
+  if (node.has("border_px")) c.border_px = int_at_least(node.child("border_px"), 0);
+}
+
+double positive(const YamlNode& n, const std::string& what) {
+  const double v = n.as_double();
+  if (!(v > 0.0)) n.fail("expected " + what + " > 0, got " + shown(n));
+  return v;
+}
+
+void parse_eskf(const YamlNode& node, EskfConfig& c) {
+  if (!open_section(node, {"window", "policy", "residual", "pixel_sigma_px", "chi2_probability",
+                           "post_update_outlier_sigma", "min_parallax_deg", "min_depth_m", "max_depth_m",
+                           "triangulation_outlier_sigma", "max_landmarks_per_update", "max_imu_step_s",
+                           "gravity_mps2"})) {
+    return;
+  }
+  if (node.has("window")) c.window = int_in(node.child("window"), 2, 32);
+  if (node.has("policy")) {
+    const YamlNode n = node.child("policy");
+    const std::string v = n.as_string();
+    if (v == "once") {
+      c.policy = eskf::ObservationPolicy::once;
+    } else if (v == "window") {
+      c.policy = eskf::ObservationPolicy::window;
+    } else {
+      n.fail("expected once or window, got " + shown(n));
+    }
+  }
+  if (node.has("residual")) {
+    const YamlNode n = node.child("residual");
+    const std::string v = n.as_string();
+    if (v == "bearing_3d") {
+      c.residual = eskf::ResidualForm::bearing_3d;
+    } else if (v == "tangent_2d") {
+      c.residual = eskf::ResidualForm::tangent_2d;
+    } else {
+      n.fail("expected bearing_3d or tangent_2d, got " + shown(n));
+    }
+  }
+  if (node.has("pixel_sigma_px")) c.pixel_sigma_px = positive(node.child("pixel_sigma_px"), "a pixel sigma");
+  if (node.has("chi2_probability")) {
+    const YamlNode n = node.child("chi2_probability");
+    const double v = n.as_double();
+    if (!(v > 0.0 && v < 1.0)) n.fail("expected a probability in (0, 1), got " + shown(n));
+    c.chi2_probability = v;
+  }
+  if (node.has("post_update_outlier_sigma")) {
+    c.post_update_outlier_sigma = positive(node.child("post_update_outlier_sigma"), "a threshold in sigmas");
+  }
+  if (node.has("min_parallax_deg")) {
+    const YamlNode n = node.child("min_parallax_deg");
+    const double v = n.as_double();
+    if (!(v >= 0.0 && v < 90.0)) n.fail("expected an angle in [0, 90) degrees, got " + shown(n));
+    c.triangulation.min_parallax_deg = v;
+  }
+  if (node.has("min_depth_m")) c.triangulation.min_depth_m = positive(node.child("min_depth_m"), "a depth");
+  if (node.has("max_depth_m")) c.triangulation.max_depth_m = positive(node.child("max_depth_m"), "a depth");
+  if (c.triangulation.max_depth_m <= c.triangulation.min_depth_m) {
+    node.fail("expected max_depth_m > min_depth_m, got " + fmt(c.triangulation.max_depth_m) + " <= " +
+              fmt(c.triangulation.min_depth_m));
+  }
+  if (node.has("triangulation_outlier_sigma")) {
+    c.triangulation.outlier_sigma = positive(node.child("triangulation_outlier_sigma"), "a threshold in sigmas");
+  }
+  if (node.has("max_landmarks_per_update")) {
+    c.max_landmarks_per_update = int_at_least(node.child("max_landmarks_per_update"), 0);
+  }
+  if (node.has("max_imu_step_s")) c.propagation.max_step_s = positive(node.child("max_imu_step_s"), "a step");
+  if (node.has("gravity_mps2")) {
+    c.propagation.gravity_world = Vec3(0.0, 0.0, -positive(node.child("gravity_mps2"), "gravity"));
+  }
+}
+
+// Applies every key present in `root` over `c`.
+void parse_into(const YamlNode& root, EstimatorConfig& c) {
+  if (!root.raw().IsDefined() || root.raw().IsNull()) return;  // empty document: all defaults
+  if (!open_section(root, {"panorama", "features", "eskf"})) return;
+  if (root.has("panorama")) parse_panorama(root.child("panorama"), c.panorama);
+  if (root.has("features")) parse_features(root.child("features"), c.features);
+  if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n')) {
+    s.remove_suffix(1);
+  }
+  return s;
+}
+
+}  // namespace
+
+PanoramaSpec PanoramaConfig::to_spec() const {
+  PanoramaSpec s;
+  s.radius_m = radius_m;
+  // deg / 180 first, so that 360° and 180° give exactly 2π and π.
+  s.fov_h_rad = fov_h_deg / 180.0 * std::numbers::pi;
+  s.fov_v_rad = fov_v_deg / 180.0 * std::numbers::pi;
+  s.width_px = width_px;
+  s.height_px = height_px;
+  s.T_body_pano = T_body_pano;
+  return s;
+}
+
+bool operator==(const PanoramaConfig& a, const PanoramaConfig& b) {
+  if (a.T_body_pano.has_value() != b.T_body_pano.has_value()) return false;
+  if (a.T_body_pano && !(a.T_body_pano->matrix() == b.T_body_pano->matrix())) return false;
+  return a.radius_m == b.radius_m && a.fov_h_deg == b.fov_h_deg && a.fov_v_deg == b.fov_v_deg &&
+         a.width_px == b.width_px && a.height_px == b.height_px;
+}
+
+bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
+  return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf;
+}
+
+EstimatorConfig parse_estimator_config(const std::string& text, const std::string& source) {
+  EstimatorConfig c;
+  parse_into(parse_yaml(text, source), c);
+  return c;
+}
+
+EstimatorConfig load_estimator_config(const std::filesystem::path& file) {
+  return parse_estimator_config(read_text_file(file), file.string());
+}
+
+std::string format_estimator_config(const EstimatorConfig& config) {
+  const PanoramaConfig& p = config.panorama;
+  const FeatureConfig& f = config.features;
+  std::ostringstream os;
+  os << "# SphereBench estimator configuration (resolved; doubles in %.17g).\n"
+     << "panorama:\n"
+     << "  radius_m: " << fmt(p.radius_m) << "\n"
+     << "  fov_h_deg: " << fmt(p.fov_h_deg) << "\n"
+     << "  fov_v_deg: " << fmt(p.fov_v_deg) << "\n"
+     << "  width_px: " << p.width_px << "\n"
+     << "  height_px: " << p.height_px << "\n";
+  if (p.T_body_pano) {
+    const Mat4& T = p.T_body_pano->matrix();
+    os << "  T_body_pano:\n";
+    for (int r = 0; r < 4; ++r) {
+      os << "    - [" << fmt(T(r, 0)) << ", " << fmt(T(r, 1)) << ", " << fmt(T(r, 2)) << ", "
+         << fmt(T(r, 3)) << "]\n";
+    }
+  } else {
+    os << "  # T_body_pano unset: the panorama frame is at the body origin, oriented like cam0.\n";
+  }
+  os << "features:\n"
+     << "  fast_threshold: " << f.fast_threshold << "\n"
+     << "  cell_px: " << f.cell_px << "\n"
+     << "  max_per_cell: " << f.max_per_cell << "\n"
+     << "  border_px: " << f.border_px << "\n";
+  const EskfConfig& e = config.eskf;
+  os << "eskf:\n"
+     << "  window: " << e.window << "\n"
+     << "  policy: " << (e.policy == eskf::ObservationPolicy::once ? "once" : "window") << "\n"
+     << "  residual: " << (e.residual == eskf::ResidualForm::bearing_3d ? "bearing_3d" : "tangent_2d") << "\n"
+     << "  pixel_sigma_px: " << fmt(e.pixel_sigma_px) << "\n"
+     << "  chi2_probability: " << fmt(e.chi2_probability) << "\n"
+     << "  post_update_outlier_sigma: " << fmt(e.post_update_outlier_sigma) << "\n"
+     << "  min_parallax_deg: " << fmt(e.triangulation.min_parallax_deg) << "\n"
+     << "  min_depth_m: " << fmt(e.triangulation.min_depth_m) << "\n"
+     << "  max_depth_m: " << fmt(e.triangulation.max_depth_m) << "\n"
+     << "  triangulation_outlier_sigma: " << fmt(e.triangulation.outlier_sigma) << "\n"
+     << "  max_landmarks_per_update: " << e.max_landmarks_per_update << "\n"
+     << "  max_imu_step_s: " << fmt(e.propagation.max_step_s) << "\n"
+     << "  gravity_mps2: " << fmt(-e.propagation.gravity_world.z()) << "\n";
+  return os.str();
+}
+
+void apply_override(EstimatorConfig& config, std::string_view assignment) {
+  static const std::string kSource = "command line";
+  std::string shown_arg(1, '\'');  // not "'" + std::string(...): GCC 12 -Wrestrict false positive
+  shown_arg.append(assignment).push_back('\'');
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string_view::npos) {
+    throw InputError(kSource + ": " + shown_arg + ": expected section.key=value, e.g. panorama.width_px=1024");
+  }
+  const std::string key(trim(assignment.substr(0, eq)));
+  const std::string value(trim(assignment.substr(eq + 1)));
+  const std::size_t dot = key.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() ||
+      key.find('.', dot + 1) != std::string::npos) {
+    throw InputError(kSource + ": " + shown_arg +
+                     ": expected a key of the form section.key (e.g. panorama.width_px), got '" + key + "'");
+  }
+  if (value.empty()) throw InputError(kSource + ": " + key + ": expected a value after '='");
+  YAML::Node value_node;
+  try {
+    value_node = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw InputError(kSource + ": " + key + ": malformed value '" + value +
+                     "' (expected a YAML scalar or flow list): " + e.msg);
+  }
+  YAML::Node root(YAML::NodeType::Map);
+  YAML::Node section(YAML::NodeType::Map);
+  section[key.substr(dot + 1)] = value_node;
+  root[key.substr(0, dot)] = section;
+  EstimatorConfig updated = config;
+  parse_into(YamlNode(root, kSource, ""), updated);
+  config = updated;
+}
+
+}  // namespace sb

@@ -1,0 +1,74 @@
+// The estimator configuration: one YAML file, loaded in one place, validated once, then passed by
+// const reference. Sections (more will come):
+//
+//   panorama:  radius_m, fov_h_deg, fov_v_deg, width_px, height_px, optional T_body_pano
+//   features:  fast_threshold, cell_px, max_per_cell, border_px
+//   eskf:      window, policy, residual, pixel_sigma_px, chi2_probability, post_update_outlier_sigma,
+//              min_parallax_deg, min_depth_m, max_depth_m, triangulation_outlier_sigma,
+//              max_landmarks_per_update, max_imu_step_s, gravity_mps2
+//
+// Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
+// (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
+// be valid — wrong type, out of range, unknown or duplicate keys are InputErrors
+// "<source>: <section>.<key>: <what was expected>". The shipped scenarios/estimator_default.yaml
+// lists every key at its default.
+//
+// format_estimator_config prints every double with %.17g, so format → parse is exact and the
+// resolved configuration can be echoed into an output folder and re-read identically.
+// Angles are degrees in the file and in PanoramaConfig; to_spec() converts to radians, the only
+// place that does.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "spherebench/core/common/types.h"
+#include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/vio/frontend/pano_features.h"
+#include "spherebench/vio/panorama/uspm.h"
+
+namespace sb {
+
+struct PanoramaConfig {
+  double radius_m = 5.0;     // > 0, the sphere radius (assumed scene depth)
+  double fov_h_deg = 360.0;  // (0, 360], azimuth span
+  double fov_v_deg = 180.0;  // (0, 180], elevation span
+  int width_px = 2048;       // [1, 16384]
+  int height_px = 1024;      // [1, 16384]
+  // Pose of the panorama frame in the body frame (rigid). Unset: the Uspm default (body origin,
+  // oriented like cam0).
+  std::optional<Transform> T_body_pano;
+
+  // deg → rad here; the values are already validated.
+  PanoramaSpec to_spec() const;
+};
+
+// The features section is the detector's own options struct (frontend/pano_features.h).
+using FeatureConfig = FeatureOptions;
+
+// The eskf section is the filter's own options struct (eskf/eskf.h).
+using EskfConfig = eskf::EskfOptions;
+
+struct EstimatorConfig {
+  PanoramaConfig panorama;
+  FeatureConfig features;
+  EskfConfig eskf;
+};
+
+// Value equality (== on doubles; T_body_pano: both unset, or both set with equal matrices).
+bool operator==(const PanoramaConfig& a, const PanoramaConfig& b);
+bool operator==(const EstimatorConfig& a, const EstimatorConfig& b);
+
+EstimatorConfig load_estimator_config(const std::filesystem::path& file);
+// Parses configuration text; `source` names it in error messages.
+EstimatorConfig parse_estimator_config(const std::string& text, const std::string& source);
+// YAML with every key (T_body_pano only when set), doubles in %.17g.
+std::string format_estimator_config(const EstimatorConfig& config);
+// Applies one command-line override `section.key=value` (`--set panorama.width_px=1024`); the value
+// is YAML (a number, or a flow list such as [[1,0,0,0],…] for T_body_pano). Same validation and
+// messages as the file, with the source "command line". On error `config` is unchanged.
+void apply_override(EstimatorConfig& config, std::string_view assignment);
+
+}  // namespace sb

@@ -1,0 +1,321 @@
+#include "spherebench/vio/eskf/eskf.h"
+
+#include <algorithm>
+#include <set>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "spherebench/core/common/chi2.h"
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/geometry/so3.h"
+
+namespace sb::eskf {
+
+bool operator==(const EskfOptions& a, const EskfOptions& b) {
+  const RayTriangulationOptions &ta = a.triangulation, &tb = b.triangulation;
+  return a.window == b.window && a.policy == b.policy && a.residual == b.residual &&
+         a.pixel_sigma_px == b.pixel_sigma_px && a.chi2_probability == b.chi2_probability &&
+         a.post_update_outlier_sigma == b.post_update_outlier_sigma && ta.min_parallax_deg == tb.min_parallax_deg &&
+         ta.min_depth_m == tb.min_depth_m && ta.max_depth_m == tb.max_depth_m && ta.outlier_sigma == tb.outlier_sigma &&
+         ta.iterations == tb.iterations && a.max_landmarks_per_update == b.max_landmarks_per_update &&
+         a.eigen_rel_eps == b.eigen_rel_eps && a.propagation.max_step_s == b.propagation.max_step_s &&
+         a.propagation.gravity_world == b.propagation.gravity_world;
+}
+
+Eskf::Eskf(const Rig& rig, const ImuNoise& imu_noise, const EskfOptions& options)
+    : rig_(rig), options_(options), propagator_(imu_noise, options.propagation) {
+  if (rig.cameras.empty()) throw InputError("eskf: the rig has no cameras");
+  if (options_.window < 2 || options_.window > 32) throw InputError("eskf: window must be 2 to 32 clones");
+  if (!(options_.pixel_sigma_px > 0.0)) throw InputError("eskf: pixel_sigma_px must be > 0");
+  if (!(options_.chi2_probability > 0.0 && options_.chi2_probability < 1.0)) {
+    throw InputError("eskf: chi2_probability must be in (0, 1)");
+  }
+  for (const RigCamera& c : rig.cameras) T_body_cam_.push_back(c.T_body_cam());
+}
+
+void Eskf::initialize(const ImuState& x, const Mat15& P0) {
+  x_ = x;
+  P_ = P0;
+  P_ = 0.5 * (P_ + P_.transpose());
+  clones_.clear();
+  tracks_.clear();
+  map_.clear();
+  initialized_ = true;
+}
+
+void Eskf::add_imu(const ImuSample& sample) {
+  const long before = imu_.duplicates_skipped();
+  imu_.add(sample);
+  stats_.propagation.duplicates_skipped += imu_.duplicates_skipped() - before;
+}
+
+void Eskf::propagate_to(TimeNs t_ns) {
+  if (t_ns == x_.t_ns) return;
+  Mat15 Phi, Qd;
+  x_ = propagator_.propagate(x_, imu_, t_ns, &Phi, &Qd, &stats_.propagation);
+  const int n = static_cast<int>(P_.rows());
+  P_.topLeftCorner<15, 15>() = Phi * P_.topLeftCorner<15, 15>() * Phi.transpose() + Qd;
+  if (n > kImuDim) {
+    P_.topRightCorner(kImuDim, n - kImuDim) = Phi * P_.topRightCorner(kImuDim, n - kImuDim);
+    P_.bottomLeftCorner(n - kImuDim, kImuDim) = P_.topRightCorner(kImuDim, n - kImuDim).transpose();
+  }
+  P_ = 0.5 * (P_ + P_.transpose());
+  imu_.discard_before(t_ns);
+}
+
+void Eskf::augment(TimeNs t_ns) {
+  const int n = static_cast<int>(P_.rows());
+  MatX P(n + kCloneDim, n + kCloneDim);
+  P.topLeftCorner(n, n) = P_;
+  P.topRightCorner(n, kCloneDim) = P_.leftCols(kCloneDim);  // [δθ, δp] of the IMU are columns 0–5
+  P.bottomLeftCorner(kCloneDim, n) = P_.topRows(kCloneDim);
+  P.bottomRightCorner(kCloneDim, kCloneDim) = P_.topLeftCorner(kCloneDim, kCloneDim);
+  P_ = std::move(P);
+  clones_.push_back({frame_counter_, t_ns, x_.R_world_body, x_.p_world});
+}
+
+void Eskf::marginalize_oldest() {
+  const int n = static_cast<int>(P_.rows());
+  const int keep = n - kImuDim - kCloneDim;
+  MatX P(n - kCloneDim, n - kCloneDim);
+  P.topLeftCorner(kImuDim, kImuDim) = P_.topLeftCorner(kImuDim, kImuDim);
+  P.topRightCorner(kImuDim, keep) = P_.topRightCorner(kImuDim, keep);
+  P.bottomLeftCorner(keep, kImuDim) = P_.bottomLeftCorner(keep, kImuDim);
+  P.bottomRightCorner(keep, keep) = P_.bottomRightCorner(keep, keep);
+  P_ = std::move(P);
+  const long frame = clones_.front().frame;
+  clones_.pop_front();
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    auto& obs = it->second.observations;
+    obs.erase(std::remove_if(obs.begin(), obs.end(), [&](const TrackObservation& o) { return o.frame == frame; }),
+              obs.end());
+    it = obs.empty() ? tracks_.erase(it) : std::next(it);
+  }
+}
+
+int Eskf::slot_of(long frame) const {
+  for (std::size_t i = 0; i < clones_.size(); ++i) {
+    if (clones_[i].frame == frame) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void Eskf::inject(const VecX& dx) {
+  x_ = boxplus(x_, dx.head<15>());
+  for (std::size_t i = 0; i < clones_.size(); ++i) {
+    const auto d = dx.segment<6>(kImuDim + kCloneDim * static_cast<int>(i));
+    clones_[i].R_world_body = clones_[i].R_world_body * so3_exp(d.head<3>());
+    clones_[i].p_world += d.tail<3>();
+  }
+}
+
+FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>& observations) {
+  if (!initialized_) throw std::logic_error("Eskf::process_frame before initialize");
+  if (t_ns < x_.t_ns) {
+    throw InputError("eskf: frame at t_ns " + std::to_string(t_ns) + " is before the filter time " +
+                     std::to_string(x_.t_ns));
+  }
+  if (imu_.empty() || t_ns > imu_.last_ns()) {
+    throw InputError("eskf: no IMU samples up to the frame at t_ns " + std::to_string(t_ns));
+  }
+  FrameResult result;
+  ++stats_.frames;
+  propagate_to(t_ns);
+  const long frame = frame_counter_;
+  augment(t_ns);
+  ++frame_counter_;
+
+  // Observations → tracks.
+  for (const PixelObservation& o : observations) {
+    if (o.cam < 0 || o.cam >= static_cast<int>(rig_.cameras.size())) {
+      throw InputError("eskf: observation of landmark " + std::to_string(o.id) + " names camera " +
+                       std::to_string(o.cam) + ", but the rig has " + std::to_string(rig_.cameras.size()));
+    }
+    BearingObservation b;
+    if (!make_bearing_observation(rig_.cameras[static_cast<std::size_t>(o.cam)].camera, o.cam, o.uv_px,
+                                  options_.pixel_sigma_px, &b)) {
+      ++stats_.pixels_not_lifted;
+      continue;
+    }
+    Track& t = tracks_[o.id];
+    t.observations.push_back({frame, t_ns, b});
+    t.last_frame = frame;
+  }
+
+  // Which landmarks update now.
+  const bool window_full = static_cast<int>(clones_.size()) > options_.window;
+  const long oldest = clones_.front().frame;
+  std::vector<int> selected;
+  for (const auto& [id, track] : tracks_) {
+    // Observations are appended frame by frame: two frames iff the first and last differ.
+    if (track.observations.empty() || track.observations.front().frame == track.observations.back().frame) continue;
+    const bool observed_now = track.last_frame == frame;
+    if (options_.policy == ObservationPolicy::window) {
+      if (observed_now) selected.push_back(id);
+    } else {
+      const bool ends = !observed_now;
+      const bool about_to_lose = window_full && track.observations.front().frame == oldest;
+      if (ends || about_to_lose) selected.push_back(id);
+    }
+  }
+  if (options_.max_landmarks_per_update > 0 &&
+      static_cast<int>(selected.size()) > options_.max_landmarks_per_update) {
+    selected.resize(static_cast<std::size_t>(options_.max_landmarks_per_update));
+  }
+
+  // Linearise, gate, accumulate.
+  const int nc = static_cast<int>(clones_.size());
+  const int nx = kCloneDim * nc;
+  MatX P_cc = P_.bottomRightCorner(nx, nx);
+  std::map<std::uint64_t, MatX> P_ss_inv;  // inverse marginal covariance per clone subset (bit mask)
+  MatX A = MatX::Zero(nx, nx);
+  VecX b = VecX::Zero(nx);
+  std::size_t accepted_count = 0;  // pool_[0 … accepted_count) are this frame's accepted landmarks
+  std::vector<std::vector<std::size_t>> accepted_obs;  // indices into the track's observations
+  std::vector<Ray> rays;
+  std::vector<bool> inlier;
+  MatX chi2_workspace;
+  for (const int id : selected) {
+    Track& track = tracks_[id];
+    rays.clear();
+    for (const TrackObservation& o : track.observations) {
+      const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
+      const Transform& T_bc = T_body_cam_[static_cast<std::size_t>(o.bearing.cam)];
+      rays.push_back({c.p_world + c.R_world_body * T_bc.translation(), c.R_world_body * T_bc.linear(),
+                      o.bearing.z_cam, o.bearing.sigma_rad});
+    }
+    Vec3 p_world;
+    const auto known = map_.find(id);
+    const Vec3* guess = options_.policy == ObservationPolicy::window && known != map_.end() ? &known->second.p_world
+                                                                                            : nullptr;
+    if (!triangulate_rays(rays, options_.triangulation, &p_world, &inlier, guess)) {
+      ++result.landmarks_untriangulated;
+      continue;
+    }
+    LandmarkSystem sys;
+    sys.id = id;
+    sys.p_world = p_world;
+    std::vector<std::size_t> used;
+    long first_frame = -1;
+    bool two_frames = false;
+    for (std::size_t i = 0; i < track.observations.size(); ++i) {
+      const TrackObservation& o = track.observations[i];
+      if (!inlier[i]) {
+        result.rejected.push_back({o.t_ns, o.bearing.cam, id});
+        continue;
+      }
+      const int slot = slot_of(o.frame);
+      const Clone& c = clones_[static_cast<std::size_t>(slot)];
+      WhitenedResidual w;
+      if (!whitened_residual(o.bearing, options_.residual, c.R_world_body, c.p_world,
+                             T_body_cam_[static_cast<std::size_t>(o.bearing.cam)], p_world, &w)) {
+        continue;
+      }
+      sys.clone.push_back(slot);
+      sys.rows.push_back(w);
+      used.push_back(i);
+      if (first_frame < 0) first_frame = o.frame;
+      two_frames = two_frames || o.frame != first_frame;
+    }
+    if (!two_frames) {
+      ++result.landmarks_untriangulated;
+      continue;
+    }
+    if (pool_.size() <= accepted_count) pool_.resize(accepted_count + 1);
+    EliminatedLandmark& e = pool_[accepted_count];
+    if (!eliminate_landmark(sys, nc, &e)) {
+      ++result.landmarks_untriangulated;
+      continue;
+    }
+    if (static_cast<std::size_t>(e.dof) >= chi2_threshold_.size()) {
+      for (std::size_t d = chi2_threshold_.size(); d <= static_cast<std::size_t>(e.dof); ++d) {
+        chi2_threshold_.push_back(d == 0 ? 0.0 : chi2_quantile(options_.chi2_probability, static_cast<double>(d)));
+      }
+    }
+    // The gate on the marginal of the landmark's own clones (inverse cached per clone subset).
+    std::uint64_t mask = 0;
+    for (const int slot : e.slots) mask |= std::uint64_t{1} << slot;
+    auto cached = P_ss_inv.find(mask);
+    if (cached == P_ss_inv.end()) {
+      const MatX P_ss = gather_slots(P_cc, e.slots);
+      cached = P_ss_inv.emplace(mask, P_ss.llt().solve(MatX::Identity(P_ss.rows(), P_ss.cols()))).first;
+    }
+    const double chi2 = landmark_chi2_on_slots(e, cached->second, &chi2_workspace);
+    if (e.dof > 0 && chi2 > chi2_threshold_[static_cast<std::size_t>(e.dof)]) {
+      ++result.landmarks_rejected_chi2;
+      for (const std::size_t i : used) {
+        result.rejected.push_back({track.observations[i].t_ns, track.observations[i].bearing.cam, id});
+      }
+      if (options_.policy == ObservationPolicy::window) {
+        // Do not re-try the same observations every frame.
+        track.observations.clear();
+      }
+      continue;
+    }
+    accumulate(e, &A, &b);
+    result.observations_used += static_cast<int>(used.size());
+    ++accepted_count;
+    accepted_obs.push_back(std::move(used));
+  }
+  result.landmarks_used = static_cast<int>(accepted_count);
+
+  // The update.
+  if (accepted_count > 0) {
+    const EquivalentMeasurement m = equivalent_measurement(A, b, options_.eigen_rel_eps);
+    result.update_rank = m.rank;
+    if (m.rank > 0) {
+      const VecX dx = joseph_update(m, kImuDim, &P_);
+      inject(dx);
+      ++stats_.updates;
+      const VecX dx_c = dx.tail(nx);
+      P_cc = P_.bottomRightCorner(nx, nx);
+      for (std::size_t j = 0; j < accepted_count; ++j) {
+        const EliminatedLandmark& lm = pool_[j];
+        LandmarkEstimate est;
+        back_substitute(lm, dx_c, P_cc, &est.p_world, &est.cov);
+        map_[lm.id] = est;
+        // The paper's post-update angular threshold.
+        Track& track = tracks_[lm.id];
+        std::vector<bool> drop(track.observations.size(), false);
+        for (const std::size_t i : accepted_obs[j]) {
+          const TrackObservation& o = track.observations[i];
+          const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
+          Vec3 p_body, p_cam;
+          predict_point_cam(c.R_world_body, c.p_world, T_body_cam_[static_cast<std::size_t>(o.bearing.cam)],
+                            est.p_world, &p_body, &p_cam);
+          const double angle = std::atan2(o.bearing.z_cam.cross(p_cam).norm(), o.bearing.z_cam.dot(p_cam));
+          if (angle > options_.post_update_outlier_sigma * o.bearing.sigma_rad) {
+            drop[i] = true;
+            result.rejected.push_back({o.t_ns, o.bearing.cam, lm.id});
+          }
+        }
+        if (options_.policy == ObservationPolicy::window) {
+          std::vector<TrackObservation> kept;
+          for (std::size_t i = 0; i < track.observations.size(); ++i) {
+            if (!drop[i]) kept.push_back(track.observations[i]);
+          }
+          track.observations = std::move(kept);
+        }
+      }
+    }
+  }
+  // `once`: every selected track has now been used (or refused); its observations are spent.
+  if (options_.policy == ObservationPolicy::once) {
+    for (const int id : selected) tracks_.erase(id);
+  }
+  // Tracks neither seen now nor usable any more.
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    it = (it->second.last_frame != frame && options_.policy == ObservationPolicy::window) ? tracks_.erase(it)
+                                                                                          : std::next(it);
+  }
+  while (static_cast<int>(clones_.size()) > options_.window) marginalize_oldest();
+
+  stats_.landmarks_used += result.landmarks_used;
+  stats_.observations_used += result.observations_used;
+  stats_.landmarks_rejected_chi2 += result.landmarks_rejected_chi2;
+  stats_.observations_rejected += static_cast<long>(result.rejected.size());
+  return result;
+}
+
+}  // namespace sb::eskf

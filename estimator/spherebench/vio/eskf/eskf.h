@@ -1,0 +1,154 @@
+// The sliding-window error-state Kalman filter of Sphere-VIO (the paper's §III-C, issue 5): the
+// SchurVINS state and IMU propagation, spherical bearing residuals from every camera of the rig,
+// landmarks eliminated by a Schur complement before the EKF update.
+//
+// State: the IMU (imu_state.h: 15-dim error [δθ, δp, δv, δb_a, δb_g], right δθ) and a window of
+// pose clones [δθ_i, δp_i], oldest first; covariance P is (15 + 6N)². Camera extrinsics are fixed
+// (RigCamera::T_body_cam(), the nearest rigid transform of the calibration). Landmarks live outside
+// the state: a map of world points with 3×3 covariances, filled by back-substitution.
+//
+// Per frame (process_frame): propagate the IMU to the frame time (RK4, Φ/Q_d; the cross-covariance
+// with the clones by Φ), clone the pose (augmentation J = [I₆ 0]), lift each pixel to a bearing
+// observation (pixel σ through the camera's own Jacobian), pick the landmarks to use (policy),
+// triangulate each from its window bearings (outlier rays dropped), linearise, χ² gate per landmark
+// (2 dof per observation − 3), accumulate the Schur system, update (schur_update.h), back-substitute
+// the landmarks, drop observations whose post-update angular residual exceeds
+// post_update_outlier_sigma·σ (the paper's threshold), then marginalise the oldest clone when the
+// window is over N (the marginalisation rule: always the oldest — MSCKF style; SchurVINS' keyframe
+// rule is not implemented).
+// Observation policy: `once` uses each observation a single time — a track is used when it is no
+// longer observed, or when its oldest observation's clone is about to be marginalised — which is the
+// MSCKF; `window` re-stacks every window observation of each landmark seen in the frame (SchurVINS),
+// re-using information and so over-confident by design (its NEES is reported as a diagnostic).
+#pragma once
+
+#include <deque>
+#include <map>
+#include <vector>
+
+#include "spherebench/vio/eskf/bearing_measurement.h"
+#include "spherebench/vio/eskf/imu_propagator.h"
+#include "spherebench/vio/eskf/landmark_triangulation.h"
+#include "spherebench/vio/eskf/schur_update.h"
+#include "spherebench/core/rig/rig.h"
+
+namespace sb::eskf {
+
+enum class ObservationPolicy { once, window };
+
+struct EskfOptions {
+  int window = 4;                         // N pose clones (SchurVINS: 4)
+  ObservationPolicy policy = ObservationPolicy::once;
+  ResidualForm residual = ResidualForm::bearing_3d;
+  double pixel_sigma_px = 1.0;            // measurement noise of a feature position
+  double chi2_probability = 0.99;         // per-landmark gate: reject above this χ² quantile
+  double post_update_outlier_sigma = 4.0; // the paper's post-update angular threshold, in σ
+  RayTriangulationOptions triangulation;  // landmark initialisation (outlier rays at 5σ)
+  int max_landmarks_per_update = 0;       // 0: all; else the first ones by id
+  double eigen_rel_eps = 1e-10;           // A' eigenvalues kept above this × λ_max
+  PropagatorOptions propagation;
+};
+
+bool operator==(const EskfOptions& a, const EskfOptions& b);
+
+// One feature observation: camera `cam` sees landmark `id` at pixel uv.
+struct PixelObservation {
+  int cam = 0;
+  int id = 0;
+  Vec2 uv_px = Vec2::Zero();
+};
+
+struct ObservationRef {
+  TimeNs t_ns = 0;
+  int cam = 0;
+  int id = 0;
+};
+
+struct FrameResult {
+  int landmarks_used = 0;
+  int observations_used = 0;
+  int landmarks_rejected_chi2 = 0;
+  int landmarks_untriangulated = 0;
+  int update_rank = 0;
+  std::vector<ObservationRef> rejected;  // outlier observations: χ²-rejected landmarks, dropped rays,
+                                         // post-update threshold
+};
+
+struct EskfStats {
+  long frames = 0;
+  long updates = 0;                 // frames with a non-empty equivalent measurement
+  long landmarks_used = 0;
+  long observations_used = 0;
+  long landmarks_rejected_chi2 = 0;
+  long observations_rejected = 0;   // all outlier observations (see FrameResult::rejected)
+  long pixels_not_lifted = 0;       // observations outside the camera model's domain
+  PropagationStats propagation;
+};
+
+struct LandmarkEstimate {
+  Vec3 p_world = Vec3::Zero();
+  Mat3 cov = Mat3::Zero();
+};
+
+class Eskf {
+ public:
+  Eskf(const Rig& rig, const ImuNoise& imu_noise, const EskfOptions& options);
+
+  // Starts the filter at x (x.t_ns) with covariance P0 of the IMU error state.
+  void initialize(const ImuState& x, const Mat15& P0);
+  bool initialized() const { return initialized_; }
+
+  // Buffers an IMU sample (duplicates skipped and counted; see ImuBuffer::add).
+  void add_imu(const ImuSample& sample);
+  // Processes a frame at t_ns (cameras synchronised); needs IMU samples up to t_ns.
+  FrameResult process_frame(TimeNs t_ns, const std::vector<PixelObservation>& observations);
+
+  const ImuState& state() const { return x_; }
+  const MatX& covariance() const { return P_; }
+  Mat15 imu_covariance() const { return P_.topLeftCorner<15, 15>(); }
+  int num_clones() const { return static_cast<int>(clones_.size()); }
+  const EskfStats& stats() const { return stats_; }
+  const std::map<int, LandmarkEstimate>& landmarks() const { return map_; }
+  const EskfOptions& options() const { return options_; }
+
+ private:
+  struct Clone {
+    long frame = 0;
+    TimeNs t_ns = 0;
+    Mat3 R_world_body = Mat3::Identity();
+    Vec3 p_world = Vec3::Zero();
+  };
+  struct TrackObservation {
+    long frame = 0;
+    TimeNs t_ns = 0;
+    BearingObservation bearing;
+  };
+  struct Track {
+    std::vector<TrackObservation> observations;
+    long last_frame = -1;
+  };
+
+  void propagate_to(TimeNs t_ns);
+  void augment(TimeNs t_ns);
+  void marginalize_oldest();
+  int slot_of(long frame) const;
+  void inject(const VecX& dx);
+
+  const Rig& rig_;
+  EskfOptions options_;
+  ImuPropagator propagator_;
+  ImuBuffer imu_;
+  bool initialized_ = false;
+  ImuState x_;
+  MatX P_;
+  std::deque<Clone> clones_;
+  long frame_counter_ = 0;
+  std::map<int, Track> tracks_;
+  std::map<int, LandmarkEstimate> map_;
+  std::vector<Transform> T_body_cam_;
+  std::vector<double> chi2_threshold_;  // by dof, filled on demand
+  std::vector<EliminatedLandmark> pool_;  // reused across frames (no per-landmark allocation)
+  EskfStats stats_;
+};
+
+}  // namespace sb::eskf

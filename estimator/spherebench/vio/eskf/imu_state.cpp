@@ -1,0 +1,38 @@
+#include "spherebench/vio/eskf/imu_state.h"
+
+#include "spherebench/core/geometry/so3.h"
+
+namespace sb::eskf {
+
+ImuState imu_state_from(const GroundTruthState& g) {
+  ImuState x;
+  x.t_ns = g.t_ns;
+  x.R_world_body = g.q_world_body.normalized().toRotationMatrix();
+  x.p_world = g.p_world;
+  x.v_world = g.v_world;
+  x.accel_bias = g.accel_bias;
+  x.gyro_bias = g.gyro_bias;
+  return x;
+}
+
+ImuState boxplus(const ImuState& x, const Vec15& dx) {
+  ImuState y = x;
+  y.R_world_body = x.R_world_body * so3_exp(dx.segment<3>(kTheta));
+  y.p_world += dx.segment<3>(kPos);
+  y.v_world += dx.segment<3>(kVel);
+  y.accel_bias += dx.segment<3>(kBa);
+  y.gyro_bias += dx.segment<3>(kBg);
+  return y;
+}
+
+Vec15 boxminus(const ImuState& x_true, const ImuState& x_est) {
+  Vec15 d;
+  d.segment<3>(kTheta) = so3_log(x_est.R_world_body.transpose() * x_true.R_world_body);
+  d.segment<3>(kPos) = x_true.p_world - x_est.p_world;
+  d.segment<3>(kVel) = x_true.v_world - x_est.v_world;
+  d.segment<3>(kBa) = x_true.accel_bias - x_est.accel_bias;
+  d.segment<3>(kBg) = x_true.gyro_bias - x_est.gyro_bias;
+  return d;
+}
+
+}  // namespace sb::eskf

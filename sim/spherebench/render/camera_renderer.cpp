@@ -1,0 +1,247 @@
+#include "spherebench/render/camera_renderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+
+namespace sb::sim {
+namespace {
+
+constexpr int kGuardPx = 2;
+constexpr double kSingleFaceMaxRad = 60.0 * std::numbers::pi / 180.0;  // ~120° pinholes
+constexpr double kBackFaceRad = 125.26 * std::numbers::pi / 180.0;  // atan2(√2, −1)
+
+
+Mat3 axes(const Vec3& x, const Vec3& y, const Vec3& z) {
+  Mat3 R;
+  R.col(0) = x;
+  R.col(1) = y;
+  R.col(2) = z;
+  return R;
+}
+
+FaceSpec make_face(const Mat3& R_cam_face, double x_lo, double x_hi, double y_lo, double y_hi, double f) {
+  const double guard = kGuardPx / f;
+  FaceSpec s;
+  s.R_cam_face = R_cam_face;
+  s.px_per_tangent = f;
+  s.x_lo = x_lo - guard;
+  s.y_lo = y_lo - guard;
+  s.width_px = static_cast<int>(std::ceil((x_hi - x_lo) * f)) + 2 * kGuardPx;
+  s.height_px = static_cast<int>(std::ceil((y_hi - y_lo) * f)) + 2 * kGuardPx;
+  return s;
+}
+
+}  // namespace
+
+CameraRenderer::CameraRenderer(const Camera& camera, int supersample, bool colour)
+    : camera_(camera), supersample_(supersample), colour_(colour) {
+  const double f = camera.pixels_per_radian() * supersample;
+  const FieldOfView& fov = camera.fov();
+  // Rays the lens reaches, with a 2° margin for sub-rays at the image border.
+  const double theta_need = std::min(fov.max_half_angle_rad + 2.0 * std::numbers::pi / 180.0,
+                                     fov.model_max_angle_rad);
+  if (theta_need <= kSingleFaceMaxRad) {
+    // One off-centre face: the tangent-plane bounding box of the image border.
+    double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
+    const int w = camera.width_px(), h = camera.height_px();
+    auto extend = [&](double u, double v) {
+      Vec3 b;
+      if (!camera.unproject(Vec2(u, v), &b) || b.z() <= 0.0) return;
+      x_lo = std::min(x_lo, b.x() / b.z());
+      x_hi = std::max(x_hi, b.x() / b.z());
+      y_lo = std::min(y_lo, b.y() / b.z());
+      y_hi = std::max(y_hi, b.y() / b.z());
+    };
+    for (int u = 0; u < w; ++u) {
+      extend(u, -0.5);
+      extend(u, h - 0.5);
+    }
+    for (int v = 0; v < h; ++v) {
+      extend(-0.5, v);
+      extend(w - 0.5, v);
+    }
+    faces_.push_back(make_face(Mat3::Identity(), x_lo, x_hi, y_lo, y_hi, f));
+  } else {
+    const Vec3 X = Vec3::UnitX(), Y = Vec3::UnitY(), Z = Vec3::UnitZ();
+    faces_.push_back(make_face(Mat3::Identity(), -1, 1, -1, 1, f));
+    // Side faces: local +x points to the camera's back, so the crop keeps x ≤ −cot(θ).
+    const double x_max = theta_need >= 0.75 * std::numbers::pi ? 1.0 : std::min(1.0, -1.0 / std::tan(theta_need));
+    for (const Mat3& R : {axes(-Z, Y, X), axes(-Z, -Y, -X), axes(-Z, -X, Y), axes(-Z, X, -Y)}) {
+      faces_.push_back(make_face(R, -1, x_max, -1, 1, f));
+    }
+    if (theta_need > kBackFaceRad) faces_.push_back(make_face(axes(X, -Y, -Z), -1, 1, -1, 1, f));
+  }
+  int rows = 0, cols = 0;
+  for (const FaceSpec& s : faces_) {
+    face_row_.push_back(rows);
+    rows += s.height_px + 1;
+    cols = std::max(cols, s.width_px);
+  }
+  mosaic_rows_ = rows;
+  mosaic_cols_ = cols;
+  mosaic_ = make_mosaic();
+
+  // The lookup tables.
+  const int w = camera.width_px(), h = camera.height_px(), k = supersample;
+  auto locate = [&](const Vec3& d, Vec2* xy, int* face, double* range_per_z) {
+    int best = -1;
+    double best_z = 0.0;
+    for (int i = 0; i < static_cast<int>(faces_.size()); ++i) {
+      const double z = faces_[i].R_cam_face.col(2).dot(d);
+      if (z > best_z) {
+        const Vec3 df = faces_[i].R_cam_face.transpose() * d;
+        const double x = df.x() / df.z(), y = df.y() / df.z();
+        const FaceSpec& s = faces_[i];
+        const double c = (x - s.x_lo) * s.px_per_tangent - 0.5, r = (y - s.y_lo) * s.px_per_tangent - 0.5;
+        if (c < 0 || r < 0 || c > s.width_px - 1 || r > s.height_px - 1) continue;
+        best = i;
+        best_z = z;
+        *xy = Vec2(c, r + face_row_[i]);
+        *range_per_z = d.norm() / df.z();
+      }
+    }
+    *face = best;
+    return best >= 0;
+  };
+  std::vector<cv::Mat> mx(k * k), my(k * k);
+  for (auto& m : mx) m.create(h, w, CV_32FC1);
+  for (auto& m : my) m.create(h, w, CV_32FC1);
+  depth_face_.create(h, w, CV_32SC1);
+  depth_xy_.create(h, w, CV_32FC2);
+  range_per_z_.create(h, w, CV_32FC1);
+  valid_.create(h, w, CV_8UC1);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      Vec3 b;
+      Vec2 xy(0.0, 0.0);
+      int face = -1;
+      double rpz = 0.0;
+      const bool lifts = camera.unproject(Vec2(u, v), &b) && locate(b, &xy, &face, &rpz);
+      valid_.at<std::uint8_t>(v, u) = lifts ? 255 : 0;
+      depth_face_.at<int>(v, u) = lifts ? face : -1;
+      depth_xy_.at<cv::Vec2f>(v, u) = cv::Vec2f(static_cast<float>(xy.x()), static_cast<float>(xy.y()));
+      range_per_z_.at<float>(v, u) = static_cast<float>(rpz);
+      for (int s = 0; s < k * k; ++s) {
+        const double du = (s % k + 0.5) / k - 0.5, dv = (s / k + 0.5) / k - 0.5;
+        Vec3 bs;
+        Vec2 xys = xy;
+        int fs = -1;
+        double unused = 0.0;
+        const bool ok = lifts && camera.unproject(Vec2(u + du, v + dv), &bs) && locate(bs, &xys, &fs, &unused);
+        mx[s].at<float>(v, u) = ok ? static_cast<float>(xys.x()) : (lifts ? static_cast<float>(xy.x()) : -16.0f);
+        my[s].at<float>(v, u) = ok ? static_cast<float>(xys.y()) : (lifts ? static_cast<float>(xy.y()) : -16.0f);
+      }
+    }
+  }
+  map_xy_.resize(k * k);
+  map_frac_.resize(k * k);
+  for (int s = 0; s < k * k; ++s) cv::convertMaps(mx[s], my[s], map_xy_[s], map_frac_[s], CV_16SC2);
+}
+
+FaceMosaic CameraRenderer::make_mosaic() const {
+  FaceMosaic m;
+  m.gray = cv::Mat::zeros(mosaic_rows_, mosaic_cols_, CV_8UC1);
+  m.z_m = cv::Mat(mosaic_rows_, mosaic_cols_, CV_32FC1, cv::Scalar(FaceRenderer::kFarM));
+  if (colour_) m.bgr = cv::Mat::zeros(mosaic_rows_, mosaic_cols_, CV_8UC3);
+  return m;
+}
+
+int CameraRenderer::max_face_width() const {
+  int m = 0;
+  for (const FaceSpec& s : faces_) m = std::max(m, s.width_px);
+  return m;
+}
+int CameraRenderer::max_face_height() const {
+  int m = 0;
+  for (const FaceSpec& s : faces_) m = std::max(m, s.height_px);
+  return m;
+}
+
+void CameraRenderer::render(FaceRenderer& gl, const Transform& T_world_cam, double brightness, CameraImages* out) {
+  render_faces(gl, T_world_cam, /*with_depth=*/true, &mosaic_);
+  resample(mosaic_, brightness, /*with_depth=*/true, &scratch_, out);
+}
+
+void CameraRenderer::render_faces(FaceRenderer& gl, const Transform& T_world_cam, bool with_depth,
+                                  FaceMosaic* mosaic) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
+    const cv::Rect roi(0, face_row_[i], faces_[i].width_px, faces_[i].height_px);
+    gl.render(T_world_cam, faces_[i], mosaic->gray(roi), with_depth ? mosaic->z_m(roi) : cv::Mat(),
+              mosaic->bgr.empty() ? cv::Mat() : mosaic->bgr(roi));
+  }
+  last_face_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void CameraRenderer::resample(const FaceMosaic& mosaic, double brightness, bool with_depth,
+                              ResampleScratch* scratch, CameraImages* out) const {
+  const int w = camera_.width_px(), h = camera_.height_px(), n = static_cast<int>(map_xy_.size());
+  out->gray.create(h, w, CV_8UC1);
+  // Intensity: mean of the sub-ray samples, in integers (deterministic), then the exposure gain.
+  if (n == 1) {
+    cv::remap(mosaic.gray, scratch->sample, map_xy_[0], map_frac_[0], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar(0));
+    scratch->sample.convertTo(out->gray, CV_8UC1, brightness);
+  } else {
+    scratch->accum.create(h, w, CV_16UC1);
+    scratch->accum.setTo(0);
+    for (int s = 0; s < n; ++s) {
+      cv::remap(mosaic.gray, scratch->sample, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                cv::Scalar(0));
+      cv::add(scratch->accum, scratch->sample, scratch->accum, cv::noArray(), CV_16UC1);
+    }
+    scratch->accum.convertTo(out->gray, CV_8UC1, brightness / n);
+  }
+  // Pixels that do not lift have every sub-ray at (−16, −16), outside the mosaic: the constant
+  // border makes them 0 without a mask.
+  if (!mosaic.bgr.empty()) {
+    scratch->accum_bgr.create(h, w, CV_16UC3);
+    scratch->accum_bgr.setTo(cv::Scalar::all(0));
+    for (int s = 0; s < n; ++s) {
+      cv::remap(mosaic.bgr, scratch->sample_bgr, map_xy_[s], map_frac_[s], cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                cv::Scalar::all(0));
+      cv::add(scratch->accum_bgr, scratch->sample_bgr, scratch->accum_bgr, cv::noArray(), CV_16UC3);
+    }
+    scratch->accum_bgr.convertTo(out->bgr, CV_8UC3, brightness / n);
+  }
+  if (!with_depth) return;
+  out->range_m.create(h, w, CV_32FC1);
+  out->valid.create(h, w, CV_8UC1);
+  const cv::Mat& mz = mosaic.z_m;
+  for (int v = 0; v < h; ++v) {
+    const auto* lift = valid_.ptr<std::uint8_t>(v);
+    const auto* xy = depth_xy_.ptr<cv::Vec2f>(v);
+    const auto* rpz = range_per_z_.ptr<float>(v);
+    auto* range = out->range_m.ptr<float>(v);
+    auto* ok = out->valid.ptr<std::uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      if (!lift[u]) {
+        range[u] = 0.0f;
+        ok[u] = 0;
+        continue;
+      }
+      // Depth along the central ray: taps of the face's planar z.
+      const int x0 = static_cast<int>(std::floor(xy[u][0])), y0 = static_cast<int>(std::floor(xy[u][1]));
+      const float fx = xy[u][0] - static_cast<float>(x0), fy = xy[u][1] - static_cast<float>(y0);
+      const float* row0 = mz.ptr<float>(y0) + x0;
+      const float* row1 = mz.ptr<float>(y0 + 1) + x0;
+      const float z00 = row0[0], z01 = row0[1], z10 = row1[0], z11 = row1[1];
+      const float lo = std::min({z00, z01, z10, z11}), hi = std::max({z00, z01, z10, z11});
+      double z;
+      if (hi <= 1.02f * lo) {
+        const double iz = (1 - fy) * ((1 - fx) / z00 + fx / z01) + fy * ((1 - fx) / z10 + fx / z11);
+        z = 1.0 / iz;
+      } else {
+        const float zn[4] = {z00, z01, z10, z11};
+        z = zn[(fy >= 0.5f ? 2 : 0) + (fx >= 0.5f ? 1 : 0)];
+      }
+      const bool hit = z < 0.999 * FaceRenderer::kFarM;
+      range[u] = hit ? static_cast<float>(z * rpz[u]) : 0.0f;
+      ok[u] = hit ? 255 : 0;
+    }
+  }
+}
+
+}  // namespace sb::sim

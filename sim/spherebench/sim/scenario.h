@@ -1,0 +1,127 @@
+// A simulator scenario: which scene, rig, rates, motion, rendering, noise, landmarks and outputs,
+// read strictly from YAML (scenarios/*.yaml; seeker_omni4_room.yaml is the default and documents
+// every key).
+//
+// Keys (required: name, scene, rig, trajectory.kind; everything else has the default shown):
+//   name: string of [A-Za-z0-9_.-]          seed: uint64 (0)
+//   scene: room | corridor | hall            → models/<scene>.xml under ScenarioDirs::models_dir
+//                                              (the file is not required to exist here)
+//   rig: a preset name (rigs/<name>/camchain-imucam.yaml) or a Kalibr camchain path, relative to
+//        the scenario file's folder
+//   imu: Kalibr imu.yaml path relative to the scenario file (default: the preset's imu.yaml, or
+//        imu.yaml beside a camchain file)
+//   camera_rate_hz (20), imu_rate_hz (the imu.yaml update_rate): each must give an integer period
+//        in ns (1e9 / rate exactly: 20, 200, 400 Hz yes, 30 Hz no)
+//   trajectory: kind circle | figure8 | lissajous | waypoints;
+//        parametric kinds: duration_s (> 0), static_start_s (≥ 0), centre_m, amplitude_m (≥ 0),
+//        frequency_hz (≥ 0), phase_rad, attitude_amplitude_deg (≥ 0), attitude_frequency_hz (≥ 0),
+//        each vector [x, y, z] (attitude: [roll, pitch, yaw]); degrees become radians
+//        (attitude_amplitude_rad may be given instead, as the echo does, for a lossless reload);
+//        waypoints: static_start_s and waypoints: ≥ 4 of {t_s, p_m: [x, y, z], rpy_deg: [r, p, y]}
+//        (or rpy_rad),
+//        t_s from the start of the motion, the first 0, strictly increasing; duration_s is the
+//        last t_s (giving it is an error, as are the parametric keys)
+//   render: supersample (int 1–4, 2), brightness (> 0, 1.0), brightness_schedule: [{t_s, gain > 0}]
+//        with strictly increasing t_s ≥ 0 (seconds from the start of the sequence, i.e. of the
+//        static phase); see brightness_at()
+//   noise: pixel_sigma_px (≥ 0, 0.0: tracks are exact truth), imu (bool, true: add Kalibr noise)
+//   landmarks: count (int ≥ 0, 2000), min_depth_m (> 0, 0.1), max_depth_m (> min, 50)
+//   output: depth (bool, true), masks (bool, true)
+//   software: string (ignored; the echo in sim.yaml records the versions here)
+// Unknown or repeated keys are errors. Every problem is an InputError "<file>: <section.key>: <what
+// was expected>"; a bad rig or imu file reports that file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "spherebench/core/rig/rig.h"
+#include "spherebench/motion/motion_types.h"
+
+namespace sb::sim {
+
+// The shipped scenes, in a fixed order: room (6 × 5 × 3 m, centred at the origin, floor z = 0),
+// corridor (20 m along x, 2 m wide, 2.5 m high), hall (30 × 20 × 8 m).
+const std::vector<std::string>& scene_names();
+bool is_scene_name(const std::string& name);
+// models_dir/<name>.xml; InputError for an unknown name (listing the known ones).
+std::filesystem::path scene_model_file(const std::filesystem::path& models_dir, const std::string& name);
+
+// Where preset names and scene names resolve.
+struct ScenarioDirs {
+  std::filesystem::path rigs_dir;    // rigs/<preset>/{camchain-imucam.yaml, imu.yaml}
+  std::filesystem::path models_dir;  // models/<scene>.xml
+};
+
+struct BrightnessKey {
+  double t_s = 0.0;
+  double gain = 1.0;
+};
+
+struct RenderSettings {
+  int supersample = 2;    // k × k samples per output pixel
+  double brightness = 1.0;
+  std::vector<BrightnessKey> brightness_schedule;  // empty: constant gain 1
+};
+
+struct NoiseSettings {
+  double pixel_sigma_px = 0.0;  // for consumers of tracks.csv; the truth tracks are exact
+  bool imu = true;              // add Kalibr white noise and bias random walk to imu0/data.csv
+};
+
+struct LandmarkSettings {
+  int count = 2000;
+  double min_depth_m = 0.1;   // a landmark is observed only at ranges in [min, max]
+  double max_depth_m = 50.0;
+};
+
+struct OutputSettings {
+  bool depth = true;  // camK/depth/<t_ns>.pfm
+  bool masks = true;  // camK/mask/<t_ns>.png
+  bool rgb = false;   // camK/rgb/<t_ns>.png (8-bit BGR) beside the gray data/ images
+};
+
+struct Scenario {
+  std::string source;  // the file (or source name) it was read from
+  std::string name;
+  std::uint64_t seed = 0;
+  std::string scene;
+  std::filesystem::path scene_file;  // models_dir/<scene>.xml
+  std::string rig_preset;            // the preset name; empty when `rig` named a file
+  std::filesystem::path rig_file;    // the camchain actually read
+  bool imu_explicit = false;         // `imu` was given
+  std::filesystem::path imu_file;    // the imu.yaml actually read
+  Rig rig;
+  ImuNoise imu;  // from imu_file, with rate_hz = imu_rate_hz (the rate the data is written at)
+  double camera_rate_hz = 20.0;
+  TimeNs camera_period_ns = 50'000'000;
+  double imu_rate_hz = 200.0;
+  TimeNs imu_period_ns = 5'000'000;
+  TrajectorySpec trajectory;
+  RenderSettings render;
+  NoiseSettings noise;
+  LandmarkSettings landmarks;
+  OutputSettings output;
+};
+
+Scenario load_scenario(const std::filesystem::path& file, const ScenarioDirs& dirs);
+// `source` names the text in messages; relative rig/imu paths resolve against `base_dir`.
+Scenario parse_scenario(const std::string& text, const std::string& source,
+                        const std::filesystem::path& base_dir, const ScenarioDirs& dirs);
+
+// The resolved scenario as YAML that parse_scenario accepts again (rig and imu files as absolute
+// paths, presets by name; every number %.17g; attitude angles in radians, so that reloading it
+// gives the same values bit for bit), with `software: <software_versions>` and comments giving the
+// source, the resolved files and the periods.
+std::string format_scenario_echo(const Scenario& scenario, const std::string& software_versions);
+
+// Render brightness at time t_s from the start of the sequence: brightness × gain(t), the gain
+// interpolated linearly between schedule keys and held before the first and after the last.
+double brightness_at(const RenderSettings& render, double t_s);
+
+// 1e9 / rate_hz as an exact integer number of ns; false when it is not one (or rate_hz ≤ 0).
+bool exact_period_ns(double rate_hz, TimeNs* period_ns);
+
+}  // namespace sb::sim
