@@ -38,7 +38,6 @@ sb_add_library(vio
   spherebench/vio/eskf/imu_propagator.cpp
   spherebench/vio/eskf/imu_state.cpp
   spherebench/vio/eskf/joint_update.cpp
-  spherebench/vio/eskf/landmark_triangulation.cpp
   spherebench/vio/eskf/schur_update.cpp
   spherebench/vio/eskf/static_init.cpp
   spherebench/vio/frontend/pano_features.cpp

@@ -1,4 +1,4 @@
-# SphereBench estimator configuration: every key at its default (estimator/config/estimator_config.h).
+# SphereBench estimator configuration: every key at its default (spherebench/vio/config/estimator_config.h).
 # A missing section or key keeps its default; a present key must be valid; unknown keys are errors.
 # Override single keys on the command line with --set section.key=value.
 
@@ -23,7 +23,7 @@ features:
   max_per_cell: 1      # count, integer >= 1: features kept per grid cell
   border_px: 8         # px, integer >= 0: margin along the image border without detections
 
-eskf:                  # the filter (estimator/eskf/eskf.h)
+eskf:                  # the filter (spherebench/vio/eskf/eskf.h)
   window: 4            # clones, integer [2, 32]: sliding-window length N (SchurVINS: 4)
   policy: once         # once | window: each observation used once (MSCKF, consistent) or re-stacked every frame (SchurVINS)
   residual: bearing_3d # bearing_3d | tangent_2d: the paper's 3-D bearing residual or its 2-D tangent-plane form
@@ -32,7 +32,7 @@ eskf:                  # the filter (estimator/eskf/eskf.h)
   post_update_outlier_sigma: 4     # sigmas, > 0: the paper's post-update angular threshold
   min_parallax_deg: 1              # deg, [0, 90): landmarks need this much parallax to be used
   min_depth_m: 0.1                 # m, > 0: nearest usable landmark
-  max_depth_m: 200                 # m, > min_depth_m: farthest usable landmark
+  max_depth_m: 100                 # m, > min_depth_m: farthest usable landmark
   triangulation_outlier_sigma: 5   # sigmas, > 0: rays dropped while triangulating a landmark
   max_landmarks_per_update: 0      # integer >= 0: 0 = all; else the first ones by landmark id
   max_imu_step_s: 0.02             # s, > 0: longer IMU gaps are sub-stepped

@@ -296,7 +296,7 @@ TEST(EstimatorConfig, EskfKeysParseAndRoundTrip) {
   EXPECT_EQ(c.eskf.pixel_sigma_px, 0.75);
   EXPECT_EQ(c.eskf.propagation.gravity_world, Vec3(0, 0, -9.80665));
   apply_override(c, "eskf.min_parallax_deg=2.5");
-  EXPECT_EQ(c.eskf.triangulation.min_parallax_deg, 2.5);
+  EXPECT_EQ(c.eskf.triangulation.min_parallax_rad, 2.5 * std::numbers::pi / 180.0);
   EXPECT_TRUE(parse(format_estimator_config(c)) == c);
 }
 

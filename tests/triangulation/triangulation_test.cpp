@@ -12,11 +12,13 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
 
 #include "spherebench/core/camera/camera.h"
+#include "spherebench/core/common/chi2.h"
 #include "support/numeric_jacobian.h"
 #include "spherebench/vio/triangulation/triangulate.h"
 
@@ -462,7 +464,7 @@ TEST(TriangulationGates, InconsistentBearingsFailTheChi2Gate) {
   EXPECT_GT(r.chi2, 100.0);
   // The same data pass with the gate disabled.
   TriangulationOptions no_gate;
-  no_gate.chi2_gate_z = std::numeric_limits<double>::infinity();
+  no_gate.chi2_gate_probability = 1.0;
   EXPECT_TRUE(triangulate(obs, no_gate).ok());
 }
 
@@ -594,6 +596,126 @@ TEST(TriangulationInputs, ResultsAreDeterministic) {
   EXPECT_EQ(a.point_ref, b.point_ref);  // bitwise: same code, same inputs
   EXPECT_EQ(a.point_cov, b.point_cov);
   EXPECT_EQ(a.iterations, b.iterations);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Outlier rejection (the filter's landmark initialisation: rays dropped at 5σ).
+
+// A small rig seen from a short track: 4 wide cameras yawed −60°, −20°, 20° and 60° on a 5 cm
+// ring, at 4 positions 2 cm apart, seeing a point 3 m ahead at up to 80° off their axes — the
+// geometry of a filter window, where every ray leaves from nearly the same place.
+std::vector<TriangulationObservation> small_rig_track(const Vec3& X, double sigma_rad, Rng* rng) {
+  std::vector<TriangulationObservation> obs;
+  for (int k = 0; k < 4; ++k) {
+    for (const double yaw_deg : {-60.0, -20.0, 20.0, 60.0}) {
+      const double yaw = yaw_deg * kDeg;
+      const Transform T = pose(yaw, Vec3(0.05 * std::sin(yaw) + 0.02 * k, 0.0, 0.05 * std::cos(yaw)));
+      if (off_axis_angle(T, X) > 80.0 * kDeg) continue;
+      Vec3 b = exact_bearing(T, X);
+      const Vec3 t1 = b.unitOrthogonal(), t2 = b.cross(t1);
+      const Vec2 n = sigma_rad * rng->gaussian2();
+      b = (b + n.x() * t1 + n.y() * t2).normalized();
+      obs.push_back(TriangulationObservation::with_angular_sigma(T, b, sigma_rad));
+    }
+  }
+  return obs;
+}
+
+// The filter's use: rays dropped at 5σ, no χ² gate (at 0.999 it would refuse one clean point in a
+// thousand, which is not what these tests are about).
+TriangulationOptions outlier_options() {
+  TriangulationOptions o;
+  o.min_parallax_rad = 0.1 * kDeg;
+  o.outlier_sigma = 5.0;
+  o.chi2_gate_probability = 1.0;
+  return o;
+}
+
+TEST(TriangulationOutliers, RandomRaysAreDroppedAndTheMaskNamesThem) {
+  Rng rng(31);
+  const double sigma = 1e-3;
+  int trials = 0, exact_masks = 0;
+  double worst_err = 0.0;
+  for (int t = 0; t < 200; ++t) {
+    const Vec3 X(rng.uniform(-0.5, 0.5), rng.uniform(-0.3, 0.3), 3.0);
+    std::vector<TriangulationObservation> obs = small_rig_track(X, sigma, &rng);
+    ASSERT_GE(obs.size(), 6u);
+    // Two rays replaced by random directions up to 100° off their camera's axis, at least 10° from
+    // the true ray (a wrong match anywhere in a wide fisheye image).
+    std::vector<std::uint8_t> truth(obs.size(), 1);
+    for (int o = 0; o < 2; ++o) {
+      std::size_t i = 0;
+      do {
+        i = static_cast<std::size_t>(rng.uniform(0.0, static_cast<double>(obs.size()) - 1e-9));
+      } while (truth[i] == 0);
+      Vec3 b;
+      do {
+        b = Vec3(rng.gaussian(), rng.gaussian(), rng.gaussian()).normalized();
+      } while (b.z() < std::cos(100.0 * kDeg) || b.dot(obs[i].bearing_cam) > std::cos(10.0 * kDeg));
+      obs[i] = TriangulationObservation::with_angular_sigma(obs[i].T_ref_cam, b, sigma);
+      truth[i] = 0;
+    }
+    std::vector<std::uint8_t> inlier(obs.size());
+    const TriangulationResult r = triangulate(obs, outlier_options(), inlier);
+    ASSERT_TRUE(r.ok()) << describe(r, outlier_options());
+    ++trials;
+    exact_masks += inlier == truth ? 1 : 0;
+    worst_err = std::max(worst_err, (r.point_ref - X).norm());
+  }
+  std::printf("[ figures ] 200 points 3 m away, 2 random rays each: mask exact in %d, worst error %.3g m\n",
+              exact_masks, worst_err);
+  // Random directions ≥ 10° off lie ≫ 5σ (1 mrad) from the point, and a 1σ-noisy inlier exceeds
+  // 5σ with probability exp(−12.5) ≈ 4e-6 per ray: every mask must be exact.
+  EXPECT_EQ(exact_masks, trials);
+  // 1 mrad rays from a 6 cm × 9 cm cluster at 3 m: the depth σ is about 3 m · 3 m · 1e-3 / 0.1 m
+  // ≈ 9 cm, so 0.5 m is beyond 5σ of the worst of 200 points; an outlier left in moves it metres.
+  EXPECT_LT(worst_err, 0.5);
+}
+
+TEST(TriangulationOutliers, WithoutOutlierSigmaEveryObservationIsKept) {
+  Rng rng(32);
+  const Vec3 X(0.2, -0.1, 3.0);
+  std::vector<TriangulationObservation> obs = small_rig_track(X, 1e-3, &rng);
+  std::vector<std::uint8_t> inlier(obs.size(), 0);
+  TriangulationOptions o = outlier_options();
+  o.outlier_sigma = std::numeric_limits<double>::infinity();
+  const TriangulationResult r = triangulate(obs, o, inlier);
+  ASSERT_TRUE(r.ok()) << describe(r, o);
+  EXPECT_EQ(r.outliers_dropped, 0);
+  for (const std::uint8_t k : inlier) EXPECT_EQ(k, 1);
+  EXPECT_EQ(r.dof, 2 * static_cast<int>(obs.size()) - 3);
+}
+
+TEST(TriangulationOutliers, AnInitialPointReplacesTheMidpointAndReachesTheSameSolution) {
+  Rng rng(33);
+  const Vec3 X(-0.3, 0.2, 3.0);
+  std::vector<TriangulationObservation> obs = small_rig_track(X, 1e-3, &rng);
+  const TriangulationResult from_midpoint = triangulate(obs, outlier_options());
+  const Vec3 start = X + Vec3(0.2, -0.1, 0.3);
+  const TriangulationResult from_start = triangulate(obs, outlier_options(), {}, &start);
+  ASSERT_TRUE(from_midpoint.ok());
+  ASSERT_TRUE(from_start.ok());
+  // Both converge to the same minimum to GN's step tolerance (1e-12 relative over ~3 m).
+  EXPECT_LT((from_midpoint.point_ref - from_start.point_ref).norm(), 1e-9);
+}
+
+TEST(TriangulationGates, TheChiSquareGateIsTheExactQuantileAtItsProbability) {
+  Rng rng(34);
+  const Vec3 X(0.1, 0.1, 3.0);
+  std::vector<TriangulationObservation> obs = small_rig_track(X, 1e-3, &rng);
+  TriangulationOptions o = outlier_options();
+  o.chi2_gate_probability = 0.999;
+  const TriangulationResult r = triangulate(obs, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r.chi2_threshold, chi2_quantile(0.999, r.dof), 1e-12 * r.chi2_threshold);
+  // Against published tables (χ² 0.999 quantiles: 1 dof 10.828, 3 dof 16.266), not the
+  // Wilson–Hilferty approximation (11.16 and 16.55), to the tables' 3 decimals.
+  const std::array<TriangulationObservation, 2> two{obs[0], obs[obs.size() - 1]};
+  EXPECT_NEAR(triangulate(two, o).chi2_threshold, 10.828, 1e-3);
+  const std::array<TriangulationObservation, 3> three{obs[0], obs[1], obs[obs.size() - 1]};
+  EXPECT_NEAR(triangulate(three, o).chi2_threshold, 16.266, 1e-3);
+  o.chi2_gate_probability = 1.0;
+  EXPECT_TRUE(std::isinf(triangulate(obs, o).chi2_threshold));
 }
 
 }  // namespace

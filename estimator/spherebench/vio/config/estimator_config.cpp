@@ -111,7 +111,7 @@ void parse_eskf(const YamlNode& node, EskfConfig& c) {
     const YamlNode n = node.child("min_parallax_deg");
     const double v = n.as_double();
     if (!(v >= 0.0 && v < 90.0)) n.fail("expected an angle in [0, 90) degrees, got " + shown(n));
-    c.triangulation.min_parallax_deg = v;
+    c.triangulation.min_parallax_rad = v * std::numbers::pi / 180.0;
   }
   if (node.has("min_depth_m")) c.triangulation.min_depth_m = positive(node.child("min_depth_m"), "a depth");
   if (node.has("max_depth_m")) c.triangulation.max_depth_m = positive(node.child("max_depth_m"), "a depth");
@@ -217,7 +217,7 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  pixel_sigma_px: " << fmt(e.pixel_sigma_px) << "\n"
      << "  chi2_probability: " << fmt(e.chi2_probability) << "\n"
      << "  post_update_outlier_sigma: " << fmt(e.post_update_outlier_sigma) << "\n"
-     << "  min_parallax_deg: " << fmt(e.triangulation.min_parallax_deg) << "\n"
+     << "  min_parallax_deg: " << fmt(e.triangulation.min_parallax_rad * 180.0 / std::numbers::pi) << "\n"
      << "  min_depth_m: " << fmt(e.triangulation.min_depth_m) << "\n"
      << "  max_depth_m: " << fmt(e.triangulation.max_depth_m) << "\n"
      << "  triangulation_outlier_sigma: " << fmt(e.triangulation.outlier_sigma) << "\n"

@@ -12,13 +12,22 @@
 
 namespace sb::eskf {
 
+TriangulationOptions landmark_triangulation_defaults() {
+  TriangulationOptions o;
+  o.outlier_sigma = 5.0;
+  o.chi2_gate_probability = 1.0;
+  return o;
+}
+
 bool operator==(const EskfOptions& a, const EskfOptions& b) {
-  const RayTriangulationOptions &ta = a.triangulation, &tb = b.triangulation;
+  const TriangulationOptions &ta = a.triangulation, &tb = b.triangulation;
   return a.window == b.window && a.policy == b.policy && a.residual == b.residual &&
          a.pixel_sigma_px == b.pixel_sigma_px && a.chi2_probability == b.chi2_probability &&
-         a.post_update_outlier_sigma == b.post_update_outlier_sigma && ta.min_parallax_deg == tb.min_parallax_deg &&
+         a.post_update_outlier_sigma == b.post_update_outlier_sigma && ta.min_parallax_rad == tb.min_parallax_rad &&
          ta.min_depth_m == tb.min_depth_m && ta.max_depth_m == tb.max_depth_m && ta.outlier_sigma == tb.outlier_sigma &&
-         ta.iterations == tb.iterations && a.max_landmarks_per_update == b.max_landmarks_per_update &&
+         ta.max_iterations == tb.max_iterations && ta.step_tolerance == tb.step_tolerance &&
+         ta.max_step_halvings == tb.max_step_halvings && ta.chi2_gate_probability == tb.chi2_gate_probability &&
+         a.max_landmarks_per_update == b.max_landmarks_per_update &&
          a.eigen_rel_eps == b.eigen_rel_eps && a.propagation.max_step_s == b.propagation.max_step_s &&
          a.propagation.gravity_world == b.propagation.gravity_world;
 }
@@ -173,8 +182,8 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
   VecX b = VecX::Zero(nx);
   std::size_t accepted_count = 0;  // pool_[0 … accepted_count) are this frame's accepted landmarks
   std::vector<std::vector<std::size_t>> accepted_obs;  // indices into the track's observations
-  std::vector<Ray> rays;
-  std::vector<bool> inlier;
+  std::vector<TriangulationObservation> rays;
+  std::vector<std::uint8_t> inlier;
   MatX chi2_workspace;
   for (const int id : selected) {
     Track& track = tracks_[id];
@@ -182,17 +191,22 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     for (const TrackObservation& o : track.observations) {
       const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
       const Transform& T_bc = T_body_cam_[static_cast<std::size_t>(o.bearing.cam)];
-      rays.push_back({c.p_world + c.R_world_body * T_bc.translation(), c.R_world_body * T_bc.linear(),
-                      o.bearing.z_cam, o.bearing.sigma_rad});
+      TriangulationObservation& ray = rays.emplace_back();
+      ray.T_ref_cam.linear() = c.R_world_body * T_bc.linear();
+      ray.T_ref_cam.translation() = c.p_world + c.R_world_body * T_bc.translation();
+      ray.bearing_cam = o.bearing.z_cam;
+      ray.bearing_cov = o.bearing.cov_z;
     }
-    Vec3 p_world;
     const auto known = map_.find(id);
     const Vec3* guess = options_.policy == ObservationPolicy::window && known != map_.end() ? &known->second.p_world
                                                                                             : nullptr;
-    if (!triangulate_rays(rays, options_.triangulation, &p_world, &inlier, guess)) {
+    inlier.resize(rays.size());
+    const TriangulationResult tri = triangulate(rays, options_.triangulation, inlier, guess);
+    if (!tri.ok()) {
       ++result.landmarks_untriangulated;
       continue;
     }
+    const Vec3 p_world = tri.point_ref;
     LandmarkSystem sys;
     sys.id = id;
     sys.p_world = p_world;

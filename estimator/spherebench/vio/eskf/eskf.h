@@ -28,13 +28,17 @@
 
 #include "spherebench/vio/eskf/bearing_measurement.h"
 #include "spherebench/vio/eskf/imu_propagator.h"
-#include "spherebench/vio/eskf/landmark_triangulation.h"
 #include "spherebench/vio/eskf/schur_update.h"
 #include "spherebench/core/rig/rig.h"
+#include "spherebench/vio/triangulation/triangulate.h"
 
 namespace sb::eskf {
 
 enum class ObservationPolicy { once, window };
+
+// The filter's landmark initialisation: the shared triangulator with rays dropped at 5σ and without
+// its χ² gate (the filter gates each landmark on its full marginal instead).
+TriangulationOptions landmark_triangulation_defaults();
 
 struct EskfOptions {
   int window = 4;                         // N pose clones (SchurVINS: 4)
@@ -43,7 +47,7 @@ struct EskfOptions {
   double pixel_sigma_px = 1.0;            // measurement noise of a feature position
   double chi2_probability = 0.99;         // per-landmark gate: reject above this χ² quantile
   double post_update_outlier_sigma = 4.0; // the paper's post-update angular threshold, in σ
-  RayTriangulationOptions triangulation;  // landmark initialisation (outlier rays at 5σ)
+  TriangulationOptions triangulation = landmark_triangulation_defaults();  // in the world frame
   int max_landmarks_per_update = 0;       // 0: all; else the first ones by id
   double eigen_rel_eps = 1e-10;           // A' eigenvalues kept above this × λ_max
   PropagatorOptions propagation;

@@ -4,8 +4,13 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "spherebench/core/common/chi2.h"
 
 namespace sb {
 namespace {
@@ -80,14 +85,21 @@ bool residual_of(const Prepared& p, const Vec3& X, Vec2* r, Mat23* J) {
   return true;
 }
 
-// Σ whitened ‖r‖² at X; +∞ where a residual is undefined or X is behind any ray (the angular
-// residual wraps there, so such trial points must never look better than the current one).
-double cost_at(std::span<const TriangulationObservation> obs, const Vec3& X) {
+// The observations taking part: use[i] != 0 (every one when `use` is empty).
+bool used(std::span<const std::uint8_t> use, std::size_t i) { return use.empty() || use[i] != 0; }
+
+// Σ whitened ‖r‖² at X; +∞ where a residual is undefined or, with `in_front_only`, X is behind any
+// ray (the angular residual wraps there, so such trial points must never look better than a
+// current point that is in front of every ray).
+double cost_at(std::span<const TriangulationObservation> obs, std::span<const std::uint8_t> use,
+               const Vec3& X, bool in_front_only = true) {
   double cost = 0.0;
-  for (const TriangulationObservation& o : obs) {
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (!used(use, i)) continue;
+    const TriangulationObservation& o = obs[i];
     Prepared p;
     if (!prepare(o, &p)) return kInf;
-    if (!(p.bearing_ref.dot(X - p.centre_ref) > 0.0)) return kInf;
+    if (in_front_only && !(p.bearing_ref.dot(X - p.centre_ref) > 0.0)) return kInf;
     Vec2 r;
     if (!residual_of(p, X, &r, nullptr)) return kInf;
     cost += r.squaredNorm();
@@ -96,12 +108,15 @@ double cost_at(std::span<const TriangulationObservation> obs, const Vec3& X) {
 }
 
 // Normal equations H = Σ JᵀJ, g = Σ Jᵀr and the cost at X; false where a residual is undefined.
-bool normal_equations(std::span<const TriangulationObservation> obs, const Vec3& X, Mat3* H,
-                      Vec3* g, double* cost) {
+bool normal_equations(std::span<const TriangulationObservation> obs,
+                      std::span<const std::uint8_t> use, const Vec3& X, Mat3* H, Vec3* g,
+                      double* cost) {
   H->setZero();
   g->setZero();
   *cost = 0.0;
-  for (const TriangulationObservation& o : obs) {
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (!used(use, i)) continue;
+    const TriangulationObservation& o = obs[i];
     Prepared p;
     if (!prepare(o, &p)) return false;
     Vec2 r;
@@ -114,21 +129,20 @@ bool normal_equations(std::span<const TriangulationObservation> obs, const Vec3&
   return H->allFinite() && g->allFinite();
 }
 
-// Wilson–Hilferty approximation of the χ²(k) quantile at standard-normal quantile z.
-double chi2_quantile(int k, double z) {
-  if (std::isinf(z)) return z > 0.0 ? kInf : 0.0;
-  const double kk = static_cast<double>(k);
-  const double a = 2.0 / (9.0 * kk);
-  const double t = 1.0 - a + z * std::sqrt(a);
-  return kk * t * t * t;
+// The gate's threshold: the exact χ²(dof) quantile, +∞ when the gate is off (probability ≥ 1).
+double chi2_gate(int dof, double probability) {
+  if (!(probability < 1.0)) return kInf;
+  return chi2_quantile(probability, static_cast<double>(dof));
 }
 
 // Largest angle between any two rays (reference frame).
-double max_parallax(std::span<const TriangulationObservation> obs) {
+double max_parallax(std::span<const TriangulationObservation> obs, std::span<const std::uint8_t> use) {
   double best = 0.0;
   for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (!used(use, i)) continue;
     const Vec3 bi = obs[i].T_ref_cam.linear() * obs[i].bearing_cam;
     for (std::size_t j = i + 1; j < obs.size(); ++j) {
+      if (!used(use, j)) continue;
       const Vec3 bj = obs[j].T_ref_cam.linear() * obs[j].bearing_cam;
       best = std::max(best, std::atan2(bi.cross(bj).norm(), bi.dot(bj)));
     }
@@ -137,8 +151,10 @@ double max_parallax(std::span<const TriangulationObservation> obs) {
 }
 
 // Index of the first observation whose ray does not have X in front, or -1; its depth in *depth.
-int first_behind(std::span<const TriangulationObservation> obs, const Vec3& X, double* depth) {
+int first_behind(std::span<const TriangulationObservation> obs, std::span<const std::uint8_t> use,
+                 const Vec3& X, double* depth) {
   for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (!used(use, i)) continue;
     const Vec3 b = obs[i].T_ref_cam.linear() * obs[i].bearing_cam;
     const double d = b.dot(X - obs[i].T_ref_cam.translation());
     if (!(d > 0.0)) {
@@ -231,16 +247,21 @@ std::string describe(const TriangulationResult& r, const TriangulationOptions& o
   return os.str();
 }
 
-bool triangulate_midpoint(std::span<const TriangulationObservation> obs, Vec3* point_ref) {
-  if (obs.size() < 2) return false;
+bool triangulate_midpoint(std::span<const TriangulationObservation> obs, Vec3* point_ref,
+                          std::span<const std::uint8_t> use) {
+  std::size_t n = 0;
   Mat3 A = Mat3::Zero();
   Vec3 rhs = Vec3::Zero();
-  for (const TriangulationObservation& o : obs) {
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (!used(use, i)) continue;
+    ++n;
+    const TriangulationObservation& o = obs[i];
     const Vec3 b = (o.T_ref_cam.linear() * o.bearing_cam).normalized();
     const Mat3 P = Mat3::Identity() - b * b.transpose();
     A += P;
     rhs += P * o.T_ref_cam.translation();
   }
+  if (n < 2) return false;
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(A, Eigen::EigenvaluesOnly);
   if (eig.info() != Eigen::Success) return false;
   const Vec3 ev = eig.eigenvalues();  // ascending
@@ -256,16 +277,150 @@ bool triangulation_residual(const TriangulationObservation& observation, const V
   return residual_of(p, point_ref, residual, d_residual_d_point);
 }
 
+namespace {
+
+// Gauss-Newton with backtracking from X over the used observations; false when it did not converge.
+bool refine(std::span<const TriangulationObservation> obs, std::span<const std::uint8_t> use,
+            const TriangulationOptions& opt, const Vec3& c0, Vec3* X_io, TriangulationResult* res,
+            double* last_rel_step) {
+  Vec3& X = *X_io;
+  Mat3 H;
+  Vec3 g;
+  double cost = 0.0;
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    ++res->iterations;
+    if (!normal_equations(obs, use, X, &H, &g, &cost)) return false;
+    const Eigen::LDLT<Mat3> ldlt(H);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+    const Vec3 step = -ldlt.solve(g);
+    if (!step.allFinite()) return false;
+    const double scale = (X - c0).norm();
+    const double tol = opt.step_tolerance * scale;
+    *last_rel_step = step.norm() / scale;
+    if (step.norm() <= tol) {
+      X += step;
+      return true;
+    }
+    // From a point behind some ray (a midpoint pulled by an outlier) the in-front guard would refuse
+    // every step; there the plain cost decides until the point is in front of every ray.
+    const bool in_front = std::isfinite(cost_at(obs, use, X));
+    double t = 1.0;
+    bool accepted = false;
+    for (int h = 0; h <= opt.max_step_halvings; ++h, t *= 0.5) {
+      if (t * step.norm() <= tol) {
+        // No step down to the tolerance lowers the cost: the cost is at its rounding floor and X
+        // is stationary to within the tolerance.
+        return true;
+      }
+      const Vec3 trial = X + t * step;
+      if (cost_at(obs, use, trial, in_front) < cost) {
+        X = trial;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) return false;
+  }
+  return false;
+}
+
+// The used observation with the largest whitened residual norm at X, or -1; its norm in *worst.
+int worst_observation(std::span<const TriangulationObservation> obs, std::span<const std::uint8_t> use,
+                      const Vec3& X, double* worst) {
+  int worst_i = -1;
+  *worst = 0.0;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (!used(use, i)) continue;
+    Vec2 r;
+    if (!triangulation_residual(obs[i], X, &r)) return static_cast<int>(i);
+    const double e = r.norm();
+    if (e > *worst) {
+      *worst = e;
+      worst_i = static_cast<int>(i);
+    }
+  }
+  return worst_i;
+}
+
+// A start that outliers cannot pull: the midpoint of the pair of used observations (with enough
+// parallax, the point in front of both) that the most used observations agree with to within
+// outlier_sigma; `use` is narrowed to those. The plain midpoint of all rays is no such start: the
+// rays of a small rig leave from nearly one place, so one wrong ray drags the least-squares point
+// towards the camera centres, where every residual is large. Exhaustive over the pairs (n ≤ a few
+// dozen in practice) and so deterministic. False when no pair qualifies.
+bool consensus_start(std::span<const TriangulationObservation> obs, std::span<std::uint8_t> use,
+                     const TriangulationOptions& opt, Vec3* X, int* kept) {
+  const std::size_t n = obs.size();
+  int best = 1;
+  Vec3 best_X = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (use[i] == 0) continue;
+    const Vec3 bi = obs[i].T_ref_cam.linear() * obs[i].bearing_cam;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (use[j] == 0) continue;
+      const Vec3 bj = obs[j].T_ref_cam.linear() * obs[j].bearing_cam;
+      if (!(std::atan2(bi.cross(bj).norm(), bi.dot(bj)) >= opt.min_parallax_rad)) continue;
+      std::array<TriangulationObservation, 2> pair{obs[i], obs[j]};
+      Vec3 Xp;
+      if (!triangulate_midpoint(pair, &Xp)) continue;
+      if (!(bi.dot(Xp - obs[i].T_ref_cam.translation()) > 0.0) ||
+          !(bj.dot(Xp - obs[j].T_ref_cam.translation()) > 0.0)) {
+        continue;
+      }
+      int agree = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (use[k] == 0) continue;
+        Vec2 r;
+        if (triangulation_residual(obs[k], Xp, &r) && r.norm() <= opt.outlier_sigma) ++agree;
+      }
+      if (agree > best) {
+        best = agree;
+        best_X = Xp;
+      }
+    }
+  }
+  if (best < 2) return false;
+  *kept = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (use[k] == 0) continue;
+    Vec2 r;
+    const bool agrees = triangulation_residual(obs[k], best_X, &r) && r.norm() <= opt.outlier_sigma;
+    use[k] = agrees ? 1 : 0;
+    *kept += agrees ? 1 : 0;
+  }
+  *X = best_X;
+  return true;
+}
+
+}  // namespace
+
 TriangulationResult triangulate(std::span<const TriangulationObservation> obs,
-                                const TriangulationOptions& opt) {
+                                const TriangulationOptions& opt, std::span<std::uint8_t> inlier,
+                                const Vec3* initial_point_ref) {
   TriangulationResult res;
-  const int n = static_cast<int>(obs.size());
-  if (n < 2) {
+  const int n_all = static_cast<int>(obs.size());
+  if (!inlier.empty() && inlier.size() != obs.size()) {
+    throw std::invalid_argument("triangulate: the inlier mask must have one entry per observation");
+  }
+  // The mask of kept observations: the caller's, else a stack buffer (a heap one past 128).
+  std::array<std::uint8_t, 128> local{};
+  std::vector<std::uint8_t> heap;
+  std::span<std::uint8_t> use = inlier;
+  if (use.empty()) {
+    if (obs.size() <= local.size()) {
+      use = std::span<std::uint8_t>(local.data(), obs.size());
+    } else {
+      heap.resize(obs.size());
+      use = heap;
+    }
+  }
+  std::fill(use.begin(), use.end(), std::uint8_t{1});
+  if (n_all < 2) {
     res.status = TriangulationStatus::kTooFewObservations;
-    res.gate_value = n;
+    res.gate_value = n_all;
     return res;
   }
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n_all; ++i) {
     Prepared p;
     if (!prepare(obs[i], &p)) {
       res.status = TriangulationStatus::kInvalidInput;
@@ -273,25 +428,29 @@ TriangulationResult triangulate(std::span<const TriangulationObservation> obs,
       return res;
     }
   }
-  res.dof = 2 * n - 3;
-  res.chi2_threshold = chi2_quantile(res.dof, opt.chi2_gate_z);
+  int n = n_all;
 
-  // Parallax gate, then the closed-form midpoint.
-  res.parallax_rad = max_parallax(obs);
+  // Parallax gate, then the closed-form midpoint (or the caller's starting point).
+  res.parallax_rad = max_parallax(obs, use);
   if (!(res.parallax_rad >= opt.min_parallax_rad)) {
     res.status = TriangulationStatus::kInsufficientParallax;
     res.gate_value = res.parallax_rad;
     return res;
   }
   Vec3 X;
-  if (!triangulate_midpoint(obs, &X)) {
+  if (initial_point_ref != nullptr && initial_point_ref->allFinite()) {
+    X = *initial_point_ref;
+  } else if (!triangulate_midpoint(obs, &X, use)) {
     res.status = TriangulationStatus::kInsufficientParallax;
     res.gate_value = res.parallax_rad;
     return res;
   }
-  {
+  // Without outlier rejection a midpoint behind a camera is final; with it, the offending ray is
+  // usually the outlier, which the loop below drops.
+  const bool drop_outliers = std::isfinite(opt.outlier_sigma);
+  if (!drop_outliers) {
     double d = 0.0;
-    const int behind = first_behind(obs, X, &d);
+    const int behind = first_behind(obs, use, X, &d);
     if (behind >= 0) {
       res.status = TriangulationStatus::kBehindCamera;
       res.failed_observation = behind;
@@ -301,50 +460,58 @@ TriangulationResult triangulate(std::span<const TriangulationObservation> obs,
     }
   }
 
-  // Gauss-Newton with backtracking.
+  // Gauss-Newton; with outlier rejection, the worst observation beyond outlier_sigma is dropped
+  // (whether or not GN converged with it) and the point re-solved from the midpoint of the rest.
   const Vec3 c0 = obs[0].T_ref_cam.translation();
-  bool converged = false;
   double last_rel_step = kInf;
-  Mat3 H;
-  Vec3 g;
-  double cost = 0.0;
-  for (int it = 0; it < opt.max_iterations; ++it) {
-    res.iterations = it + 1;
-    if (!normal_equations(obs, X, &H, &g, &cost)) break;
-    const Eigen::LDLT<Mat3> ldlt(H);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) break;
-    const Vec3 step = -ldlt.solve(g);
-    if (!step.allFinite()) break;
-    const double scale = (X - c0).norm();
-    const double tol = opt.step_tolerance * scale;
-    last_rel_step = step.norm() / scale;
-    if (step.norm() <= tol) {
-      X += step;
-      converged = true;
-      break;
-    }
-    double t = 1.0;
-    bool accepted = false;
-    for (int h = 0; h <= opt.max_step_halvings; ++h, t *= 0.5) {
-      if (t * step.norm() <= tol) {
-        // No step down to the tolerance lowers the cost: the cost is at its rounding floor and X
-        // is stationary to within the tolerance.
-        converged = true;
-        break;
-      }
-      const Vec3 trial = X + t * step;
-      if (cost_at(obs, trial) < cost) {
-        X = trial;
-        accepted = true;
-        break;
+  bool converged = false;
+  bool consensus_tried = false;
+  for (;;) {
+    converged = refine(obs, use, opt, c0, &X, &res, &last_rel_step);
+    if (!drop_outliers) break;
+    double worst = 0.0;
+    const int w = worst_observation(obs, use, X, &worst);
+    if (w < 0 || worst <= opt.outlier_sigma) break;
+    if (!consensus_tried) {
+      // An outlier is present: restart from the pair most observations agree with, then keep
+      // dropping worst-first from there.
+      consensus_tried = true;
+      int kept = 0;
+      if (consensus_start(obs, use, opt, &X, &kept)) {
+        res.outliers_dropped += n - kept;
+        n = kept;
+        res.parallax_rad = max_parallax(obs, use);
+        if (!(res.parallax_rad >= opt.min_parallax_rad)) {
+          res.status = TriangulationStatus::kInsufficientParallax;
+          res.gate_value = res.parallax_rad;
+          return res;
+        }
+        continue;
       }
     }
-    if (converged || !accepted) break;
+    use[static_cast<std::size_t>(w)] = 0;
+    ++res.outliers_dropped;
+    if (--n < 2) {
+      res.status = TriangulationStatus::kTooFewObservations;
+      res.gate_value = n;
+      return res;
+    }
+    res.parallax_rad = max_parallax(obs, use);
+    if (!(res.parallax_rad >= opt.min_parallax_rad) || !triangulate_midpoint(obs, &X, use)) {
+      res.status = TriangulationStatus::kInsufficientParallax;
+      res.gate_value = res.parallax_rad;
+      return res;
+    }
   }
+  res.dof = 2 * n - 3;
+  res.chi2_threshold = chi2_gate(res.dof, opt.chi2_gate_probability);
 
   // Uncertainty at the final point (also filled for the later gates, for diagnostics).
   res.point_ref = X;
-  if (normal_equations(obs, X, &H, &g, &cost)) {
+  Mat3 H;
+  Vec3 g;
+  double cost = 0.0;
+  if (normal_equations(obs, use, X, &H, &g, &cost)) {
     const Eigen::LDLT<Mat3> ldlt(H);
     if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
       res.point_cov = ldlt.solve(Mat3::Identity());
@@ -356,8 +523,10 @@ TriangulationResult triangulate(std::span<const TriangulationObservation> obs,
   } else {
     converged = false;
   }
-  const Vec3 b0 = obs[0].T_ref_cam.linear() * obs[0].bearing_cam;
-  res.depth_m = b0.dot(X - c0);
+  std::size_t first = 0;
+  while (!used(use, first)) ++first;
+  const Vec3 b0 = obs[first].T_ref_cam.linear() * obs[first].bearing_cam;
+  res.depth_m = b0.dot(X - obs[first].T_ref_cam.translation());
   res.depth_sigma_m = std::sqrt(std::max(0.0, b0.dot(res.point_cov * b0)));
   res.inverse_depth = 1.0 / res.depth_m;
   res.inverse_depth_sigma = res.depth_sigma_m * res.inverse_depth * res.inverse_depth;
@@ -369,7 +538,7 @@ TriangulationResult triangulate(std::span<const TriangulationObservation> obs,
   }
   {
     double d = 0.0;
-    const int behind = first_behind(obs, X, &d);
+    const int behind = first_behind(obs, use, X, &d);
     if (behind >= 0) {
       res.status = TriangulationStatus::kBehindCamera;
       res.failed_observation = behind;
@@ -377,7 +546,8 @@ TriangulationResult triangulate(std::span<const TriangulationObservation> obs,
       return res;
     }
   }
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n_all; ++i) {
+    if (!used(use, static_cast<std::size_t>(i))) continue;
     const Vec3 b = obs[i].T_ref_cam.linear() * obs[i].bearing_cam;
     const double d = b.dot(X - obs[i].T_ref_cam.translation());
     if (!(d >= opt.min_depth_m && d <= opt.max_depth_m)) {
