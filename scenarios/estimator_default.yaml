@@ -36,4 +36,7 @@ eskf:                  # the filter (spherebench/vio/eskf/eskf.h)
   triangulation_outlier_sigma: 5   # sigmas, > 0: rays dropped while triangulating a landmark
   max_landmarks_per_update: 0      # integer >= 0: 0 = all; else the first ones by landmark id
   max_imu_step_s: 0.02             # s, > 0: longer IMU gaps are sub-stepped
+  max_imu_gap_s: 0.05              # s, > 0: longer sample intervals are reported as gaps, covariance grown over them
+  imu_gap_gyro_noise: 0.3          # rad/s/sqrt(Hz), >= 0: extra gyro noise density over a gap (unseen rotation)
+  imu_gap_accel_noise: 0.3         # m/s^2/sqrt(Hz), >= 0: extra accelerometer noise density over a gap
   gravity_mps2: 9.81               # m/s^2, > 0: gravity is (0, 0, -gravity_mps2) in the world

@@ -156,10 +156,14 @@ TEST(ImuBuffer, EarlierTimestampIsAnErrorNamingTheStream) {
   }
 }
 
-TEST(ImuBuffer, NonFiniteReadingIsAnError) {
+TEST(ImuBuffer, NonFiniteReadingsAreSkippedAndCounted) {
   ImuBuffer b;
-  EXPECT_THROW(b.add({0, Vec3(std::nan(""), 0, 0), Vec3::Zero()}), InputError);
-  EXPECT_THROW(b.add({0, Vec3::Zero(), Vec3(0, INFINITY, 0)}), InputError);
+  EXPECT_TRUE(b.add({0, Vec3::Zero(), Vec3::Zero()}));
+  EXPECT_FALSE(b.add({5, Vec3(std::nan(""), 0, 0), Vec3::Zero()}));
+  EXPECT_FALSE(b.add({10, Vec3::Zero(), Vec3(0, INFINITY, 0)}));
+  EXPECT_TRUE(b.add({15, Vec3::Zero(), Vec3::Zero()}));
+  EXPECT_EQ(b.non_finite_skipped(), 2);
+  EXPECT_EQ(b.size(), 2u);
 }
 
 TEST(ImuPropagator, GapsAreSubSteppedAndCounted) {

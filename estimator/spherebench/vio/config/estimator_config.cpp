@@ -71,7 +71,7 @@ void parse_eskf(const YamlNode& node, EskfConfig& c) {
   if (!open_section(node, {"window", "policy", "residual", "pixel_sigma_px", "chi2_probability",
                            "post_update_outlier_sigma", "min_parallax_deg", "min_depth_m", "max_depth_m",
                            "triangulation_outlier_sigma", "max_landmarks_per_update", "max_imu_step_s",
-                           "gravity_mps2"})) {
+                           "max_imu_gap_s", "imu_gap_gyro_noise", "imu_gap_accel_noise", "gravity_mps2"})) {
     return;
   }
   if (node.has("window")) c.window = int_in(node.child("window"), 2, 32);
@@ -126,6 +126,19 @@ void parse_eskf(const YamlNode& node, EskfConfig& c) {
     c.max_landmarks_per_update = int_at_least(node.child("max_landmarks_per_update"), 0);
   }
   if (node.has("max_imu_step_s")) c.propagation.max_step_s = positive(node.child("max_imu_step_s"), "a step");
+  if (node.has("max_imu_gap_s")) c.propagation.max_gap_s = positive(node.child("max_imu_gap_s"), "a gap length");
+  if (node.has("imu_gap_gyro_noise")) {
+    const YamlNode n = node.child("imu_gap_gyro_noise");
+    const double v = n.as_double();
+    if (!(v >= 0.0)) n.fail("expected a noise density >= 0 (rad/s/sqrt(Hz)), got " + shown(n));
+    c.propagation.gap_gyro_noise_radps_per_rthz = v;
+  }
+  if (node.has("imu_gap_accel_noise")) {
+    const YamlNode n = node.child("imu_gap_accel_noise");
+    const double v = n.as_double();
+    if (!(v >= 0.0)) n.fail("expected a noise density >= 0 (m/s^2/sqrt(Hz)), got " + shown(n));
+    c.propagation.gap_accel_noise_mps2_per_rthz = v;
+  }
   if (node.has("gravity_mps2")) {
     c.propagation.gravity_world = Vec3(0.0, 0.0, -positive(node.child("gravity_mps2"), "gravity"));
   }
@@ -223,6 +236,9 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  triangulation_outlier_sigma: " << fmt(e.triangulation.outlier_sigma) << "\n"
      << "  max_landmarks_per_update: " << e.max_landmarks_per_update << "\n"
      << "  max_imu_step_s: " << fmt(e.propagation.max_step_s) << "\n"
+     << "  max_imu_gap_s: " << fmt(e.propagation.max_gap_s) << "\n"
+     << "  imu_gap_gyro_noise: " << fmt(e.propagation.gap_gyro_noise_radps_per_rthz) << "\n"
+     << "  imu_gap_accel_noise: " << fmt(e.propagation.gap_accel_noise_mps2_per_rthz) << "\n"
      << "  gravity_mps2: " << fmt(-e.propagation.gravity_world.z()) << "\n";
   return os.str();
 }

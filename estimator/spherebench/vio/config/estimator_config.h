@@ -5,7 +5,8 @@
 //   features:  fast_threshold, cell_px, max_per_cell, border_px
 //   eskf:      window, policy, residual, pixel_sigma_px, chi2_probability, post_update_outlier_sigma,
 //              min_parallax_deg, min_depth_m, max_depth_m, triangulation_outlier_sigma,
-//              max_landmarks_per_update, max_imu_step_s, gravity_mps2
+//              max_landmarks_per_update, max_imu_step_s, max_imu_gap_s, imu_gap_gyro_noise,
+//              imu_gap_accel_noise, gravity_mps2
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must

@@ -29,6 +29,9 @@ bool operator==(const EskfOptions& a, const EskfOptions& b) {
          ta.max_step_halvings == tb.max_step_halvings && ta.chi2_gate_probability == tb.chi2_gate_probability &&
          a.max_landmarks_per_update == b.max_landmarks_per_update &&
          a.eigen_rel_eps == b.eigen_rel_eps && a.propagation.max_step_s == b.propagation.max_step_s &&
+         a.propagation.max_gap_s == b.propagation.max_gap_s &&
+         a.propagation.gap_gyro_noise_radps_per_rthz == b.propagation.gap_gyro_noise_radps_per_rthz &&
+         a.propagation.gap_accel_noise_mps2_per_rthz == b.propagation.gap_accel_noise_mps2_per_rthz &&
          a.propagation.gravity_world == b.propagation.gravity_world;
 }
 
@@ -54,9 +57,10 @@ void Eskf::initialize(const ImuState& x, const Mat15& P0) {
 }
 
 void Eskf::add_imu(const ImuSample& sample) {
-  const long before = imu_.duplicates_skipped();
+  const long duplicates = imu_.duplicates_skipped(), non_finite = imu_.non_finite_skipped();
   imu_.add(sample);
-  stats_.propagation.duplicates_skipped += imu_.duplicates_skipped() - before;
+  stats_.propagation.duplicates_skipped += imu_.duplicates_skipped() - duplicates;
+  stats_.propagation.non_finite_skipped += imu_.non_finite_skipped() - non_finite;
 }
 
 void Eskf::propagate_to(TimeNs t_ns) {
@@ -120,22 +124,38 @@ void Eskf::inject(const VecX& dx) {
 }
 
 FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>& observations) {
-  if (!initialized_) throw std::logic_error("Eskf::process_frame before initialize");
-  if (t_ns < x_.t_ns) {
-    throw InputError("eskf: frame at t_ns " + std::to_string(t_ns) + " is before the filter time " +
-                     std::to_string(x_.t_ns));
-  }
-  if (imu_.empty() || t_ns > imu_.last_ns()) {
-    throw InputError("eskf: no IMU samples up to the frame at t_ns " + std::to_string(t_ns));
-  }
+  check_frame_time(t_ns);
   FrameResult result;
   ++stats_.frames;
   propagate_to(t_ns);
   const long frame = frame_counter_;
   augment(t_ns);
   ++frame_counter_;
+  add_observations(frame, t_ns, observations);
+  const std::vector<int> selected = select_landmarks(frame);
+  const FrameSystem system = linearize_and_gate(selected, &result);
+  update(system, &result);
+  retire_tracks(selected, frame);
+  while (static_cast<int>(clones_.size()) > options_.window) marginalize_oldest();
+  add_to_stats(result);
+  return result;
+}
 
-  // Observations → tracks.
+void Eskf::check_frame_time(TimeNs t_ns) const {
+  if (!initialized_) throw std::logic_error("Eskf::process_frame before initialize");
+  if (t_ns < x_.t_ns) {
+    throw InputError("eskf: frame at t_ns " + std::to_string(t_ns) + " is before the filter time " +
+                     std::to_string(x_.t_ns));
+  }
+  if (imu_.empty() || t_ns > imu_.last_ns()) {
+    throw InputError("eskf: no IMU samples up to the frame at t_ns " + std::to_string(t_ns) +
+                     (imu_.empty() ? std::string(" (none buffered)")
+                                   : " (the last buffered one is at " + std::to_string(imu_.last_ns()) + ")"));
+  }
+}
+
+// Pixels → bearing observations of their tracks (pixel σ through the camera's own Jacobian).
+void Eskf::add_observations(long frame, TimeNs t_ns, const std::vector<PixelObservation>& observations) {
   for (const PixelObservation& o : observations) {
     if (o.cam < 0 || o.cam >= static_cast<int>(rig_.cameras.size())) {
       throw InputError("eskf: observation of landmark " + std::to_string(o.id) + " names camera " +
@@ -151,8 +171,10 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     t.observations.push_back({frame, t_ns, b});
     t.last_frame = frame;
   }
+}
 
-  // Which landmarks update now.
+// The landmarks that update now, by the observation policy, in id order.
+std::vector<int> Eskf::select_landmarks(long frame) const {
   const bool window_full = static_cast<int>(clones_.size()) > options_.window;
   const long oldest = clones_.front().frame;
   std::vector<int> selected;
@@ -172,16 +194,19 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
       static_cast<int>(selected.size()) > options_.max_landmarks_per_update) {
     selected.resize(static_cast<std::size_t>(options_.max_landmarks_per_update));
   }
+  return selected;
+}
 
-  // Linearise, gate, accumulate.
+// Triangulate each selected landmark from its window bearings, linearise, eliminate it (Schur),
+// gate it on the marginal of its own clones and accumulate the accepted ones.
+Eskf::FrameSystem Eskf::linearize_and_gate(const std::vector<int>& selected, FrameResult* result) {
   const int nc = static_cast<int>(clones_.size());
   const int nx = kCloneDim * nc;
-  MatX P_cc = P_.bottomRightCorner(nx, nx);
+  FrameSystem sys_out;
+  sys_out.A = MatX::Zero(nx, nx);
+  sys_out.b = VecX::Zero(nx);
+  const MatX P_cc = P_.bottomRightCorner(nx, nx);
   std::map<std::uint64_t, MatX> P_ss_inv;  // inverse marginal covariance per clone subset (bit mask)
-  MatX A = MatX::Zero(nx, nx);
-  VecX b = VecX::Zero(nx);
-  std::size_t accepted_count = 0;  // pool_[0 … accepted_count) are this frame's accepted landmarks
-  std::vector<std::vector<std::size_t>> accepted_obs;  // indices into the track's observations
   std::vector<TriangulationObservation> rays;
   std::vector<std::uint8_t> inlier;
   MatX chi2_workspace;
@@ -203,7 +228,7 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     inlier.resize(rays.size());
     const TriangulationResult tri = triangulate(rays, options_.triangulation, inlier, guess);
     if (!tri.ok()) {
-      ++result.landmarks_untriangulated;
+      ++result->landmarks_untriangulated;
       continue;
     }
     const Vec3 p_world = tri.point_ref;
@@ -216,7 +241,7 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     for (std::size_t i = 0; i < track.observations.size(); ++i) {
       const TrackObservation& o = track.observations[i];
       if (!inlier[i]) {
-        result.rejected.push_back({o.t_ns, o.bearing.cam, id});
+        result->rejected.push_back({o.t_ns, o.bearing.cam, id});
         continue;
       }
       const int slot = slot_of(o.frame);
@@ -233,13 +258,13 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
       two_frames = two_frames || o.frame != first_frame;
     }
     if (!two_frames) {
-      ++result.landmarks_untriangulated;
+      ++result->landmarks_untriangulated;
       continue;
     }
-    if (pool_.size() <= accepted_count) pool_.resize(accepted_count + 1);
-    EliminatedLandmark& e = pool_[accepted_count];
+    if (pool_.size() <= sys_out.accepted) pool_.resize(sys_out.accepted + 1);
+    EliminatedLandmark& e = pool_[sys_out.accepted];
     if (!eliminate_landmark(sys, nc, &e)) {
-      ++result.landmarks_untriangulated;
+      ++result->landmarks_untriangulated;
       continue;
     }
     if (static_cast<std::size_t>(e.dof) >= chi2_threshold_.size()) {
@@ -257,9 +282,9 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
     }
     const double chi2 = landmark_chi2_on_slots(e, cached->second, &chi2_workspace);
     if (e.dof > 0 && chi2 > chi2_threshold_[static_cast<std::size_t>(e.dof)]) {
-      ++result.landmarks_rejected_chi2;
+      ++result->landmarks_rejected_chi2;
       for (const std::size_t i : used) {
-        result.rejected.push_back({track.observations[i].t_ns, track.observations[i].bearing.cam, id});
+        result->rejected.push_back({track.observations[i].t_ns, track.observations[i].bearing.cam, id});
       }
       if (options_.policy == ObservationPolicy::window) {
         // Do not re-try the same observations every frame.
@@ -267,69 +292,84 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
       }
       continue;
     }
-    accumulate(e, &A, &b);
-    result.observations_used += static_cast<int>(used.size());
-    ++accepted_count;
-    accepted_obs.push_back(std::move(used));
+    accumulate(e, &sys_out.A, &sys_out.b);
+    result->observations_used += static_cast<int>(used.size());
+    ++sys_out.accepted;
+    sys_out.used_observations.push_back(std::move(used));
   }
-  result.landmarks_used = static_cast<int>(accepted_count);
+  result->landmarks_used = static_cast<int>(sys_out.accepted);
+  return sys_out;
+}
 
-  // The update.
-  if (accepted_count > 0) {
-    const EquivalentMeasurement m = equivalent_measurement(A, b, options_.eigen_rel_eps);
-    result.update_rank = m.rank;
-    if (m.rank > 0) {
-      const VecX dx = joseph_update(m, kImuDim, &P_);
-      inject(dx);
-      ++stats_.updates;
-      const VecX dx_c = dx.tail(nx);
-      P_cc = P_.bottomRightCorner(nx, nx);
-      for (std::size_t j = 0; j < accepted_count; ++j) {
-        const EliminatedLandmark& lm = pool_[j];
-        LandmarkEstimate est;
-        back_substitute(lm, dx_c, P_cc, &est.p_world, &est.cov);
-        map_[lm.id] = est;
-        // The paper's post-update angular threshold.
-        Track& track = tracks_[lm.id];
-        std::vector<bool> drop(track.observations.size(), false);
-        for (const std::size_t i : accepted_obs[j]) {
-          const TrackObservation& o = track.observations[i];
-          const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
-          Vec3 p_body, p_cam;
-          predict_point_cam(c.R_world_body, c.p_world, T_body_cam_[static_cast<std::size_t>(o.bearing.cam)],
-                            est.p_world, &p_body, &p_cam);
-          const double angle = std::atan2(o.bearing.z_cam.cross(p_cam).norm(), o.bearing.z_cam.dot(p_cam));
-          if (angle > options_.post_update_outlier_sigma * o.bearing.sigma_rad) {
-            drop[i] = true;
-            result.rejected.push_back({o.t_ns, o.bearing.cam, lm.id});
-          }
-        }
-        if (options_.policy == ObservationPolicy::window) {
-          std::vector<TrackObservation> kept;
-          for (std::size_t i = 0; i < track.observations.size(); ++i) {
-            if (!drop[i]) kept.push_back(track.observations[i]);
-          }
-          track.observations = std::move(kept);
-        }
-      }
+// The EKF update from the equivalent measurement of A′, b′ (schur_update.h), then the landmarks'
+// back-substitution into the map and the post-update outlier check.
+void Eskf::update(const FrameSystem& system, FrameResult* result) {
+  if (system.accepted == 0) return;
+  const EquivalentMeasurement m = equivalent_measurement(system.A, system.b, options_.eigen_rel_eps);
+  result->update_rank = m.rank;
+  if (m.rank == 0) return;
+  const int nx = static_cast<int>(system.A.rows());
+  const VecX dx = joseph_update(m, kImuDim, &P_);
+  inject(dx);
+  ++stats_.updates;
+  const VecX dx_c = dx.tail(nx);
+  const MatX P_cc = P_.bottomRightCorner(nx, nx);
+  for (std::size_t j = 0; j < system.accepted; ++j) {
+    const EliminatedLandmark& lm = pool_[j];
+    LandmarkEstimate est;
+    back_substitute(lm, dx_c, P_cc, &est.p_world, &est.cov);
+    map_[lm.id] = est;
+    reject_post_update_outliers(j, system.used_observations[j], result);
+  }
+}
+
+// The paper's post-update angular threshold: observations of landmark pool_[landmark] whose angle
+// to the updated point exceeds post_update_outlier_sigma·σ are reported (and, in `window` mode,
+// dropped from the track).
+void Eskf::reject_post_update_outliers(std::size_t landmark, const std::vector<std::size_t>& used,
+                                       FrameResult* result) {
+  const EliminatedLandmark& lm = pool_[landmark];
+  const Vec3& p_world = map_[lm.id].p_world;
+  Track& track = tracks_[lm.id];
+  std::vector<bool> drop(track.observations.size(), false);
+  for (const std::size_t i : used) {
+    const TrackObservation& o = track.observations[i];
+    const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
+    Vec3 p_body, p_cam;
+    predict_point_cam(c.R_world_body, c.p_world, T_body_cam_[static_cast<std::size_t>(o.bearing.cam)], p_world,
+                      &p_body, &p_cam);
+    const double angle = std::atan2(o.bearing.z_cam.cross(p_cam).norm(), o.bearing.z_cam.dot(p_cam));
+    if (angle > options_.post_update_outlier_sigma * o.bearing.sigma_rad) {
+      drop[i] = true;
+      result->rejected.push_back({o.t_ns, o.bearing.cam, lm.id});
     }
   }
-  // `once`: every selected track has now been used (or refused); its observations are spent.
+  if (options_.policy == ObservationPolicy::window) {
+    std::vector<TrackObservation> kept;
+    for (std::size_t i = 0; i < track.observations.size(); ++i) {
+      if (!drop[i]) kept.push_back(track.observations[i]);
+    }
+    track.observations = std::move(kept);
+  }
+}
+
+// `once`: every selected track has now been used (or refused), so its observations are spent;
+// `window`: tracks not seen in this frame cannot be used any more.
+void Eskf::retire_tracks(const std::vector<int>& selected, long frame) {
   if (options_.policy == ObservationPolicy::once) {
     for (const int id : selected) tracks_.erase(id);
+    return;
   }
-  // Tracks neither seen now nor usable any more.
   for (auto it = tracks_.begin(); it != tracks_.end();) {
-    it = (it->second.last_frame != frame && options_.policy == ObservationPolicy::window) ? tracks_.erase(it)
-                                                                                          : std::next(it);
+    it = it->second.last_frame != frame ? tracks_.erase(it) : std::next(it);
   }
-  while (static_cast<int>(clones_.size()) > options_.window) marginalize_oldest();
+}
 
+void Eskf::add_to_stats(const FrameResult& result) {
   stats_.landmarks_used += result.landmarks_used;
   stats_.observations_used += result.observations_used;
   stats_.landmarks_rejected_chi2 += result.landmarks_rejected_chi2;
   stats_.observations_rejected += static_cast<long>(result.rejected.size());
-  return result;
 }
 
 }  // namespace sb::eskf

@@ -132,9 +132,29 @@ class Eskf {
     long last_frame = -1;
   };
 
+  // The Schur system of one frame: the landmarks accepted so far (pool_[0 … accepted)), the
+  // observations each uses, and the accumulated A′, b′ over the clones.
+  struct FrameSystem {
+    MatX A;
+    VecX b;
+    std::size_t accepted = 0;
+    std::vector<std::vector<std::size_t>> used_observations;
+  };
+
+  // The steps of process_frame, in order.
+  void check_frame_time(TimeNs t_ns) const;
   void propagate_to(TimeNs t_ns);
   void augment(TimeNs t_ns);
+  void add_observations(long frame, TimeNs t_ns, const std::vector<PixelObservation>& observations);
+  std::vector<int> select_landmarks(long frame) const;
+  FrameSystem linearize_and_gate(const std::vector<int>& selected, FrameResult* result);
+  void update(const FrameSystem& system, FrameResult* result);
+  void reject_post_update_outliers(std::size_t landmark, const std::vector<std::size_t>& used,
+                                   FrameResult* result);
+  void retire_tracks(const std::vector<int>& selected, long frame);
   void marginalize_oldest();
+  void add_to_stats(const FrameResult& result);
+
   int slot_of(long frame) const;
   void inject(const VecX& dx);
 

@@ -26,7 +26,8 @@ Mat3 quat_matrix(const Vec4& q) {
 
 bool ImuBuffer::add(const ImuSample& s, const std::string& source) {
   if (!s.gyro_radps.allFinite() || !s.accel_mps2.allFinite()) {
-    throw InputError(source + ": sample at t_ns " + std::to_string(s.t_ns) + " has a non-finite reading");
+    ++non_finite_;
+    return false;
   }
   if (!samples_.empty()) {
     if (s.t_ns == samples_.back().t_ns) {
@@ -88,6 +89,15 @@ void ImuBuffer::times_between(TimeNs a, TimeNs b, std::vector<TimeNs>* out) cons
   for (; it != samples_.end() && it->t_ns < b; ++it) out->push_back(it->t_ns);
 }
 
+void ImuBuffer::bracket(TimeNs a, TimeNs b, TimeNs* before, TimeNs* after) const {
+  auto hi = std::lower_bound(samples_.begin(), samples_.end(), b,
+                             [](const ImuSample& s, TimeNs v) { return s.t_ns < v; });
+  auto lo = std::upper_bound(samples_.begin(), samples_.end(), a,
+                             [](TimeNs v, const ImuSample& s) { return v < s.t_ns; });
+  *before = lo == samples_.begin() ? samples_.front().t_ns : std::prev(lo)->t_ns;
+  *after = hi == samples_.end() ? samples_.back().t_ns : hi->t_ns;
+}
+
 void ImuBuffer::discard_before(TimeNs t) {
   auto it = std::lower_bound(samples_.begin(), samples_.end(), t,
                              [](const ImuSample& s, TimeNs v) { return s.t_ns < v; });
@@ -104,6 +114,13 @@ ImuPropagator::ImuPropagator(const ImuNoise& noise, const PropagatorOptions& opt
   Qc_.block<3, 3>(6, 6) = std::pow(noise.accel_walk_mps3_per_rthz, 2) * Mat3::Identity();
   Qc_.block<3, 3>(9, 9) = std::pow(noise.gyro_walk_radps2_per_rthz, 2) * Mat3::Identity();
   if (!(options_.max_step_s > 0.0)) throw InputError("eskf: max_imu_step_s must be > 0");
+  if (!(options_.max_gap_s > 0.0)) throw InputError("eskf: max_imu_gap_s must be > 0");
+  if (!(options_.gap_gyro_noise_radps_per_rthz >= 0.0) || !(options_.gap_accel_noise_mps2_per_rthz >= 0.0)) {
+    throw InputError("eskf: the IMU gap noise densities must be >= 0");
+  }
+  Qc_gap_ = Qc_;
+  Qc_gap_.block<3, 3>(0, 0) += std::pow(options_.gap_gyro_noise_radps_per_rthz, 2) * Mat3::Identity();
+  Qc_gap_.block<3, 3>(3, 3) += std::pow(options_.gap_accel_noise_mps2_per_rthz, 2) * Mat3::Identity();
 }
 
 ImuState ImuPropagator::rk4_step(const ImuState& x, const ImuBuffer& imu, TimeNs t_end) const {
@@ -156,11 +173,18 @@ ImuState ImuPropagator::propagate(const ImuState& x0, const ImuBuffer& imu, Time
   Mat15 Phi = Mat15::Identity(), Qd = Mat15::Zero();
   ImuState x = x0;
   const TimeNs max_step_ns = static_cast<TimeNs>(std::llround(options_.max_step_s * 1e9));
+  const TimeNs max_gap_ns = static_cast<TimeNs>(std::llround(options_.max_gap_s * 1e9));
   for (const TimeNs node : nodes) {
     const TimeNs span = node - x.t_ns;
     if (span <= 0) continue;
     const TimeNs parts = (span + max_step_ns - 1) / max_step_ns;
     if (parts > 1 && stats) ++stats->gaps_substepped;
+    // Inside a gap (a frame time may split it across two calls): the samples around this interval.
+    TimeNs before = 0, after = 0;
+    imu.bracket(x.t_ns, node, &before, &after);
+    const bool in_gap = after - before > max_gap_ns;
+    if (in_gap && node == after && stats) stats->gaps.push_back({before, after});
+    const Eigen::Matrix<double, 12, 12>& Qc = in_gap ? Qc_gap_ : Qc_;
     const TimeNs t_start = x.t_ns;
     for (TimeNs s = 1; s <= parts; ++s) {
       const TimeNs t_next = s == parts ? node : t_start + span * s / parts;
@@ -201,7 +225,7 @@ ImuState ImuPropagator::propagate(const ImuState& x0, const ImuBuffer& imu, Time
         const Mat15 Phi_k = I + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         // Q_d = ∫ Φ(t₁, s) G Qc Gᵀ Φ(t₁, s)ᵀ ds by the trapezoidal rule.
         const Mat15 Qd_k =
-            0.5 * h * (Phi_k * G[0] * Qc_ * G[0].transpose() * Phi_k.transpose() + G[2] * Qc_ * G[2].transpose());
+            0.5 * h * (Phi_k * G[0] * Qc * G[0].transpose() * Phi_k.transpose() + G[2] * Qc * G[2].transpose());
         Phi = Phi_k * Phi;
         Qd = Phi_k * Qd * Phi_k.transpose() + Qd_k;
       }

@@ -138,7 +138,14 @@ VioRunResult run_truth_features(const TruthFeatureSequence& seq, const std::vect
   std::size_t next = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const TruthFeatureFrame& f = frames[i];
-    while (next < seq.imu.size() && seq.imu[next].t_ns <= f.t_ns + 2 * period) filter.add_imu(seq.imu[next++]);
+    // Two samples past the frame time for the cubic interpolation: normally within two periods,
+    // after a gap the first two after it (the frame is then propagated across the gap).
+    const auto after_frame = std::upper_bound(seq.imu.begin(), seq.imu.end(), f.t_ns,
+                                              [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
+    const std::size_t needed = static_cast<std::size_t>(after_frame - seq.imu.begin()) + 2;
+    while (next < seq.imu.size() && (seq.imu[next].t_ns <= f.t_ns + 2 * period || next < needed)) {
+      filter.add_imu(seq.imu[next++]);
+    }
     if (seq.imu.empty() || seq.imu.back().t_ns < f.t_ns) break;  // the IMU ends before this frame
     VioFrameRecord r;
     r.t_ns = f.t_ns;
