@@ -18,6 +18,7 @@ if(SPHEREBENCH_BUILD_SIM)
 
   sb_add_library(render
     spherebench/render/camera_renderer.cpp
+    spherebench/render/face_plan.cpp
     spherebench/render/face_renderer.cpp
     spherebench/render/landmarks.cpp
     spherebench/render/mj_scene.cpp

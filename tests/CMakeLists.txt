@@ -48,6 +48,10 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/mj_scene_test.cpp LIBS sb::sim)
   sb_add_test(png_encoder_test LABEL io
     SOURCES sim/png_encoder_test.cpp LIBS sb::sim)
+  sb_add_test(face_plan_test LABEL unit
+    SOURCES sim/face_plan_test.cpp LIBS sb::render)
+  sb_add_test(slot_pipeline_test LABEL unit
+    SOURCES sim/slot_pipeline_test.cpp LIBS sb::sim)
   sb_add_test(sequence_generator_test LABEL sim
     SOURCES sim/sequence_generator_test.cpp LIBS sb::sim)
 endif()

@@ -5,74 +5,13 @@
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 
+#include "spherebench/render/face_plan.h"
+
 namespace sb::sim {
-namespace {
-
-constexpr int kGuardPx = 2;
-constexpr double kSingleFaceMaxRad = 60.0 * std::numbers::pi / 180.0;  // ~120° pinholes
-constexpr double kBackFaceRad = 125.26 * std::numbers::pi / 180.0;  // atan2(√2, −1)
-
-
-Mat3 axes(const Vec3& x, const Vec3& y, const Vec3& z) {
-  Mat3 R;
-  R.col(0) = x;
-  R.col(1) = y;
-  R.col(2) = z;
-  return R;
-}
-
-FaceSpec make_face(const Mat3& R_cam_face, double x_lo, double x_hi, double y_lo, double y_hi, double f) {
-  const double guard = kGuardPx / f;
-  FaceSpec s;
-  s.R_cam_face = R_cam_face;
-  s.px_per_tangent = f;
-  s.x_lo = x_lo - guard;
-  s.y_lo = y_lo - guard;
-  s.width_px = static_cast<int>(std::ceil((x_hi - x_lo) * f)) + 2 * kGuardPx;
-  s.height_px = static_cast<int>(std::ceil((y_hi - y_lo) * f)) + 2 * kGuardPx;
-  return s;
-}
-
-}  // namespace
 
 CameraRenderer::CameraRenderer(const Camera& camera, int supersample, bool colour)
     : camera_(camera), supersample_(supersample), colour_(colour) {
-  const double f = camera.pixels_per_radian() * supersample;
-  const FieldOfView& fov = camera.fov();
-  // Rays the lens reaches, with a 2° margin for sub-rays at the image border.
-  const double theta_need = std::min(fov.max_half_angle_rad + 2.0 * std::numbers::pi / 180.0,
-                                     fov.model_max_angle_rad);
-  if (theta_need <= kSingleFaceMaxRad) {
-    // One off-centre face: the tangent-plane bounding box of the image border.
-    double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
-    const int w = camera.width_px(), h = camera.height_px();
-    auto extend = [&](double u, double v) {
-      Vec3 b;
-      if (!camera.unproject(Vec2(u, v), &b) || b.z() <= 0.0) return;
-      x_lo = std::min(x_lo, b.x() / b.z());
-      x_hi = std::max(x_hi, b.x() / b.z());
-      y_lo = std::min(y_lo, b.y() / b.z());
-      y_hi = std::max(y_hi, b.y() / b.z());
-    };
-    for (int u = 0; u < w; ++u) {
-      extend(u, -0.5);
-      extend(u, h - 0.5);
-    }
-    for (int v = 0; v < h; ++v) {
-      extend(-0.5, v);
-      extend(w - 0.5, v);
-    }
-    faces_.push_back(make_face(Mat3::Identity(), x_lo, x_hi, y_lo, y_hi, f));
-  } else {
-    const Vec3 X = Vec3::UnitX(), Y = Vec3::UnitY(), Z = Vec3::UnitZ();
-    faces_.push_back(make_face(Mat3::Identity(), -1, 1, -1, 1, f));
-    // Side faces: local +x points to the camera's back, so the crop keeps x ≤ −cot(θ).
-    const double x_max = theta_need >= 0.75 * std::numbers::pi ? 1.0 : std::min(1.0, -1.0 / std::tan(theta_need));
-    for (const Mat3& R : {axes(-Z, Y, X), axes(-Z, -Y, -X), axes(-Z, -X, Y), axes(-Z, X, -Y)}) {
-      faces_.push_back(make_face(R, -1, x_max, -1, 1, f));
-    }
-    if (theta_need > kBackFaceRad) faces_.push_back(make_face(axes(X, -Y, -Z), -1, 1, -1, 1, f));
-  }
+  faces_ = plan_faces(camera, supersample);
   int rows = 0, cols = 0;
   for (const FaceSpec& s : faces_) {
     face_row_.push_back(rows);
@@ -85,25 +24,12 @@ CameraRenderer::CameraRenderer(const Camera& camera, int supersample, bool colou
 
   // The lookup tables.
   const int w = camera.width_px(), h = camera.height_px(), k = supersample;
+  // A ray's mosaic position: its face pixel shifted down to the face's rows.
   auto locate = [&](const Vec3& d, Vec2* xy, int* face, double* range_per_z) {
-    int best = -1;
-    double best_z = 0.0;
-    for (int i = 0; i < static_cast<int>(faces_.size()); ++i) {
-      const double z = faces_[i].R_cam_face.col(2).dot(d);
-      if (z > best_z) {
-        const Vec3 df = faces_[i].R_cam_face.transpose() * d;
-        const double x = df.x() / df.z(), y = df.y() / df.z();
-        const FaceSpec& s = faces_[i];
-        const double c = (x - s.x_lo) * s.px_per_tangent - 0.5, r = (y - s.y_lo) * s.px_per_tangent - 0.5;
-        if (c < 0 || r < 0 || c > s.width_px - 1 || r > s.height_px - 1) continue;
-        best = i;
-        best_z = z;
-        *xy = Vec2(c, r + face_row_[i]);
-        *range_per_z = d.norm() / df.z();
-      }
-    }
-    *face = best;
-    return best >= 0;
+    *face = locate_on_faces(faces_, d, xy, range_per_z);
+    if (*face < 0) return false;
+    xy->y() += face_row_[static_cast<std::size_t>(*face)];
+    return true;
   };
   std::vector<cv::Mat> mx(k * k), my(k * k);
   for (auto& m : mx) m.create(h, w, CV_32FC1);

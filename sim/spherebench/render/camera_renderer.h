@@ -1,10 +1,7 @@
 // Renders one rig camera of any model through the estimator's own camera library.
 //
-// Faces: a camera whose rays stay within 60° of its axis renders one off-centre pinhole face
-// covering its image; wider cameras render cube faces around their optical axis: the front face,
-// the four side faces cropped by asymmetric frusta to the angles the lens reaches, and the back face
-// when it reaches beyond 125.3°. Every face has a 2-pixel guard band and f_face = (pixels per radian
-// at the image centre) × supersample pixels per tangent unit.
+// Faces: planned by plan_faces (face_plan.h) — one off-centre pinhole face for cameras within 60°
+// of their axis, else cube faces around the optical axis cropped to what the lens reaches.
 // The lookup table, built once from Camera::unproject, holds for every output pixel supersample²
 // sub-rays (face, x, y) in a mosaic of the faces: intensity is their mean of bilinear samples (one
 // fixed-point cv::remap per sub-ray set). Depth uses the central ray only: planar z of the face,
