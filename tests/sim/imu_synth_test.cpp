@@ -146,7 +146,7 @@ TEST_P(ImuIntegration, Rk4OfTheNoiseFreeImuReproducesTheTruthOver10s) {
   }
   std::printf("  RK4 200 Hz over 10 s: max position error %.3e m, max attitude error %.3e rad\n",
               worst_p, worst_r);
-  // The bounds (simulator.md §7.2); RK4's global error O(Δ⁴) is orders below them.
+  // The bounds of simulator.md §7.2; RK4's global error O(Δ⁴) is orders below them.
   EXPECT_LT(worst_p, 1e-3);
   EXPECT_LT(worst_r, 1e-4);
 }

@@ -1,4 +1,4 @@
-// Filter update time (issue 5 §10), Google Benchmark:
+// Filter update time, Google Benchmark:
 //  - BM_FilterFrame/<cameras>/<landmarks>: Eskf::process_frame per frame in steady state (IMU
 //    propagation, augmentation, lifting every pixel, triangulation, gating, the Schur update,
 //    back-substitution, marginalisation), window 4, `once` policy, with exactly <landmarks>

@@ -1,7 +1,7 @@
 // Writing a simulated sequence as an EuRoC/ASL dataset plus Kalibr calibration and truth extras.
 //
 // Layout under the output folder `root`:
-//   mav0/camK/data/<t_ns>.png       8-bit mono PNG (zlib level 3, default strategy: deterministic)
+//   mav0/camK/data/<t_ns>.png       8-bit mono PNG (png_encoder.h: Up filter, zlib level 1 Huffman-only; deterministic)
 //   mav0/camK/data.csv              "#timestamp [ns],filename"
 //   mav0/camK/sensor.yaml           EuRoC: T_BS = T_imu_cam (for T_cam_imu = [R, t] written as
 //                                   [Rᵀ, −R⁻¹t], so that the EuRoC reader's rigid inverse gives

@@ -1,5 +1,4 @@
-// The spherical bearing measurement of a landmark from a pose clone (the paper's eqs. 7–8,
-// issue 5 §3).
+// The spherical bearing measurement of a landmark from a pose clone (the paper's eqs. 7–8).
 //
 // A camera k observes landmark j at pixel uv; the measurement is its unit bearing z = π_k⁻¹(uv)
 // in the camera frame, with covariance Σ_z = J_u Σ_uv J_uᵀ (J_u = ∂bearing/∂uv at that pixel):

@@ -1,4 +1,4 @@
-// The sliding-window error-state Kalman filter of Sphere-VIO (the paper's §III-C, issue 5): the
+// The sliding-window error-state Kalman filter of Sphere-VIO (the paper's §III-C): the
 // SchurVINS state and IMU propagation, spherical bearing residuals from every camera of the rig,
 // landmarks eliminated by a Schur complement before the EKF update.
 //

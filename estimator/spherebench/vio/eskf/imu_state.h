@@ -1,4 +1,4 @@
-// The filter's IMU state and its error-state convention (issue 5 §1, the paper's eq. 6 state
+// The filter's IMU state and its error-state convention (the paper's eq. 6 state
 // [q, p, v, b_a, b_g] of SchurVINS).
 //
 // Nominal state: R_world_body (the IMU/body orientation), p_world, v_world, accel_bias, gyro_bias,

@@ -1,4 +1,4 @@
-// The Schur-complement EKF update (SchurVINS, the paper's eqs. 9–10; issue 5 §4).
+// The Schur-complement EKF update (SchurVINS, the paper's eqs. 9–10).
 //
 // Each landmark j contributes whitened rows r ≈ H_x δx_c + H_l δl + n (n ~ N(0, I)), where δx_c
 // are the pose clones' errors ([δθ_i, δp_i], 6 each) and δl the landmark's. Its normal equations

@@ -1,4 +1,4 @@
-// Static initialisation for datasets (issue 5 §6): the rig must be at rest for the first window_s
+// Static initialisation for datasets: the rig must be at rest for the first window_s
 // of IMU data. Gravity alignment from the averaged accelerometer (at rest it reads f = R_wbᵀ·(−g),
 // so R_wb maps the mean direction f̂ to world +z; yaw is unobservable and set to 0), the gyro bias
 // from the averaged gyro, the accelerometer bias 0 (at rest it cannot be told from a tilt), the
