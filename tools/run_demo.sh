@@ -9,7 +9,8 @@
 # later work) and prints its errors against truth (build/demo_vio/).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-sb_setup
+# The main job needs the program alone: tests and benchmarks are built by the test command.
+SB_TARGETS="spherebench" sb_setup
 SB="$SB_BUILD/tools/spherebench"
 echo
 "$SB" camera info seeker_omni4

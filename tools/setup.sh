@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Shared by tools/run_demo.sh and tools/run_tests.sh: installs the Debian 12 packages SphereBench
 # needs (only the missing ones; apt-get as root or through sudo), then configures and builds the
-# Release tree in build/. Source it; it defines sb_setup.
+# Release tree in build/ (everything, or only the targets named in SB_TARGETS). Source it; it
+# defines sb_setup.
 set -euo pipefail
 
 SB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 SB_BUILD="${SB_BUILD_DIR:-$SB_ROOT/build}"
 SB_PACKAGES=(
   build-essential cmake pkg-config
-  libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev
+  libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev libcli11-dev
   libmujoco-dev libqhull-dev libosmesa6-dev zlib1g-dev
   libgtest-dev libbenchmark-dev
 )
@@ -39,7 +40,12 @@ sb_build() {
   mkdir -p "$SB_BUILD"
   cmake -S "$SB_ROOT" -B "$SB_BUILD" -DCMAKE_BUILD_TYPE=Release "$@" >"$SB_BUILD/configure.log" 2>&1 \
     || { cat "$SB_BUILD/configure.log" >&2; exit 1; }
-  cmake --build "$SB_BUILD" -j "$jobs"
+  if [ -n "${SB_TARGETS:-}" ]; then
+    # shellcheck disable=SC2086  # SB_TARGETS is a list of target names
+    cmake --build "$SB_BUILD" -j "$jobs" --target $SB_TARGETS
+  else
+    cmake --build "$SB_BUILD" -j "$jobs"
+  fi
 }
 
 sb_setup() {
