@@ -15,7 +15,9 @@ sb_add_library(core
   spherebench/core/io/yaml_reader.cpp
   spherebench/core/rig/euroc_io.cpp
   spherebench/core/rig/kalibr_io.cpp
+  spherebench/core/rig/camera_queries.cpp
   spherebench/core/rig/rig_presets.cpp
+  spherebench/core/rig/rig_summary.cpp
 )
 target_link_libraries(sb_core PUBLIC Eigen3::Eigen yaml-cpp::yaml-cpp ${OpenCV_LIBS})
 
@@ -23,6 +25,7 @@ sb_add_library(eval
   spherebench/eval/alignment.cpp
   spherebench/eval/chi2.cpp
   spherebench/eval/eval_report.cpp
+  spherebench/eval/eval_run.cpp
   spherebench/eval/evaluation.cpp
   spherebench/eval/metrics.cpp
   spherebench/eval/plot.cpp
@@ -45,7 +48,11 @@ sb_add_library(vio
   spherebench/vio/panorama/inverse_depth_range.cpp
   spherebench/vio/panorama/pano_stitcher.cpp
   spherebench/vio/panorama/uspm.cpp
+  spherebench/vio/pipeline/pano_outputs.cpp
+  spherebench/vio/pipeline/pano_run.cpp
   spherebench/vio/pipeline/truth_feature_run.cpp
+  spherebench/vio/pipeline/vio_outputs.cpp
+  spherebench/vio/pipeline/vio_run.cpp
   spherebench/vio/triangulation/cross_camera_matcher.cpp
   spherebench/vio/triangulation/triangulate.cpp
 )

@@ -32,6 +32,7 @@ if(SPHEREBENCH_BUILD_SIM)
     spherebench/sim/png_encoder.cpp
     spherebench/sim/scenario.cpp
     spherebench/sim/sequence_generator.cpp
+    spherebench/sim/sim_run.cpp
   )
   target_link_libraries(sb_sim PUBLIC sb::render sb::motion sb::core Threads::Threads
     PRIVATE ZLIB::ZLIB)

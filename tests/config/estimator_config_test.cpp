@@ -144,6 +144,19 @@ TEST(EstimatorConfig, OverridesApply) {
   EXPECT_EQ(c.features.cell_px, 32);
 }
 
+TEST(EstimatorConfig, ResolvedConfigIsTheFileThenEachOverrideInOrder) {
+  const std::filesystem::path file = test::temp_path("estimator.yaml");
+  test::write_text(file, "panorama:\n  width_px: 512\n  height_px: 256\n");
+  const EstimatorConfig c =
+      resolve_estimator_config(file, {"panorama.width_px=1024", "features.fast_threshold=40", "panorama.width_px=640"});
+  EXPECT_EQ(c.panorama.width_px, 640);  // the last override of a key wins
+  EXPECT_EQ(c.panorama.height_px, 256);  // from the file
+  EXPECT_EQ(c.features.fast_threshold, 40);
+  EXPECT_TRUE(configs_bitwise_equal(resolve_estimator_config({}, {}), EstimatorConfig{}));  // no file: defaults
+  EXPECT_TRUE(throws_input_error_containing([] { resolve_estimator_config({}, {"panorama.widht_px=10"}); },
+                                            {"command line", "unknown field 'widht_px'"}));
+}
+
 TEST(EstimatorConfig, BadOverridesFailNamingCommandLineFieldAndExpectationAndChangeNothing) {
   struct Case {
     std::string arg;

@@ -260,4 +260,11 @@ void apply_override(EstimatorConfig& config, std::string_view assignment) {
   config = updated;
 }
 
+EstimatorConfig resolve_estimator_config(const std::filesystem::path& file,
+                                         const std::vector<std::string>& overrides) {
+  EstimatorConfig config = file.empty() ? EstimatorConfig{} : load_estimator_config(file);
+  for (const std::string& o : overrides) apply_override(config, o);
+  return config;
+}
+
 }  // namespace sb

@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "spherebench/core/common/types.h"
 #include "spherebench/vio/eskf/eskf.h"
@@ -70,5 +71,8 @@ std::string format_estimator_config(const EstimatorConfig& config);
 // is YAML (a number, or a flow list such as [[1,0,0,0],…] for T_body_pano). Same validation and
 // messages as the file, with the source "command line". On error `config` is unchanged.
 void apply_override(EstimatorConfig& config, std::string_view assignment);
+// The configuration a run uses: `file` (empty: the built-in defaults), then each override in order.
+EstimatorConfig resolve_estimator_config(const std::filesystem::path& file,
+                                         const std::vector<std::string>& overrides);
 
 }  // namespace sb

@@ -1,0 +1,178 @@
+#include "spherebench/vio/pipeline/vio_outputs.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/io/text_table.h"
+
+namespace sb::vio {
+namespace {
+
+// Degrees as (rad · 180) / π, the order the files have always used, so their bytes stay the same.
+double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+std::string shortest(double v) { return format_shortest(v); }
+
+std::string fixed(double v, const char* format) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+// The value at quantile q of v (nearest rank, rounding half up).
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
+                                                                  q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+std::ofstream open_out(const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) throw InputError(file.string() + ": cannot write");
+  return out;
+}
+
+eval::StampedPose stamped(TimeNs t_ns, const eskf::ImuState& state) {
+  eval::StampedPose pose;
+  pose.t_ns = t_ns;
+  pose.T_world_body.linear() = state.R_world_body;
+  pose.T_world_body.translation() = state.p_world;
+  return pose;
+}
+
+}  // namespace
+
+std::string_view to_string(InitMode mode) { return mode == InitMode::truth ? "truth" : "static"; }
+
+InitMode parse_init_mode(std::string_view text) {
+  if (text == "truth") return InitMode::truth;
+  if (text == "static") return InitMode::static_start;
+  throw InputError("expected truth or static, got '" + std::string(text) + "'");
+}
+
+std::vector<eval::StampedPose> estimated_poses(const VioRunResult& run) {
+  std::vector<eval::StampedPose> poses;
+  for (const VioFrameRecord& r : run.frames) poses.push_back(stamped(r.t_ns, r.state));
+  return poses;
+}
+
+std::vector<eval::StampedPose> truth_poses(const VioRunResult& run) {
+  std::vector<eval::StampedPose> poses;
+  for (const VioFrameRecord& r : run.frames) poses.push_back(stamped(r.t_ns, r.truth));
+  return poses;
+}
+
+std::vector<eval::PoseCovariance> pose_covariances(const VioRunResult& run) {
+  std::vector<eval::PoseCovariance> rows;
+  for (const VioFrameRecord& r : run.frames) {
+    eval::PoseCovariance pc;
+    pc.t_ns = r.t_ns;
+    pc.P_dtheta_dp = r.P.topLeftCorner<6, 6>();
+    pc.P_dtheta_dp = 0.5 * (pc.P_dtheta_dp + pc.P_dtheta_dp.transpose()).eval();
+    rows.push_back(pc);
+  }
+  return rows;
+}
+
+VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult& evaluation) {
+  VioRunFigures f;
+  f.frames = run.frames.size();
+  std::vector<double> ms;
+  for (const VioFrameRecord& r : run.frames) {
+    ms.push_back(1e3 * r.seconds);
+    f.mean_nees_orientation += r.nees_theta;
+    f.mean_nees_position += r.nees_pos;
+    f.mean_nees_full += r.nees_full;
+  }
+  const double n = static_cast<double>(run.frames.size());
+  f.mean_nees_orientation /= n;
+  f.mean_nees_position /= n;
+  f.mean_nees_full /= n;
+  for (const double m : ms) f.time_mean_ms += m / n;
+  f.time_median_ms = percentile(ms, 0.5);
+  f.time_p95_ms = percentile(ms, 0.95);
+  f.time_max_ms = percentile(ms, 1.0);
+  const VioFrameRecord& last = run.frames.back();
+  f.final_position_error_m = last.err_pos_m;
+  f.final_orientation_error_deg = deg(last.err_theta_rad);
+  f.ate_rmse_m = evaluation.ate.translation_m.rmse;
+  return f;
+}
+
+void write_covariance_diag_csv(const std::filesystem::path& file, const VioRunResult& run) {
+  std::ofstream out = open_out(file);
+  out << "# t_ns, diagonal of the 15x15 IMU error-state covariance [dtheta_body(3) rad^2, dp(3) m^2, dv(3) "
+         "m^2/s^2, dba(3) m^2/s^4, dbg(3) rad^2/s^2]\n";
+  for (const VioFrameRecord& r : run.frames) {
+    std::string line = std::to_string(r.t_ns);
+    for (int i = 0; i < 15; ++i) {
+      line += ',';
+      append_shortest(line, r.P(i, i));
+    }
+    out << line << '\n';
+  }
+}
+
+void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run) {
+  std::ofstream out = open_out(file);
+  out << "# t_ns, nees_orientation (3 dof), nees_position (3 dof), nees_full (15 dof), position_error_m, "
+         "orientation_error_deg\n";
+  for (const VioFrameRecord& r : run.frames) {
+    std::string line = std::to_string(r.t_ns);
+    for (const double v : {r.nees_theta, r.nees_pos, r.nees_full, r.err_pos_m, deg(r.err_theta_rad)}) {
+      line += ',';
+      append_shortest(line, v);
+    }
+    out << line << '\n';
+  }
+}
+
+void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& inputs, const EstimatorConfig& config,
+                    const eskf::EskfStats& st, const VioRunFigures& f) {
+  std::ofstream y = open_out(file);
+  y << "# spherebench vio --truth-features\n"
+    << "sequence: " << inputs.sequence << "\n"
+    << "pixel_sigma_px: " << shortest(inputs.pixel_sigma_px) << "\nseed: " << inputs.seed
+    << "\ninit: " << to_string(inputs.init) << "\n"
+    << "frames: " << f.frames << "\nobservations_in_tracks: " << inputs.observations_in_tracks
+    << "\nobservations_dropped_outside_image: " << inputs.observations_dropped_outside_image << "\n"
+    << "stats:\n  updates: " << st.updates << "\n  landmarks_used: " << st.landmarks_used
+    << "\n  observations_used: " << st.observations_used << "\n  landmarks_rejected_chi2: "
+    << st.landmarks_rejected_chi2 << "\n  observations_rejected: " << st.observations_rejected
+    << "\n  pixels_not_lifted: " << st.pixels_not_lifted << "\n  imu_steps: " << st.propagation.steps
+    << "\n  imu_duplicates_skipped: " << st.propagation.duplicates_skipped
+    << "\n  imu_gaps_substepped: " << st.propagation.gaps_substepped << "\n"
+    << "time_per_frame_ms:\n  median: " << shortest(f.time_median_ms) << "\n  mean: " << shortest(f.time_mean_ms)
+    << "\n  p95: " << shortest(f.time_p95_ms) << "\n  max: " << shortest(f.time_max_ms) << "\n"
+    << "mean_nees:\n  orientation: " << shortest(f.mean_nees_orientation)
+    << "   # 3 dof: 3 when consistent\n  position: " << shortest(f.mean_nees_position)
+    << "   # 3 dof\n  full: " << shortest(f.mean_nees_full) << "   # 15 dof\n"
+    << "final_error:\n  position_m: " << shortest(f.final_position_error_m)
+    << "\n  orientation_deg: " << shortest(f.final_orientation_error_deg) << "\n"
+    << "ate_rmse_m: " << shortest(f.ate_rmse_m) << "\n"
+    << "config:\n";
+  std::istringstream cfg(format_estimator_config(config));
+  for (std::string line; std::getline(cfg, line);) y << "  " << line << "\n";
+}
+
+std::string format_vio_summary(const eskf::EskfStats& st, const VioRunFigures& f) {
+  std::ostringstream s;
+  s << "vio: " << f.frames << " frames, " << st.updates << " updates, " << st.landmarks_used
+    << " landmark updates, " << st.observations_rejected << " outlier observations rejected; "
+    << fixed(f.time_median_ms, "%.2f") << " ms/frame median\n"
+    << "vio: errors against truth: ATE RMSE " << fixed(f.ate_rmse_m, "%.4f") << " m, final position "
+    << fixed(f.final_position_error_m, "%.4f") << " m, final orientation "
+    << fixed(f.final_orientation_error_deg, "%.3f") << " deg\n"
+    << "vio: mean NEES orientation " << fixed(f.mean_nees_orientation, "%.2f") << " (3 dof), position "
+    << fixed(f.mean_nees_position, "%.2f") << " (3 dof), full " << fixed(f.mean_nees_full, "%.2f")
+    << " (15 dof)\n";
+  return s.str();
+}
+
+}  // namespace sb::vio

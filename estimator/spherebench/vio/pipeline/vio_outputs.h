@@ -1,0 +1,66 @@
+// The files `spherebench vio` writes about one filter run (truth_feature_run.h), beside
+// trajectory.tum (eval/trajectory.h) and pose_covariance.csv (eval/pose_covariance.h), and its
+// human summary. Every number is printed shortest-round-trip.
+//
+//   covariance_diag.csv  per frame: t_ns and the 15 diagonal entries of the IMU error-state
+//                        covariance [dtheta_body(3) rad^2, dp(3) m^2, dv(3) m^2/s^2, dba(3) m^2/s^4,
+//                        dbg(3) rad^2/s^2]
+//   nees.csv             per frame: t_ns, nees_orientation (3 dof), nees_position (3 dof),
+//                        nees_full (15 dof), position_error_m, orientation_error_deg
+//   vio.yaml             the inputs (sequence, pixel σ, seed, init), frames and observations, the
+//                        filter's statistics, time per frame (median, mean, p95, max), mean NEES,
+//                        final error, ATE RMSE and the resolved configuration
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spherebench/eval/evaluation.h"
+#include "spherebench/vio/config/estimator_config.h"
+#include "spherebench/vio/pipeline/truth_feature_run.h"
+
+namespace sb::vio {
+
+// The initialisation names used on the command line and in vio.yaml: "truth" and "static".
+std::string_view to_string(InitMode mode);
+// InputError "expected truth or static, got '<text>'" for anything else.
+InitMode parse_init_mode(std::string_view text);
+
+// The run's estimate and the truth (both in the filter's world) as the evaluation reads them.
+std::vector<eval::StampedPose> estimated_poses(const VioRunResult& run);
+std::vector<eval::StampedPose> truth_poses(const VioRunResult& run);
+// The [δθ_body, δp_world] block of every frame's covariance, symmetrised.
+std::vector<eval::PoseCovariance> pose_covariances(const VioRunResult& run);
+
+// The figures vio.yaml and the summary report.
+struct VioRunFigures {
+  std::size_t frames = 0;
+  double time_median_ms = 0.0, time_mean_ms = 0.0, time_p95_ms = 0.0, time_max_ms = 0.0;
+  double mean_nees_orientation = 0.0, mean_nees_position = 0.0, mean_nees_full = 0.0;
+  double final_position_error_m = 0.0, final_orientation_error_deg = 0.0;
+  double ate_rmse_m = 0.0;
+};
+// `run` has at least one frame; `evaluation` is the run's against its truth.
+VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult& evaluation);
+
+// What vio.yaml echoes about the run's inputs.
+struct VioRunInputs {
+  std::string sequence;
+  double pixel_sigma_px = 1.0;  // the noise added to the tracks
+  std::uint64_t seed = 1;
+  InitMode init = InitMode::truth;
+  long observations_in_tracks = 0;
+  long observations_dropped_outside_image = 0;
+};
+
+void write_covariance_diag_csv(const std::filesystem::path& file, const VioRunResult& run);
+void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run);
+void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& inputs, const EstimatorConfig& config,
+                    const eskf::EskfStats& stats, const VioRunFigures& figures);
+// Three lines "vio: …": counts and time per frame, errors against truth, mean NEES.
+std::string format_vio_summary(const eskf::EskfStats& stats, const VioRunFigures& figures);
+
+}  // namespace sb::vio

@@ -1,0 +1,50 @@
+// `spherebench vio --truth-features` as one call: the filter on a simulated sequence's truth
+// tracks with pixel noise (truth_feature_run.h), evaluated against the sequence's ground truth in
+// the filter's world — no alignment, so the NEES is the filter's own — with every output in one
+// folder:
+//   trajectory.tum        the estimate at every frame (eval/trajectory.h, TUM text)
+//   pose_covariance.csv   the 6x6 [dtheta_body, dp_world] covariance per frame (eval/pose_covariance.h)
+//   covariance_diag.csv, nees.csv, vio.yaml   (vio_outputs.h)
+//   eval/                 the evaluation of the trajectory (eval/eval_report.h)
+// Bad input (configuration, sequence files) is an InputError naming the file, raised before the
+// output folder is created.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spherebench/eval/evaluation.h"
+#include "spherebench/vio/pipeline/truth_feature_run.h"
+#include "spherebench/vio/pipeline/vio_outputs.h"
+
+namespace sb::vio {
+
+struct TruthVioOptions {
+  std::filesystem::path sequence_dir;  // a `spherebench sim` output folder
+  std::filesystem::path output_dir;    // created
+  std::filesystem::path rig_file;      // empty: sequence_dir/camchain-imucam.yaml
+  std::filesystem::path config_file;   // empty: the built-in defaults
+  std::vector<std::string> overrides;  // `section.key=value`, applied after config_file, in order
+  // σ of the pixel noise added to the tracks, and then also the filter's eskf.pixel_sigma_px
+  // unless an override sets that key. Unset: 1 px of noise and the configuration's filter σ.
+  std::optional<double> pixel_sigma_px;
+  std::uint64_t seed = 1;  // of the pixel noise
+  InitMode init = InitMode::truth;
+};
+
+struct TruthVioResult {
+  EstimatorConfig config;  // as resolved and echoed in vio.yaml
+  VioRunResult run;
+  eval::EvalResult evaluation;
+  VioRunFigures figures;
+};
+
+// `progress` is called after every frame; the summary (format_vio_summary and the list of files
+// written) goes to `summary`.
+TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& progress, std::ostream& summary);
+
+}  // namespace sb::vio
