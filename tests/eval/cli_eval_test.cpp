@@ -3,13 +3,12 @@
 // truths in ../shared.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
-#include <sys/wait.h>
+#include <string>
+#include <vector>
 #include <yaml-cpp/yaml.h>
 
 #include "spherebench/eval/metrics.h"
@@ -17,6 +16,7 @@
 #include "spherebench/eval/trajectory.h"
 #include "eval_test_util.h"
 #include "rig/rig_test_util.h"
+#include "support/run_spherebench.h"
 
 namespace sb::eval {
 namespace {
@@ -24,20 +24,10 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-RunResult run_eval(const std::string& args) {
-  const fs::path out = test::temp_path("stdout.txt"), err = test::temp_path("stderr.txt");
-  const std::string cmd = std::string(SPHEREBENCH_BIN) + " eval " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = test::read_text(out);
-  r.err = test::read_text(err);
-  return r;
+// Runs `spherebench eval ARGS…`; stdout and stderr in the result.
+test::ProgramRun run_eval(std::vector<std::string> args) {
+  args.insert(args.begin(), "eval");
+  return test::run_spherebench(args);
 }
 
 std::string fmt17(double v) {
@@ -93,7 +83,7 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
 }
 
 TEST(CliEval, HelpDescribesEveryOption) {
-  const RunResult r = run_eval("--help");
+  const test::ProgramRun r = run_eval({"--help"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   for (const char* s : {"usage: spherebench eval", "--gt PATH", "--est PATH", "-o OUTDIR", "--align", "posyaw",
                         "--max-dt", "--rpe-lengths", "--covariance", "eval.yaml", "errors.csv", "aligned_trajectory.tum",
@@ -130,9 +120,9 @@ TEST(CliEval, FullRunReportsTheKnownErrorsInEveryOutput) {
   const fs::path out = test::temp_path("out");
   fs::remove_all(out);
 
-  const RunResult r = run_eval(std::string("--gt ") + dataset.string() + " --est " + est_file.string() +
-                               " --align none --rpe-lengths 1,2,5 --covariance " + cov_file.string() + " -o " +
-                               out.string());
+  const test::ProgramRun r = run_eval({"--gt", dataset.string(), "--est", est_file.string(), "--align", "none",
+                                             "--rpe-lengths", "1,2,5", "--covariance", cov_file.string(), "-o",
+                                             out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* s : {"401 matched", "ATE translation [m]   rmse 0.05 ", "ATE rotation [deg]    rmse 2 ",
                         "NEES orientation mean 4 (expected 3", "NEES position    mean 1 (expected 3",
@@ -215,7 +205,7 @@ TEST(CliEval, Se3AlignmentRecoversTheEstimateFrameAcrossFormats) {
   const fs::path est_file = test::temp_path("est.csv");
   write_euroc_csv(est_file, est);
   const fs::path out = test::temp_path("out");
-  const RunResult r = run_eval(std::string("--gt ") + dataset.string() + " --est " + est_file.string() + " --align se3 -o " + out.string());
+  const test::ProgramRun r = run_eval({"--gt", dataset.string(), "--est", est_file.string(), "--align", "se3", "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string());
   EXPECT_EQ(y["inputs"]["gt_format"].as<std::string>(), "tumvi_mocap");
@@ -238,21 +228,26 @@ TEST(CliEval, Se3AlignmentRecoversTheEstimateFrameAcrossFormats) {
 TEST(CliEval, BadFlagsExitWith2AndSayWhy) {
   const fs::path f = test::temp_path("t.tum");
   test::write_text(f, "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n3 1 1 0 0 0 0 1\n");
-  const std::string io = std::string(" --gt ") + f.string() + " --est " + f.string() + " -o " + test::temp_path("out").string();
-  const std::pair<std::string, const char*> cases[] = {
-      {io + " --frobnicate", "unknown option '--frobnicate'"},
-      {io + " --align SE3", "unknown alignment 'SE3' (expected se3, sim3, posyaw or none)"},
-      {io + " --max-dt -0.1", "--max-dt (seconds): expected a positive number, got '-0.1'"},
-      {io + " --rpe-lengths 1,,2", "--rpe-lengths (comma-separated lengths in metres): expected a positive number, got ''"},
-      {io + " --max-dt", "option --max-dt needs a value"},
-      {std::string("--gt ") + f.string() + " -o x", "eval needs --gt PATH, --est PATH and -o OUTDIR"},
-      {io + " extra", "unexpected argument 'extra'"},
+  const std::vector<std::string> io = {"--gt", f.string(), "--est", f.string(), "-o", test::temp_path("out").string()};
+  auto with = [&io](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), io.begin(), io.end());
+    return extra;
+  };
+  const std::pair<std::vector<std::string>, const char*> cases[] = {
+      {with({"--frobnicate"}), "unknown option '--frobnicate'"},
+      {with({"--align", "SE3"}), "unknown alignment 'SE3' (expected se3, sim3, posyaw or none)"},
+      {with({"--max-dt", "-0.1"}), "--max-dt (seconds): expected a positive number, got '-0.1'"},
+      {with({"--rpe-lengths", "1,,2"}),
+       "--rpe-lengths (comma-separated lengths in metres): expected a positive number, got ''"},
+      {with({"--max-dt"}), "option --max-dt needs a value"},
+      {{"--gt", f.string(), "-o", "x"}, "eval needs --gt PATH, --est PATH and -o OUTDIR"},
+      {with({"extra"}), "unexpected argument 'extra'"},
   };
   for (const auto& [args, message] : cases) {
-    const RunResult r = run_eval(args);
-    EXPECT_EQ(r.exit_code, 2) << args;
+    const test::ProgramRun r = run_eval(args);
+    EXPECT_EQ(r.exit_code, 2) << ::testing::PrintToString(args);
     EXPECT_NE(r.err.find(std::string("spherebench eval: error: ") + message), std::string::npos)
-        << args << "\n" << r.err;
+        << ::testing::PrintToString(args) << "\n" << r.err;
   }
 }
 
@@ -260,23 +255,23 @@ TEST(CliEval, BadFilesExitWith2NamingFileAndLine) {
   const fs::path gt = test::temp_path("gt.tum"), bad = test::temp_path("bad.tum");
   test::write_text(gt, "1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n3 1 1 0 0 0 0 1\n");
   test::write_text(bad, "# t x y z qx qy qz qw\n1 0 0 0 0 0 0 1\n2 0 0 0 0 0 1\n");
-  const std::string out = std::string(" -o ") + test::temp_path("out").string();
-  RunResult r = run_eval(std::string("--gt ") + gt.string() + " --est " + bad.string() + out);
+  const std::string out = test::temp_path("out").string();
+  test::ProgramRun r = run_eval({"--gt", gt.string(), "--est", bad.string(), "-o", out});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(bad.string() + ": line 3: expected 8 space-separated fields"), std::string::npos) << r.err;
-  r = run_eval(std::string("--gt ") + test::temp_path("absent.csv").string() + " --est " + gt.string() + out);
+  r = run_eval({"--gt", test::temp_path("absent.csv").string(), "--est", gt.string(), "-o", out});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("absent.csv: file not found"), std::string::npos) << r.err;
   // Times that never meet.
   const fs::path later = test::temp_path("later.tum");
   test::write_text(later, "100 0 0 0 0 0 0 1\n101 1 0 0 0 0 0 1\n102 1 1 0 0 0 0 1\n");
-  r = run_eval(std::string("--gt ") + gt.string() + " --est " + later.string() + out);
+  r = run_eval({"--gt", gt.string(), "--est", later.string(), "-o", out});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no estimate pose has a ground-truth pose within 0.02 s"), std::string::npos) << r.err;
   // A covariance file of another run.
   const fs::path cov = test::temp_path("cov.csv");
   write_pose_covariance_csv(cov, {PoseCovariance{999, Mat6::Identity()}});
-  r = run_eval(std::string("--gt ") + gt.string() + " --est " + gt.string() + " --covariance " + cov.string() + out);
+  r = run_eval({"--gt", gt.string(), "--est", gt.string(), "--covariance", cov.string(), "-o", out});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no covariance timestamp equals the timestamp of a matched estimate pose"), std::string::npos)
       << r.err;
@@ -288,13 +283,13 @@ TEST(CliEval, RealEurocRecomputedTruthAgainstOriginalAslTruth) {
   // near-constant ~4.3 cm position offset (another reference point). Without alignment the ATE is
   // that offset; a rigid alignment cannot remove a body-frame lever arm, so it stays centimetres.
   const fs::path data = test::shared_dir() / "data" / "euroc_v101_micro";
-  const std::string args = std::string("--est ") + data.string() + " --gt " +
-                           (data / "extras" / "V1_01_easy_original_groundtruth.tum.txt").string() + " -o ";
+  const std::string est = data.string(),
+                    gt = (data / "extras" / "V1_01_easy_original_groundtruth.tum.txt").string();
   const fs::path out_none = test::temp_path("none"), out_se3 = test::temp_path("se3");
-  RunResult r = run_eval(args + out_none.string() + " --align none");
+  test::ProgramRun r = run_eval({"--est", est, "--gt", gt, "-o", out_none.string(), "--align", "none"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const YAML::Node none = YAML::LoadFile((out_none / "eval.yaml").string());
-  r = run_eval(args + out_se3.string() + " --align se3");
+  r = run_eval({"--est", est, "--gt", gt, "-o", out_se3.string(), "--align", "se3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const YAML::Node se3 = YAML::LoadFile((out_se3 / "eval.yaml").string());
   // 2895 estimate poses at 20 Hz over 145 s; the 200 Hz original starts 1.04 s later.

@@ -1,5 +1,5 @@
-// Helpers shared by the rig tests: per-test temporary paths, loading presets, bitwise comparison of
-// rigs and IMU models, and checking that an InputError names what it should.
+// Helpers shared by the rig tests: loading presets, bitwise comparison of rigs and IMU models, and
+// checking that an InputError names what it should (per-test temporary files: support/temp_files.h).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -18,35 +18,10 @@
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "support/temp_files.h"
 #include "support/test_paths.h"
 
 namespace sb::test {
-
-// A path under ::testing::TempDir() that is unique to the running test (suite, name and parameter),
-// so that tests never share files, also when run in parallel by CTest.
-inline std::filesystem::path temp_path(const std::string& file_name) {
-  const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string tag = std::string("sb_") + info->test_suite_name() + "_" + info->name();
-  for (char& c : tag) {
-    if (c == '/') c = '_';
-  }
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / tag;
-  std::filesystem::create_directories(dir);
-  return dir / file_name;
-}
-
-inline void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::filesystem::create_directories(file.parent_path());
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-}
-
-inline std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 
 inline Rig load_preset_rig(const std::string& name) {
   return load_kalibr_camchain(rig_preset_camchain(rigs_dir(), name));

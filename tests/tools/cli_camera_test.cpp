@@ -1,41 +1,18 @@
 // The spherebench camera command, run as a user runs it: its output equals the library's.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <fstream>
 #include <numbers>
 #include <sstream>
-#include <sys/wait.h>
+#include <string>
+#include <vector>
 
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "support/run_spherebench.h"
 #include "support/test_paths.h"
 
 namespace sb {
 namespace {
-
-struct RunResult {
-  int exit_code;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-// Runs spherebench with `args`, feeding `input` on stdin.
-RunResult run(const std::string& args, const std::string& input, const std::string& tag) {
-  const std::string dir = ::testing::TempDir();
-  const std::string in = dir + "/cli_" + tag + ".in", out = dir + "/cli_" + tag + ".out",
-                    err = dir + "/cli_" + tag + ".err";
-  std::ofstream(in) << input;
-  const std::string cmd = std::string(SPHEREBENCH_BIN) + " " + args + " <" + in + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
 
 std::vector<std::vector<double>> parse_rows(const std::string& text) {
   std::vector<std::vector<double>> rows;
@@ -70,7 +47,7 @@ TEST(CliCamera, ProjectPrintsExactlyWhatTheLibraryComputes) {
       queries.emplace_back(cam, p);
     }
   }
-  const RunResult r = run("camera project seeker_omni4", input.str(), "project");
+  const test::ProgramRun r = test::run_spherebench({"camera", "project", "seeker_omni4"}, input.str());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = parse_rows(r.out);
   ASSERT_EQ(rows.size(), queries.size());
@@ -102,7 +79,7 @@ TEST(CliCamera, UnprojectPrintsExactlyWhatTheLibraryComputes) {
       pixels.emplace_back(u, v);
     }
   }
-  const RunResult r = run("camera unproject seeker_omni4", "# comment line\n\n" + input.str(), "unproject");
+  const test::ProgramRun r = test::run_spherebench({"camera", "unproject", "seeker_omni4"}, "# comment line\n\n" + input.str());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = parse_rows(r.out);
   ASSERT_EQ(rows.size(), pixels.size());
@@ -120,7 +97,7 @@ TEST(CliCamera, UnprojectPrintsExactlyWhatTheLibraryComputes) {
 }
 
 TEST(CliCamera, InfoListsEveryCameraWithModelAndFieldOfView) {
-  const RunResult r = run("camera info hetero_mix --yaml", "", "info");
+  const test::ProgramRun r = test::run_spherebench({"camera", "info", "hetero_mix", "--yaml"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* s : {"label: cam0", "label: cam3", "model: pinhole-none", "model: pinhole-equi",
                         "model: ds-none", "fov_horizontal_deg", "p_imu_cam_m", "optical_axis_imu"}) {
@@ -129,7 +106,7 @@ TEST(CliCamera, InfoListsEveryCameraWithModelAndFieldOfView) {
 }
 
 TEST(CliCamera, InfoYamlFieldOfViewEqualsTheLibrary) {
-  const RunResult r = run("camera info seeker_omni4 --yaml", "", "info_fov");
+  const test::ProgramRun r = test::run_spherebench({"camera", "info", "seeker_omni4", "--yaml"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string key = "fov_horizontal_deg: ";
   const std::size_t pos = r.out.find(key);
@@ -139,36 +116,39 @@ TEST(CliCamera, InfoYamlFieldOfViewEqualsTheLibrary) {
 }
 
 TEST(CliCamera, EverySubcommandPrintsHelp) {
-  for (const char* args : {"--help", "camera --help", "camera info --help", "camera project --help",
-                           "camera unproject --help"}) {
-    const RunResult r = run(args, "", "help");
-    EXPECT_EQ(r.exit_code, 0) << args;
-    EXPECT_NE(r.out.find("usage: spherebench"), std::string::npos) << args;
+  const std::vector<std::vector<std::string>> cases = {
+      {"--help"}, {"camera", "--help"}, {"camera", "info", "--help"}, {"camera", "project", "--help"},
+      {"camera", "unproject", "--help"}};
+  for (const std::vector<std::string>& args : cases) {
+    const test::ProgramRun r = test::run_spherebench(args);
+    const std::string shown = ::testing::PrintToString(args);
+    EXPECT_EQ(r.exit_code, 0) << shown;
+    EXPECT_NE(r.out.find("usage: spherebench"), std::string::npos) << shown;
   }
 }
 
 TEST(CliCamera, MalformedInputLineIsAnErrorNamingTheLine) {
-  const RunResult r = run("camera project seeker_omni4", "0 1 2 3\n0 1 two 3\n", "bad_line");
+  const test::ProgramRun r = test::run_spherebench({"camera", "project", "seeker_omni4"}, "0 1 2 3\n0 1 two 3\n");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("stdin line 2"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("CAM X Y Z"), std::string::npos) << r.err;
 }
 
 TEST(CliCamera, UnknownCameraIsAnErrorNamingIt) {
-  const RunResult r = run("camera project seeker_omni4", "cam9 1 2 3\n", "bad_cam");
+  const test::ProgramRun r = test::run_spherebench({"camera", "project", "seeker_omni4"}, "cam9 1 2 3\n");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown camera 'cam9'"), std::string::npos) << r.err;
 }
 
 TEST(CliCamera, MissingRigFileIsAnErrorNamingIt) {
-  const RunResult r = run("camera info /nonexistent/rig.yaml", "", "missing");
+  const test::ProgramRun r = test::run_spherebench({"camera", "info", "/nonexistent/rig.yaml"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/nonexistent/rig.yaml"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("not found"), std::string::npos) << r.err;
 }
 
 TEST(CliCamera, UnknownPresetListsTheKnownOnes) {
-  const RunResult r = run("camera info no_such_rig", "", "preset");
+  const test::ProgramRun r = test::run_spherebench({"camera", "info", "no_such_rig"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("seeker_omni4"), std::string::npos) << r.err;
 }

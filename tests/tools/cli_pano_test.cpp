@@ -2,17 +2,19 @@
 // every depth is known) and on the real EuRoC frame.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
-#include <sys/wait.h>
+#include <string>
+#include <vector>
 
 #include "spherebench/vio/panorama/uspm.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "support/run_spherebench.h"
 #include "support/sphere_scene.h"
+#include "support/temp_files.h"
 #include "support/test_paths.h"
 
 namespace sb {
@@ -21,27 +23,15 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kRadius = 1.5;
 
-// A path unique to the running test: CTest runs the tests of this file in parallel processes.
-fs::path test_path(const std::string& what) {
-  return fs::path(::testing::TempDir()) /
-         ("sb_cli_pano_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + what);
-}
-
-int run(const std::string& args, std::string* err = nullptr) {
-  const std::string log = test_path("stderr.txt").string();
-  const int status = std::system((std::string(SPHEREBENCH_BIN) + " pano " + args + " >/dev/null 2>" + log).c_str());
-  if (err) {
-    std::ifstream in(log);
-    std::ostringstream os;
-    os << in.rdbuf();
-    *err = os.str();
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+// Runs `spherebench pano ARGS…`; stdout and stderr in the result.
+test::ProgramRun pano(std::vector<std::string> args) {
+  args.insert(args.begin(), "pano");
+  return test::run_spherebench(args);
 }
 
 // An ASL dataset of the seeker_omni4 rig inside the textured sphere: 2 frames, Kalibr camchain.
 fs::path make_sphere_dataset() {
-  const fs::path root = test_path("dataset");
+  const fs::path root = test::temp_path("dataset");
   fs::remove_all(root);
   const Rig rig = load_kalibr_camchain(rig_preset_camchain(test::rigs_dir(), "seeker_omni4"));
   PanoramaSpec spec;
@@ -80,9 +70,9 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
 
 TEST(CliPano, DepthsOfTheSphereSceneAgreeWithTruth) {
   const fs::path data = make_sphere_dataset();
-  const fs::path out = test_path("out");
-  std::string err;
-  ASSERT_EQ(run(data.string() + " -o " + out.string() + " --frame 1 --set panorama.radius_m=1.5", &err), 0) << err;
+  const fs::path out = test::temp_path("out");
+  const test::ProgramRun r = pano({data.string(), "-o", out.string(), "--frame", "1", "--set", "panorama.radius_m=1.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"panorama.png", "mask.png", "source_camera.png", "features.png", "features.csv", "pano.yaml"}) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   }
@@ -114,15 +104,13 @@ TEST(CliPano, DepthsOfTheSphereSceneAgreeWithTruth) {
 
 TEST(CliPano, RealEurocFrameTriangulatesPlausibleDepths) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const fs::path out = test_path("out");
-  std::string err;
-  ASSERT_EQ(run((test::shared_dir() / "data/euroc_v101_micro").string() + " -o " + out.string() +
-                    " --set panorama.fov_h_deg=150 --set panorama.fov_v_deg=100 --set panorama.width_px=1200"
-                    " --set panorama.height_px=800 --set panorama.radius_m=3",
-                &err),
-            0)
-      << err;
-  EXPECT_NE(err.find("not found; row skipped"), std::string::npos);  // the slice's 4 missing cam1 files
+  const fs::path out = test::temp_path("out");
+  const test::ProgramRun r =
+      pano({(test::shared_dir() / "data/euroc_v101_micro").string(), "-o", out.string(), "--set",
+            "panorama.fov_h_deg=150", "--set", "panorama.fov_v_deg=100", "--set", "panorama.width_px=1200", "--set",
+            "panorama.height_px=800", "--set", "panorama.radius_m=3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("not found; row skipped"), std::string::npos);  // the slice's 4 missing cam1 files
   int ok = 0, inside_room = 0;
   for (const auto& row : read_csv(out / "features.csv")) {
     if (row[17] != "ok") continue;
@@ -136,32 +124,29 @@ TEST(CliPano, RealEurocFrameTriangulatesPlausibleDepths) {
 
 TEST(CliPano, FrameOutOfRangeIsAnErrorGivingTheRange) {
   const fs::path data = make_sphere_dataset();
-  std::string err;
-  EXPECT_EQ(run(data.string() + " -o /tmp/unused --frame 5", &err), 2);
-  EXPECT_NE(err.find("out of range"), std::string::npos) << err;
-  EXPECT_NE(err.find("0…1"), std::string::npos) << err;
+  const test::ProgramRun r = pano({data.string(), "-o", test::temp_path("unused").string(), "--frame", "5"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("out of range"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0…1"), std::string::npos) << r.err;
 }
 
 TEST(CliPano, UnknownConfigKeyIsAnErrorNamingIt) {
   const fs::path data = make_sphere_dataset();
-  std::string err;
-  EXPECT_EQ(run(data.string() + " -o /tmp/unused --set panorama.radius=2", &err), 2);
-  EXPECT_NE(err.find("radius"), std::string::npos) << err;
+  const test::ProgramRun r = pano({data.string(), "-o", test::temp_path("unused").string(), "--set", "panorama.radius=2"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("radius"), std::string::npos) << r.err;
 }
 
 TEST(CliPano, MissingDatasetIsAnErrorNamingIt) {
-  std::string err;
-  EXPECT_EQ(run("/nonexistent/dataset -o /tmp/unused", &err), 2);
-  EXPECT_NE(err.find("/nonexistent/dataset"), std::string::npos) << err;
+  const test::ProgramRun r = pano({"/nonexistent/dataset", "-o", test::temp_path("unused").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/dataset"), std::string::npos) << r.err;
 }
 
 TEST(CliPano, HelpDescribesTheOutputs) {
-  const std::string out = test_path("help.txt").string();
-  ASSERT_EQ(std::system((std::string(SPHEREBENCH_BIN) + " pano --help >" + out).c_str()), 0);
-  std::ifstream in(out);
-  std::ostringstream os;
-  os << in.rdbuf();
-  for (const char* s : {"panorama.png", "features.csv", "--set"}) EXPECT_NE(os.str().find(s), std::string::npos) << s;
+  const test::ProgramRun r = pano({"--help"});
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* s : {"panorama.png", "features.csv", "--set"}) EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
 }  // namespace

@@ -3,39 +3,29 @@
 // noise, the files it writes and their figures, determinism, and its errors for bad input.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "spherebench/sim/scenario.h"
 #include "spherebench/sim/sequence_generator.h"
+#include "support/run_spherebench.h"
+#include "support/temp_files.h"
 
 namespace sb {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path test_path(const std::string& what) {
-  return fs::path(::testing::TempDir()) /
-         ("sb_cli_vio_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" + what);
-}
-
-std::string read(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-int run(const std::string& args, std::string* err = nullptr) {
-  const std::string log = test_path("stderr.txt").string();
-  const int status = std::system((std::string(SPHEREBENCH_BIN) + " vio " + args + " >/dev/null 2>" + log).c_str());
-  if (err) *err = read(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+// Runs `spherebench vio ARGS…`; stdout and stderr in the result.
+test::ProgramRun vio(std::vector<std::string> args) {
+  args.insert(args.begin(), "vio");
+  return test::run_spherebench(args);
 }
 
 // The default scenario shortened to 1.2 s at rest + 2 s of motion (65 frames × 4 cameras),
@@ -45,7 +35,7 @@ class CliVio : public ::testing::Test {
   static fs::path sequence() {
     static const fs::path dir = [] {
       const fs::path root = fs::path(SPHEREBENCH_RIGS_DIR).parent_path();
-      std::string text = read(root / "scenarios" / "seeker_omni4_room.yaml");
+      std::string text = test::read_text(root / "scenarios" / "seeker_omni4_room.yaml");
       auto set = [&](const std::string& key, const std::string& value) {
         const std::size_t at = text.find(key + ":");
         const std::size_t end = text.find_first_of("#\n", at);
@@ -68,19 +58,17 @@ class CliVio : public ::testing::Test {
 };
 
 TEST_F(CliVio, HelpDescribesTheOutputs) {
-  const std::string out = test_path("help.txt").string();
-  const int status = std::system((std::string(SPHEREBENCH_BIN) + " vio --help >" + out).c_str());
-  EXPECT_EQ(WEXITSTATUS(status), 0);
-  const std::string text = read(out);
+  const test::ProgramRun r = vio({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
   for (const char* s : {"--truth-features", "--pixel-sigma", "--seed", "trajectory.tum", "nees.csv", "vio.yaml"}) {
-    EXPECT_NE(text.find(s), std::string::npos) << s;
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
   }
 }
 
 TEST_F(CliVio, TruthFeatureRunWritesEveryOutputAndTracksTheTruth) {
-  const fs::path out = test_path("out");
+  const fs::path out = test::temp_path("out");
   fs::remove_all(out);
-  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet -o " + out.string()), 0);
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "-o", out.string()}).exit_code, 0);
   for (const char* f : {"trajectory.tum", "pose_covariance.csv", "covariance_diag.csv", "nees.csv", "vio.yaml",
                         "eval/eval.yaml", "eval/errors.csv", "eval/trajectory_xy.png", "eval/nees.png"}) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
@@ -97,27 +85,28 @@ TEST_F(CliVio, TruthFeatureRunWritesEveryOutputAndTracksTheTruth) {
   EXPECT_LT(ate, 0.01);
   EXPECT_GT(y["stats"]["landmarks_used"].as<int>(), 1000);
   // One row per frame in the per-frame files (plus the header line).
-  std::istringstream nees(read(out / "nees.csv"));
+  std::istringstream nees(test::read_text(out / "nees.csv"));
   int rows = 0;
   for (std::string line; std::getline(nees, line);) rows += line.empty() || line[0] == '#' ? 0 : 1;
   EXPECT_EQ(rows, 65);
 }
 
 TEST_F(CliVio, SameSeedGivesTheSameBytesAndAnotherSeedDoesNot) {
-  const fs::path a = test_path("a"), b = test_path("b"), c = test_path("c");
+  const fs::path a = test::temp_path("a"), b = test::temp_path("b"), c = test::temp_path("c");
   for (const fs::path& p : {a, b, c}) fs::remove_all(p);
-  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --seed 7 -o " + a.string()), 0);
-  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --seed 7 -o " + b.string()), 0);
-  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --seed 8 -o " + c.string()), 0);
-  EXPECT_EQ(read(a / "trajectory.tum"), read(b / "trajectory.tum"));
-  EXPECT_EQ(read(a / "pose_covariance.csv"), read(b / "pose_covariance.csv"));
-  EXPECT_NE(read(a / "trajectory.tum"), read(c / "trajectory.tum"));
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "--seed", "7", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "--seed", "7", "-o", b.string()}).exit_code, 0);
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "--seed", "8", "-o", c.string()}).exit_code, 0);
+  EXPECT_EQ(test::read_text(a / "trajectory.tum"), test::read_text(b / "trajectory.tum"));
+  EXPECT_EQ(test::read_text(a / "pose_covariance.csv"), test::read_text(b / "pose_covariance.csv"));
+  EXPECT_NE(test::read_text(a / "trajectory.tum"), test::read_text(c / "trajectory.tum"));
 }
 
 TEST_F(CliVio, StaticInitialisationFromTheRestingStartWorks) {
-  const fs::path out = test_path("static");
+  const fs::path out = test::temp_path("static");
   fs::remove_all(out);
-  ASSERT_EQ(run(sequence().string() + " --truth-features --quiet --init static -o " + out.string()), 0);
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "--init", "static", "-o", out.string()}).exit_code,
+            0);
   const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
   // Gravity from 1 s at rest, yaw and position fixed by the first pose; the unknown accelerometer
   // bias tilts the start by ~b/g: a few centimetres over 3 s at most.
@@ -125,40 +114,41 @@ TEST_F(CliVio, StaticInitialisationFromTheRestingStartWorks) {
 }
 
 TEST_F(CliVio, WithoutTruthFeaturesItSaysTheFrontEndIsLaterWork) {
-  std::string err;
   // Checked before anything is read: any folder name will do.
-  EXPECT_EQ(run(test_path("no_sequence").string() + " -o " + test_path("x").string(), &err), 2);
-  EXPECT_NE(err.find("only --truth-features is implemented"), std::string::npos) << err;
+  const test::ProgramRun r = vio({test::temp_path("no_sequence").string(), "-o", test::temp_path("x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("only --truth-features is implemented"), std::string::npos) << r.err;
 }
 
 TEST_F(CliVio, MissingTracksNameTheFile) {
-  const fs::path copy = test_path("seq_without_tracks");
+  const fs::path copy = test::temp_path("seq_without_tracks");
   fs::remove_all(copy);
   fs::create_directories(copy);
   fs::copy(sequence(), copy, fs::copy_options::recursive);
   fs::remove(copy / "mav0" / "cam2" / "tracks.csv");
-  std::string err;
-  EXPECT_EQ(run(copy.string() + " --truth-features -o " + test_path("x").string(), &err), 2);
-  EXPECT_NE(err.find("cam2/tracks.csv"), std::string::npos) << err;
+  const test::ProgramRun r = vio({copy.string(), "--truth-features", "-o", test::temp_path("x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cam2/tracks.csv"), std::string::npos) << r.err;
 }
 
 TEST_F(CliVio, MissingSequenceFolderIsNamed) {
-  std::string err;
-  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features -o " + test_path("x").string(), &err), 2);
-  EXPECT_NE(err.find("no such sequence folder"), std::string::npos) << err;
+  const test::ProgramRun r = vio({test::temp_path("no_sequence").string(), "--truth-features", "-o", test::temp_path("x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no such sequence folder"), std::string::npos) << r.err;
 }
 
 TEST_F(CliVio, BadFlagValuesAreErrors) {
   // Flags are checked before the sequence is read.
-  std::string err;
-  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features --pixel-sigma -1 -o " + test_path("x").string(), &err), 2);
-  EXPECT_NE(err.find("--pixel-sigma"), std::string::npos) << err;
-  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features --init moving -o " + test_path("x").string(), &err), 2);
-  EXPECT_NE(err.find("--init: expected truth or static"), std::string::npos) << err;
-  EXPECT_EQ(run(test_path("no_sequence").string() + " --truth-features --set eskf.policy=sometimes -o " + test_path("x").string(),
-                &err),
-            2);
-  EXPECT_NE(err.find("eskf.policy"), std::string::npos) << err;
+  const std::string no_sequence = test::temp_path("no_sequence").string(), out = test::temp_path("x").string();
+  test::ProgramRun r = vio({no_sequence, "--truth-features", "--pixel-sigma", "-1", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--pixel-sigma"), std::string::npos) << r.err;
+  r = vio({no_sequence, "--truth-features", "--init", "moving", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--init: expected truth or static"), std::string::npos) << r.err;
+  r = vio({no_sequence, "--truth-features", "--set", "eskf.policy=sometimes", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("eskf.policy"), std::string::npos) << r.err;
 }
 
 }  // namespace
