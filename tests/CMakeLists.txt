@@ -37,6 +37,12 @@ sb_add_test(camera_validation_test LABEL unit
 sb_add_test(cli_camera_test LABEL cli
   SOURCES tools/cli_camera_test.cpp LIBS sb::core)
 add_dependencies(cli_camera_test spherebench)
+sb_add_test(cli_program_test LABEL cli
+  SOURCES tools/cli_program_test.cpp)
+add_dependencies(cli_program_test spherebench)
+if(SPHEREBENCH_BUILD_SIM)
+  target_compile_definitions(cli_program_test PRIVATE SPHEREBENCH_HAVE_SIM)
+endif()
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(osmesa_context_test LABEL sim
     SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)

@@ -5,9 +5,11 @@ add_executable(spherebench
   spherebench/cmd_pano.cpp
   spherebench/cmd_eval.cpp
   spherebench/cmd_vio.cpp
+  spherebench/help_format.cpp
+  spherebench/option_values.cpp
 )
 target_compile_definitions(spherebench PRIVATE SPHEREBENCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(spherebench PRIVATE sb::vio sb::eval sb::core sb_warnings sb_sanitize)
+target_link_libraries(spherebench PRIVATE sb::vio sb::eval sb::core CLI11::CLI11 sb_warnings sb_sanitize)
 if(SPHEREBENCH_BUILD_SIM)
   # The simulator subcommands; without the simulator the program still builds with the others.
   target_sources(spherebench PRIVATE spherebench/cmd_sim.cpp)

@@ -233,15 +233,17 @@ TEST(CliEval, BadFlagsExitWith2AndSayWhy) {
     extra.insert(extra.begin(), io.begin(), io.end());
     return extra;
   };
+  // Unknown and missing arguments are worded by the parser (CLI11); bad values name their option
+  // and say what was expected.
   const std::pair<std::vector<std::string>, const char*> cases[] = {
-      {with({"--frobnicate"}), "unknown option '--frobnicate'"},
-      {with({"--align", "SE3"}), "unknown alignment 'SE3' (expected se3, sim3, posyaw or none)"},
-      {with({"--max-dt", "-0.1"}), "--max-dt (seconds): expected a positive number, got '-0.1'"},
+      {with({"--frobnicate"}), "The following argument was not expected: --frobnicate"},
+      {with({"--align", "SE3"}), "--align: unknown alignment 'SE3' (expected se3, sim3, posyaw or none)"},
+      {with({"--max-dt", "-0.1"}), "--max-dt: expected a positive number of seconds, got '-0.1'"},
       {with({"--rpe-lengths", "1,,2"}),
-       "--rpe-lengths (comma-separated lengths in metres): expected a positive number, got ''"},
-      {with({"--max-dt"}), "option --max-dt needs a value"},
-      {{"--gt", f.string(), "-o", "x"}, "eval needs --gt PATH, --est PATH and -o OUTDIR"},
-      {with({"extra"}), "unexpected argument 'extra'"},
+       "--rpe-lengths: expected comma-separated positive lengths in metres, got '' in '1,,2'"},
+      {with({"--max-dt"}), "--max-dt: 1 required SECONDS missing"},
+      {{"--gt", f.string(), "-o", "x"}, "--est is required"},
+      {with({"extra"}), "The following argument was not expected: extra"},
   };
   for (const auto& [args, message] : cases) {
     const test::ProgramRun r = run_eval(args);

@@ -1,48 +1,28 @@
 // spherebench eval: accuracy (ATE, RPE) and consistency (NEES) of an estimated trajectory against
-// ground truth, from files (the ov_eval analogue). The work is estimator/eval/; this file parses
-// the command line and prints the summary.
-#include <charconv>
-#include <cmath>
-#include <filesystem>
-#include <optional>
+// ground truth, from files (the ov_eval analogue).
+#include <memory>
 #include <string>
-#include <string_view>
-#include <vector>
 
 #include "commands.h"
-#include "spherebench/core/common/error.h"
-#include "spherebench/eval/eval_report.h"
-#include "spherebench/eval/evaluation.h"
-#include "spherebench/eval/pose_covariance.h"
-#include "spherebench/eval/trajectory.h"
+#include "help_format.h"
+#include "option_values.h"
+#include "spherebench/eval/alignment.h"
+#include "spherebench/eval/eval_run.h"
 
 namespace sb::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: spherebench eval --gt PATH --est PATH -o OUTDIR [--align se3|sim3|posyaw|none]\n"
-    "                        [--max-dt S] [--rpe-lengths L1,L2,...] [--covariance FILE]\n"
-    "\n"
+constexpr const char* kAbout =
     "Compares an estimated trajectory with ground truth: associates poses by time, aligns the\n"
     "estimate to the truth, and reports the absolute trajectory error (ATE), the relative pose\n"
     "error over travelled-distance segments (RPE) and, given per-pose covariances, the NEES.\n"
     "\n"
-    "  --gt PATH         ground truth: a file or an EuRoC/ASL dataset folder (its\n"
-    "                    mav0/state_groundtruth_estimate0/data.csv, else mav0/mocap0/data.csv)\n"
-    "  --est PATH        the estimate, in any of the same formats\n"
-    "                    Formats, detected by content: EuRoC ground truth (17 comma-separated\n"
-    "                    columns), TUM-VI mocap (8 comma-separated: t_ns, p xyz, q wxyz), TUM text\n"
-    "                    (8 space-separated: t[s] x y z qx qy qz qw)\n"
-    "  -o OUTDIR         output folder (created)\n"
-    "  --align MODE      se3 (rotation + translation), sim3 (+ scale), posyaw (yaw + translation,\n"
-    "                    the 4 DoF a VIO cannot observe; the default) or none\n"
-    "  --max-dt S        association gate: nearest truth pose within S seconds (default 0.02)\n"
-    "  --rpe-lengths L   RPE segment lengths in metres, comma-separated (default 10, 20, 30, 40,\n"
-    "                    50 % of the trajectory length, 2 significant digits)\n"
-    "  --covariance FILE pose_covariance.csv written with the estimate: t_ns and the 21\n"
-    "                    upper-triangle entries of the 6x6 covariance of [dtheta_body, dp_world];\n"
-    "                    enables the NEES (orientation 3 DoF, position 3 DoF, pose 6 DoF)\n"
-    "\n"
+    "Formats of --gt and --est, detected by content: EuRoC ground truth (17 comma-separated\n"
+    "columns), TUM-VI mocap (8 comma-separated: t_ns, p xyz, q wxyz), TUM text (8 space-separated:\n"
+    "t[s] x y z qx qy qz qw). A dataset folder stands for its\n"
+    "mav0/state_groundtruth_estimate0/data.csv, else mav0/mocap0/data.csv.\n";
+
+constexpr const char* kOutputs =
     "Errors: dtheta = Log(R_est^T R_true) (body frame), dp = p_true - p_est (world frame).\n"
     "Writes to OUTDIR:\n"
     "  eval.yaml               every figure, machine-readable\n"
@@ -53,78 +33,43 @@ constexpr const char* kUsage =
     "  translation_error.png   translation error over time\n"
     "  nees.png                with --covariance: NEES over time against its 95 % chi2 bounds\n";
 
-double parse_number(std::string_view text, const char* option) {
-  double v = 0.0;
-  const auto [ptr, err] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || err != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v) || !(v > 0.0)) {
-    std::string msg = option;
-    msg += ": expected a positive number, got '";
-    msg += text;
-    msg += "'";
-    throw InputError(msg);
-  }
-  return v;
-}
-
-std::vector<double> parse_lengths(const std::string& text) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = text.find(',', start);
-    const std::string_view item = std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    out.push_back(parse_number(item, "--rpe-lengths (comma-separated lengths in metres)"));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 }  // namespace
 
-int run_eval(const std::vector<std::string>& args, Streams io) {
-  eval::EvalInputs inputs;
-  std::string out_dir;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= args.size()) throw InputError(std::string("option ") + name + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      io.out << kUsage;
-      return 0;
-    } else if (a == "--gt") {
-      inputs.gt_path = value("--gt");
-    } else if (a == "--est") {
-      inputs.est_path = value("--est");
-    } else if (a == "-o" || a == "--output") {
-      out_dir = value("-o");
-    } else if (a == "--align") {
-      inputs.options.align = eval::parse_align_mode(value("--align"));
-    } else if (a == "--max-dt") {
-      inputs.options.max_dt_s = parse_number(value("--max-dt"), "--max-dt (seconds)");
-    } else if (a == "--rpe-lengths") {
-      inputs.options.rpe_lengths_m = parse_lengths(value("--rpe-lengths"));
-    } else if (a == "--covariance") {
-      inputs.covariance_path = value("--covariance");
-    } else if (!a.empty() && a[0] == '-') {
-      throw InputError("unknown option '" + a + "' (see spherebench eval --help)");
-    } else {
-      throw InputError("unexpected argument '" + a + "' (inputs are given with --gt and --est)");
-    }
-  }
-  if (inputs.gt_path.empty() || inputs.est_path.empty() || out_dir.empty()) {
-    io.err << kUsage;
-    throw InputError("eval needs --gt PATH, --est PATH and -o OUTDIR");
-  }
-  const std::vector<eval::StampedPose> gt = eval::read_trajectory(inputs.gt_path, &inputs.gt_format);
-  const std::vector<eval::StampedPose> est = eval::read_trajectory(inputs.est_path, &inputs.est_format);
-  std::optional<std::vector<eval::PoseCovariance>> cov;
-  if (!inputs.covariance_path.empty()) cov = eval::read_pose_covariance_csv(inputs.covariance_path);
-  const eval::EvalResult result = eval::evaluate(est, gt, cov ? &*cov : nullptr, inputs.options);
-  eval::write_eval_outputs(out_dir, inputs, gt, result);
-  io.out << eval::format_eval_summary(inputs, result) << "-> " << out_dir << "\n";
-  return 0;
+Command add_eval_command(CLI::App& parent, Streams io) {
+  auto options = std::make_shared<eval::EvalRunOptions>();
+  CLI::App* cmd = add_command(parent, "eval", "ATE, RPE and NEES of an estimated trajectory against ground truth",
+                              {.arguments = "--gt PATH --est PATH -o OUTDIR [--align se3|sim3|posyaw|none]\n"
+                                            "[--max-dt SECONDS] [--rpe-lengths L1,L2,...] [--covariance FILE]",
+                               .about = kAbout,
+                               .footer = kOutputs});
+  cmd->add_option("--gt", options->gt_path, "ground truth: a file or an EuRoC/ASL dataset folder")
+      ->type_name("PATH")
+      ->required();
+  cmd->add_option("--est", options->est_path, "the estimate, in any of the same formats")->type_name("PATH")->required();
+  cmd->add_option("-o,--output", options->output_dir, "output folder (created)")->type_name("OUTDIR")->required();
+  add_parsed_option(
+      *cmd, "--align", options->evaluation.align, [](const std::string& text) { return eval::parse_align_mode(text); },
+      "se3 (rotation + translation), sim3 (+ scale), posyaw (yaw + translation,\n"
+      "the 4 DoF a VIO cannot observe; the default) or none",
+      "MODE");
+  add_parsed_option(
+      *cmd, "--max-dt", options->evaluation.max_dt_s,
+      [](const std::string& text) { return parse_positive_number(text, "seconds"); },
+      "association gate: the nearest truth pose within this many seconds\n(default 0.02)", "SECONDS");
+  add_parsed_option(
+      *cmd, "--rpe-lengths", options->evaluation.rpe_lengths_m,
+      [](const std::string& text) { return parse_positive_list(text, "lengths in metres"); },
+      "RPE segment lengths in metres, comma-separated (default 10, 20, 30, 40,\n"
+      "50 % of the trajectory length, 2 significant digits)",
+      "L1,L2,...");
+  cmd->add_option("--covariance", options->covariance_path,
+                  "pose_covariance.csv written with the estimate: t_ns and the 21\n"
+                  "upper-triangle entries of the 6x6 covariance of [dtheta_body,\n"
+                  "dp_world]; enables the NEES (orientation 3 DoF, position 3 DoF,\n"
+                  "pose 6 DoF)")
+      ->type_name("FILE");
+  auto run = [=] { eval::run_eval(*options, io.out); };
+  return {cmd, run};
 }
 
 }  // namespace sb::cli

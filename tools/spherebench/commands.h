@@ -1,10 +1,13 @@
-// The spherebench subcommands. Each takes the arguments after its name and the streams to use,
-// returns the process exit code, and throws InputError for bad input (main prints it, exit 2).
+// The spherebench subcommands. Each one defines its arguments and options on a CLI11 subcommand,
+// binding them to an options struct, and returns the function that runs it: the command calls
+// one library function with those options once the whole command line has been parsed. Bad input
+// is an InputError (main prints it and exits with 2).
 #pragma once
 
+#include <functional>
 #include <iosfwd>
-#include <string>
-#include <vector>
+
+#include <CLI/CLI.hpp>
 
 namespace sb::cli {
 
@@ -14,10 +17,15 @@ struct Streams {
   std::ostream& err;
 };
 
-int run_camera(const std::vector<std::string>& args, Streams io);
-int run_pano(const std::vector<std::string>& args, Streams io);
-int run_sim(const std::vector<std::string>& args, Streams io);
-int run_eval(const std::vector<std::string>& args, Streams io);
-int run_vio(const std::vector<std::string>& args, Streams io);
+struct Command {
+  CLI::App* app = nullptr;     // the subcommand; app->parsed() tells whether it was given
+  std::function<void()> run;   // runs it with the parsed options
+};
+
+Command add_camera_command(CLI::App& parent, Streams io);
+Command add_sim_command(CLI::App& parent, Streams io);
+Command add_pano_command(CLI::App& parent, Streams io);
+Command add_vio_command(CLI::App& parent, Streams io);
+Command add_eval_command(CLI::App& parent, Streams io);
 
 }  // namespace sb::cli
