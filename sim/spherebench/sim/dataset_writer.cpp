@@ -1,7 +1,6 @@
 #include "spherebench/sim/dataset_writer.h"
 
 #include <bit>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 #include "spherebench/core/rig/kalibr_io.h"
 
 namespace sb::sim {
@@ -20,21 +20,11 @@ namespace {
 
 constexpr double kUnitQuaternionTol = 1e-3;  // as the reader (estimator/io/euroc_csv.h)
 
-void append(std::string& s, double v) {
-  // Shortest text that reads back to the same double (lossless, like %.17g, and several times
-  // faster: the tracks files hold millions of values).
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  s.append(buf, r.ptr);
-}
-
-void append(std::string& s, std::int64_t v) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  s.append(buf, r.ptr);
-}
-
-void append(std::string& s, int v) { append(s, static_cast<std::int64_t>(v)); }
+// Doubles shortest round-trip (lossless, like %.17g, and several times faster: the tracks files
+// hold millions of values); overloaded so that fmt_list serves both element types.
+void append(std::string& s, double v) { append_shortest(s, v); }
+void append(std::string& s, std::int64_t v) { append_integer(s, v); }
+void append(std::string& s, int v) { append_integer(s, v); }
 
 void append_vec3(std::string& s, const Vec3& v) {
   for (int i = 0; i < 3; ++i) {
@@ -43,11 +33,7 @@ void append_vec3(std::string& s, const Vec3& v) {
   }
 }
 
-std::string fmt(double v) {
-  std::string s;
-  append(s, v);
-  return s;
-}
+std::string fmt(double v) { return format_shortest(v); }
 
 template <typename T>
 std::string fmt_list(const std::vector<T>& values) {
@@ -198,25 +184,21 @@ cv::Mat read_pfm(const std::filesystem::path& file) {
   if (magic != "Pf") throw InputError(where + "not a PFM file (expected the magic 'Pf', got '" + magic.substr(0, 8) + "')");
   auto positive_int = [&](const char* what) {
     const std::string t = token(what);
-    int v = 0;
-    const auto [ptr, err] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (err != std::errc() || ptr != t.data() + t.size() || v <= 0) {
+    const std::optional<int> v = parse_integer<int>(t);
+    if (!v || *v <= 0) {
       throw InputError(where + "bad PFM header: expected a positive integer " + what + ", got '" + t + "'");
     }
-    return v;
+    return *v;
   };
   const int width = positive_int("width");
   const int height = positive_int("height");
   const std::string scale_text = token("scale");
-  double scale = 0.0;
-  {
-    const auto [ptr, err] = std::from_chars(scale_text.data(), scale_text.data() + scale_text.size(), scale);
-    if (err != std::errc() || ptr != scale_text.data() + scale_text.size() || scale == 0.0 ||
-        !std::isfinite(scale)) {
-      throw InputError(where + "bad PFM header: expected a non-zero scale (negative: little-endian), got '" +
-                       scale_text + "'");
-    }
+  const std::optional<double> parsed_scale = parse_double(scale_text);
+  if (!parsed_scale || *parsed_scale == 0.0 || !std::isfinite(*parsed_scale)) {
+    throw InputError(where + "bad PFM header: expected a non-zero scale (negative: little-endian), got '" +
+                     scale_text + "'");
   }
+  const double scale = *parsed_scale;
   if (pos >= bytes.size() || !is_space(bytes[pos])) throw InputError(where + "truncated PFM header");
   ++pos;
   const std::size_t row_bytes = static_cast<std::size_t>(width) * 4;

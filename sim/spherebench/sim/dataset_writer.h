@@ -22,7 +22,7 @@
 //   landmarks.csv                   "# id, x [m], y [m], z [m]" in the world frame
 //   camchain-imucam.yaml, imu.yaml  Kalibr, from the rig (save_kalibr_camchain / save_kalibr_imu)
 //   sim.yaml                        the resolved scenario echo passed to finish()
-// Every double is printed with %.17g and every timestamp as an integer, so the readers in
+// Every double is printed shortest round-trip and every timestamp as an integer, so the readers in
 // estimator/io/euroc_csv.h and estimator/rig/ give back exactly what was written; the same
 // inputs give byte-identical files. Files are written through buffered streams (no per-row flush).
 //

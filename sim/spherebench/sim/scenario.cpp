@@ -1,6 +1,5 @@
 #include "spherebench/sim/scenario.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -8,6 +7,7 @@
 #include <sstream>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 #include "spherebench/core/io/yaml_reader.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
@@ -18,7 +18,7 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr int kMinWaypoints = 4;
 
-std::string fmt(double v) { return format_double17(v); }
+std::string fmt(double v) { return format_shortest(v); }
 std::string shown(const YamlNode& n) { return n.shown(); }
 
 // A double-quoted YAML string.
@@ -52,10 +52,7 @@ bool as_bool(const YamlNode& n) {
 
 std::uint64_t as_uint64(const YamlNode& n) {
   if (n.raw().IsScalar()) {
-    const std::string& s = n.raw().Scalar();
-    std::uint64_t v = 0;
-    const auto [ptr, err] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (!s.empty() && err == std::errc() && ptr == s.data() + s.size()) return v;
+    if (const std::optional<std::uint64_t> v = parse_integer<std::uint64_t>(n.raw().Scalar())) return *v;
   }
   n.fail("expected a non-negative integer below 2^64, got " + shown(n));
 }
@@ -434,7 +431,7 @@ std::string format_scenario_echo(const Scenario& s, const std::string& software_
   };
   auto b = [](bool x) { return x ? "true" : "false"; };
   std::ostringstream os;
-  os << "# SphereBench resolved scenario (written by the simulator; doubles in %.17g).\n"
+  os << "# SphereBench resolved scenario (written by the simulator; doubles shortest round-trip).\n"
      << "# source: " << s.source << "\n"
      << "# scene file: " << s.scene_file.string() << "\n"
      << "# rig file: " << s.rig_file.string() << "\n"

@@ -112,7 +112,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
                         const std::filesystem::path& base_dir, const ScenarioDirs& dirs);
 
 // The resolved scenario as YAML that parse_scenario accepts again (rig and imu files as absolute
-// paths, presets by name; every number %.17g; attitude angles in radians, so that reloading it
+// paths, presets by name; every number shortest round-trip; attitude angles in radians, so that reloading it
 // gives the same values bit for bit), with `software: <software_versions>` and comments giving the
 // source, the resolved files and the periods.
 std::string format_scenario_echo(const Scenario& scenario, const std::string& software_versions);

@@ -1,6 +1,5 @@
 #include "spherebench/core/io/text_table.h"
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -11,12 +10,6 @@ namespace sb {
 namespace {
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 bool all_digits(std::string_view s) {
   for (char c : s) {
@@ -45,7 +38,7 @@ TextTableReader::TextTableReader(const std::filesystem::path& file, std::string_
 bool TextTableReader::next(FieldSeparator separator) {
   while (std::getline(in_, raw_)) {
     ++line_;
-    text_ = trim(raw_);
+    text_ = trim_blanks(raw_);
     if (text_.empty() || text_.front() == '#') continue;
     fields_.clear();
     separator_ = separator;
@@ -53,7 +46,7 @@ bool TextTableReader::next(FieldSeparator separator) {
       std::size_t start = 0;
       for (;;) {
         const std::size_t comma = text_.find(',', start);
-        fields_.push_back(trim(text_.substr(start, comma == std::string_view::npos ? std::string_view::npos
+        fields_.push_back(trim_blanks(text_.substr(start, comma == std::string_view::npos ? std::string_view::npos
                                                                                    : comma - start)));
         if (comma == std::string_view::npos) break;
         start = comma + 1;
@@ -87,12 +80,11 @@ void TextTableReader::expect_fields(std::size_t expected, std::string_view colum
 
 TimeNs TextTableReader::timestamp_ns(std::size_t i) const {
   const std::string_view f = fields_[i];
-  TimeNs t = 0;
-  const auto [ptr, err] = std::from_chars(f.data(), f.data() + f.size(), t);
-  if (f.empty() || err != std::errc() || ptr != f.data() + f.size() || t < 0) {
+  const std::optional<TimeNs> t = parse_integer<TimeNs>(f);
+  if (!t || *t < 0 || f.front() == '-' || f.front() == '+') {
     fail(column(i) + "expected a non-negative integer timestamp in nanoseconds, got '" + std::string(f) + "'");
   }
-  return t;
+  return *t;
 }
 
 TimeNs TextTableReader::timestamp_s(std::size_t i) const {
@@ -107,37 +99,33 @@ TimeNs TextTableReader::timestamp_s(std::size_t i) const {
     // Plain decimal: exact integer arithmetic.
     TimeNs s = 0;
     if (!whole.empty()) {
-      const auto [ptr, err] = std::from_chars(whole.data(), whole.data() + whole.size(), s);
-      if (err != std::errc() || ptr != whole.data() + whole.size() ||
-          s > std::numeric_limits<TimeNs>::max() / kNsPerS - 1) {
-        bad();
-      }
+      const std::optional<TimeNs> w = parse_integer<TimeNs>(whole);
+      if (!w || *w > std::numeric_limits<TimeNs>::max() / kNsPerS - 1) bad();
+      s = *w;
     }
     TimeNs ns = 0;
     for (std::size_t k = 0; k < 9; ++k) ns = ns * 10 + (k < frac.size() ? frac[k] - '0' : 0);
     if (frac.size() > 9 && frac[9] >= '5') ++ns;  // round half up to the nearest nanosecond
     return s * kNsPerS + ns;
   }
-  double v = 0.0;
-  const auto [ptr, err] = std::from_chars(f.data(), f.data() + f.size(), v);
-  if (f.empty() || err != std::errc() || ptr != f.data() + f.size() || !std::isfinite(v) || v < 0.0 ||
-      v * 1e9 >= 9.2e18) {
-    bad();
-  }
-  return std::llround(v * 1e9);
+  const std::optional<double> v = parse_double(f);
+  if (!v || !std::isfinite(*v) || *v < 0.0 || *v * 1e9 >= 9.2e18) bad();
+  return std::llround(*v * 1e9);
 }
 
 double TextTableReader::number(std::size_t i) const {
   const std::string_view f = fields_[i];
-  double v = 0.0;
-  // from_chars rejects a leading '+'; accept it as strtod does.
-  const std::string_view g = (!f.empty() && f.front() == '+') ? f.substr(1) : f;
-  const auto [ptr, err] = std::from_chars(g.data(), g.data() + g.size(), v);
-  if (g.empty() || err != std::errc() || ptr != g.data() + g.size()) {
-    fail(column(i) + "expected a number, got '" + std::string(f) + "'");
-  }
-  if (!std::isfinite(v)) fail(column(i) + "expected a finite number, got '" + std::string(f) + "'");
-  return v;
+  const std::optional<double> v = parse_double(f);
+  if (!v) fail(column(i) + "expected a number, got '" + std::string(f) + "'");
+  if (!std::isfinite(*v)) fail(column(i) + "expected a finite number, got '" + std::string(f) + "'");
+  return *v;
+}
+
+int TextTableReader::integer(std::size_t i, std::string_view what) const {
+  const std::string_view f = fields_[i];
+  const std::optional<int> v = parse_integer<int>(f);
+  if (!v) fail(column(i) + "expected an integer " + std::string(what) + ", got '" + std::string(f) + "'");
+  return *v;
 }
 
 void TextTableReader::fail(const std::string& what) const {
@@ -154,33 +142,6 @@ void TextTableReader::check_increasing(TimeNs t) {
   have_last_ = true;
   last_t_ = t;
   last_line_ = line_;
-}
-
-void append_shortest(std::string& s, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  s.append(buf, r.ptr);
-}
-
-std::string format_shortest(double v) {
-  std::string s;
-  append_shortest(s, v);
-  return s;
-}
-
-std::string format_seconds_exact(TimeNs t_ns) {
-  // Split magnitude and sign so that INT64_MIN-adjacent values and negative times print right.
-  const bool negative = t_ns < 0;
-  const unsigned long long mag =
-      negative ? 0ULL - static_cast<unsigned long long>(t_ns) : static_cast<unsigned long long>(t_ns);
-  const unsigned long long ns_per_s = static_cast<unsigned long long>(kNsPerS);
-  std::string frac = std::to_string(mag % ns_per_s);
-  std::string s = negative ? "-" : "";
-  s += std::to_string(mag / ns_per_s);
-  s += '.';
-  s.append(9 - frac.size(), '0');
-  s += frac;
-  return s;
 }
 
 }  // namespace sb

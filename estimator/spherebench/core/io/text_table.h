@@ -2,10 +2,11 @@
 // covariance files), and lossless number formatting for the tables it writes.
 //
 // Rules, as spherebench/core/io/euroc_csv.h: lines starting with '#' and blank lines are skipped; CRLF
-// line ends and spaces around fields are tolerated; numbers are parsed with std::from_chars (a
-// value printed shortest or with %.17g reads back bit for bit), NaN and inf are rejected, and every
+// line ends and spaces around fields are tolerated; numbers are parsed by number_text.h (a value
+// printed shortest or with %.17g reads back bit for bit), NaN and inf are rejected, and every
 // failure is an InputError "<file>: line N: <what was expected>". Rows are split either at commas
-// (CSV) or at runs of spaces and tabs (TUM text).
+// (CSV) or at runs of spaces and tabs (TUM text). The number formatters of the tables SphereBench
+// writes are in number_text.h, included here.
 #pragma once
 
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "spherebench/core/common/types.h"
+#include "spherebench/core/io/number_text.h"
 
 namespace sb {
 
@@ -34,6 +36,8 @@ class TextTableReader {
   // Fails unless the current row has `expected` fields ("... (columns), got N").
   void expect_fields(std::size_t expected, std::string_view columns) const;
 
+  // The current row's field i, trimmed (text fields such as an image file name).
+  std::string_view field(std::size_t i) const { return fields_.at(i); }
   // Non-negative integer nanoseconds.
   TimeNs timestamp_ns(std::size_t i) const;
   // Non-negative decimal seconds, converted to integer nanoseconds exactly for plain decimals
@@ -42,6 +46,8 @@ class TextTableReader {
   TimeNs timestamp_s(std::size_t i) const;
   // A finite number.
   double number(std::size_t i) const;
+  // An int; `what` names it in the message ("expected an integer <what>").
+  int integer(std::size_t i, std::string_view what) const;
   Vec3 vec3(std::size_t first) const { return Vec3(number(first), number(first + 1), number(first + 2)); }
 
   int line() const { return line_; }
@@ -64,12 +70,5 @@ class TextTableReader {
   TimeNs last_t_ = 0;
   int last_line_ = 0;
 };
-
-// Appends the shortest text that reads back as the same double (std::to_chars).
-void append_shortest(std::string& s, double v);
-std::string format_shortest(double v);
-// Integer nanoseconds as exact decimal seconds, nine decimals: 1403636579763555584 →
-// "1403636579.763555584".
-std::string format_seconds_exact(TimeNs t_ns);
 
 }  // namespace sb

@@ -1,10 +1,12 @@
 #include "spherebench/core/io/yaml_reader.h"
 
 #include <cmath>
-#include <cstdio>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
+
+#include "spherebench/core/io/number_text.h"
 
 namespace sb {
 namespace {
@@ -24,12 +26,6 @@ std::string read_text_file(const std::filesystem::path& file) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
-}
-
-std::string format_double17(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
 }
 
 std::string YamlNode::shown() const { return scalar_text(node_); }
@@ -126,23 +122,13 @@ std::string scalar_text(const YAML::Node& n) {
   return "nothing";
 }
 
-bool parse_double(const std::string& s, double* out) {
-  if (s.empty()) return false;
-  const char* begin = s.c_str();
-  char* end = nullptr;
-  *out = std::strtod(begin, &end);
-  return end == begin + s.size();
-}
-
 }  // namespace
 
 double YamlNode::as_double() const {
-  double v = 0.0;
-  if (!node_.IsScalar() || !parse_double(node_.Scalar(), &v)) {
-    fail("expected a number, got " + scalar_text(node_));
-  }
-  if (!std::isfinite(v)) fail("expected a finite number, got " + scalar_text(node_));
-  return v;
+  const std::optional<double> v = node_.IsScalar() ? parse_double(node_.Scalar()) : std::nullopt;
+  if (!v) fail("expected a number, got " + scalar_text(node_));
+  if (!std::isfinite(*v)) fail("expected a finite number, got " + scalar_text(node_));
+  return *v;
 }
 
 double YamlNode::as_positive_double() const {

@@ -3,6 +3,7 @@
 // "rigs/x.yaml: cam1: intrinsics[2]: expected a number, got 'abc'".
 //
 // parse_yaml tolerates an OpenCV "%YAML:1.0" first line (which yaml-cpp rejects) by blanking it.
+// Numbers are parsed by number_text.h (decimal, exact; no hexadecimal).
 #pragma once
 
 #include <filesystem>
@@ -19,9 +20,6 @@
 namespace sb {
 
 std::string read_text_file(const std::filesystem::path& file);
-
-// %.17g: the shortest text that reads back as the same double, for files that must round-trip.
-std::string format_double17(double v);
 
 // A node together with where it came from, for error messages.
 class YamlNode {

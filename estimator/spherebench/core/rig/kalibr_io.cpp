@@ -4,12 +4,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "spherebench/core/io/number_text.h"
 #include "spherebench/core/io/yaml_reader.h"
 
 namespace sb {
 namespace {
 
-std::string fmt(double v) { return format_double17(v); }
+std::string fmt(double v) { return format_shortest(v); }
 
 template <typename T>
 std::string fmt_list(const std::vector<T>& values) {
@@ -142,7 +143,7 @@ Rig load_kalibr_camchain(const std::filesystem::path& file) {
 
 std::string format_kalibr_camchain(const Rig& rig) {
   std::ostringstream os;
-  os << "# Kalibr camchain-imucam written by SphereBench (doubles in %.17g).\n";
+  os << "# Kalibr camchain-imucam written by SphereBench (doubles shortest round-trip).\n";
   for (std::size_t i = 0; i < rig.cameras.size(); ++i) {
     const RigCamera& c = rig.cameras[i];
     os << "cam" << i << ":\n";
@@ -199,7 +200,7 @@ ImuNoise load_kalibr_imu(const std::filesystem::path& file) {
 
 std::string format_kalibr_imu(const ImuNoise& imu) {
   std::ostringstream os;
-  os << "# Kalibr imu.yaml written by SphereBench (doubles in %.17g).\n"
+  os << "# Kalibr imu.yaml written by SphereBench (doubles shortest round-trip).\n"
      << "accelerometer_noise_density: " << fmt(imu.accel_white_mps2_per_rthz) << "  # m/s^2/sqrt(Hz)\n"
      << "accelerometer_random_walk: " << fmt(imu.accel_walk_mps3_per_rthz) << "  # m/s^3/sqrt(Hz)\n"
      << "gyroscope_noise_density: " << fmt(imu.gyro_white_radps_per_rthz) << "  # rad/s/sqrt(Hz)\n"

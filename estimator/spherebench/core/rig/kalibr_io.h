@@ -5,7 +5,7 @@
 // timeshift_cam_imu, cam_overlaps, rostopic, line_delay. An OpenCV `%YAML:1.0` first line is
 // tolerated. Without T_cam_imu (a camera-only camchain) the body frame is cam0 and the chain
 // T_cn_cnm1 gives the others. Every problem is an InputError naming file, camera and field.
-// The writer prints every double with %.17g, so write→read is exact.
+// The writer prints every double shortest round-trip (number_text.h), so write→read is exact.
 #pragma once
 
 #include <filesystem>

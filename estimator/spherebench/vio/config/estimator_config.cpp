@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "spherebench/core/io/number_text.h"
 #include "spherebench/core/io/yaml_reader.h"
 
 namespace sb {
@@ -12,7 +13,7 @@ namespace {
 
 constexpr int kMaxPanoramaPx = 16384;
 
-std::string fmt(double v) { return format_double17(v); }
+std::string fmt(double v) { return format_shortest(v); }
 std::string shown(const YamlNode& n) { return n.shown(); }
 
 bool open_section(const YamlNode& node, std::initializer_list<std::string_view> allowed) {
@@ -140,14 +141,6 @@ void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r' || s.back() == '\n')) {
-    s.remove_suffix(1);
-  }
-  return s;
-}
-
 }  // namespace
 
 PanoramaSpec PanoramaConfig::to_spec() const {
@@ -187,7 +180,7 @@ std::string format_estimator_config(const EstimatorConfig& config) {
   const PanoramaConfig& p = config.panorama;
   const FeatureConfig& f = config.features;
   std::ostringstream os;
-  os << "# SphereBench estimator configuration (resolved; doubles in %.17g).\n"
+  os << "# SphereBench estimator configuration (resolved; doubles shortest round-trip).\n"
      << "panorama:\n"
      << "  radius_m: " << fmt(p.radius_m) << "\n"
      << "  fov_h_deg: " << fmt(p.fov_h_deg) << "\n"
@@ -235,8 +228,8 @@ void apply_override(EstimatorConfig& config, std::string_view assignment) {
   if (eq == std::string_view::npos) {
     throw InputError(kSource + ": " + shown_arg + ": expected section.key=value, e.g. panorama.width_px=1024");
   }
-  const std::string key(trim(assignment.substr(0, eq)));
-  const std::string value(trim(assignment.substr(eq + 1)));
+  const std::string key(trim_blanks(assignment.substr(0, eq)));
+  const std::string value(trim_blanks(assignment.substr(eq + 1)));
   const std::size_t dot = key.find('.');
   if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() ||
       key.find('.', dot + 1) != std::string::npos) {

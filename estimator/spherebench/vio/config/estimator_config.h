@@ -13,7 +13,7 @@
 // "<source>: <section>.<key>: <what was expected>". The shipped scenarios/estimator_default.yaml
 // lists every key at its default.
 //
-// format_estimator_config prints every double with %.17g, so format → parse is exact and the
+// format_estimator_config prints every double shortest round-trip, so format → parse is exact and the
 // resolved configuration can be echoed into an output folder and re-read identically.
 // Angles are degrees in the file and in PanoramaConfig; to_spec() converts to radians, the only
 // place that does.
@@ -64,7 +64,7 @@ bool operator==(const EstimatorConfig& a, const EstimatorConfig& b);
 EstimatorConfig load_estimator_config(const std::filesystem::path& file);
 // Parses configuration text; `source` names it in error messages.
 EstimatorConfig parse_estimator_config(const std::string& text, const std::string& source);
-// YAML with every key (T_body_pano only when set), doubles in %.17g.
+// YAML with every key (T_body_pano only when set), doubles shortest round-trip.
 std::string format_estimator_config(const EstimatorConfig& config);
 // Applies one command-line override `section.key=value` (`--set panorama.width_px=1024`); the value
 // is YAML (a number, or a flow list such as [[1,0,0,0],…] for T_body_pano). Same validation and
