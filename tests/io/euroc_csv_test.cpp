@@ -114,16 +114,16 @@ TEST(EurocCsvErrors, NonMonotonicTimestamps) {
   const auto g = write("gt.csv", std::string(kGtHeader) + gt_row(10) + gt_row(20) + gt_row(15));
   EXPECT_TRUE(test::throws_input_error_containing(
       [&] { read_ground_truth_csv(g); },
-      {g.string() + ": line 4: timestamp 15 is less than timestamp 20 at line 3", "strictly increasing"}));
+      {g.string() + ": line 4: timestamp 15 ns is less than timestamp 20 ns at line 3", "strictly increasing"}));
   const auto t = write("tracks.csv", "20,1,0,0\n10,1,0,0\n");
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_tracks_csv(t); },
-                                                  {t.string() + ": line 2: timestamp 10 is less than"}));
+                                                  {t.string() + ": line 2: timestamp 10 ns is less than"}));
 }
 
 TEST(EurocCsvErrors, DuplicateTimestamps) {
   const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n5,0,0,0,0,0,9.8\n");
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i); },
-                                                  {i.string() + ": line 3: timestamp 5 repeats timestamp 5 at line 2"}));
+                                                  {i.string() + ": line 3: timestamp 5 ns repeats timestamp 5 ns at line 2"}));
   const auto t = write("tracks.csv", "5,1,0,0\n5,2,0,0\n5,1,3,3\n");
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_tracks_csv(t); },
                                                   {t.string() + ": line 3: landmark id 1 appears twice"}));

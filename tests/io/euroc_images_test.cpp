@@ -256,7 +256,7 @@ TEST(EurocImagesTemp, DecreasingTimestampNamesBothLines) {
   TempDataset d;
   d.write_csv(0, "10,a.png\n30,b.png\n\n20,c.png\n");
   EXPECT_TRUE(throws_input_error_containing([&] { EurocCameraStream s(d.cam_dir(0)); },
-                                            {d.csv(0).string(), "line 5", "timestamp 20 is less than timestamp 30",
+                                            {d.csv(0).string(), "line 5", "timestamp 20 ns is less than timestamp 30 ns",
                                              "at line 3", "expected strictly increasing timestamps"}));
 }
 

@@ -5,12 +5,12 @@
 //   mav0/camK/tracks.csv                       4 columns: t_ns, landmark id, u, v [px]
 //   landmarks.csv                              4 columns: landmark id, x, y, z [m] (world)
 //
-// Common rules: lines starting with '#' are headers/comments, blank lines are ignored, CRLF line
-// ends and spaces around fields are tolerated. Every other line must have exactly the stated
-// number of comma-separated fields; timestamps are non-negative integers (int64 ns), ids integers,
-// every other field a finite number (NaN and inf are rejected). Numbers are parsed with
-// std::from_chars, so a value printed with %.17g reads back bit for bit. Any violation is an
-// InputError "<file>: line N: <what was expected>".
+// Common rules (read through TextTableReader, text_table.h): lines starting with '#' are
+// headers/comments, blank lines are ignored, CRLF line ends and spaces around fields are tolerated.
+// Every other line must have exactly the stated number of comma-separated fields; timestamps are
+// non-negative integers (int64 ns), ids integers, every other field a finite number (NaN and inf
+// are rejected). Numbers are parsed exactly (number_text.h), so a value printed shortest or with
+// %.17g reads back bit for bit. Any violation is an InputError "<file>: line N: <what was expected>".
 //
 // Order: ground-truth and IMU timestamps strictly increase (a repeat is an error); track rows are
 // grouped by frame, timestamps non-decreasing, and an id appears at most once per frame and camera;

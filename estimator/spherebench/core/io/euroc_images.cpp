@@ -1,9 +1,7 @@
 #include "spherebench/core/io/euroc_images.h"
 
 #include <algorithm>
-#include <charconv>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string_view>
 
@@ -11,21 +9,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/text_table.h"
 #include "spherebench/core/rig/euroc_io.h"
 
 namespace sb {
 namespace {
-
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-[[noreturn]] void fail_line(const std::filesystem::path& csv, int line, const std::string& what) {
-  throw InputError(csv.string() + ": line " + std::to_string(line) + ": " + what);
-}
 
 std::string depth_name(int depth) {
   switch (depth) {
@@ -44,55 +32,23 @@ std::string depth_name(int depth) {
 
 EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir)
     : csv_(camera_dir / "data.csv") {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(csv_, ec)) {
-    throw InputError(csv_.string() + ": file not found (expected the image list of an EuRoC/ASL "
-                                     "camera folder: '#timestamp [ns],filename' rows)");
-  }
-  std::ifstream in(csv_, std::ios::binary);
-  if (!in) throw InputError(csv_.string() + ": cannot open file for reading");
+  TextTableReader csv(csv_, "the image list of an EuRoC/ASL camera folder: '#timestamp [ns],filename' rows");
   const std::filesystem::path data_dir = camera_dir / "data";
-
-  std::string raw;
-  int line = 0;
-  int prev_line = 0;
-  TimeNs last_t = 0;
-  while (std::getline(in, raw)) {
-    ++line;
-    const std::string_view text = trim(raw);
-    if (text.empty() || text.front() == '#') continue;
-    const std::size_t comma = text.find(',');
-    if (comma == std::string_view::npos || text.find(',', comma + 1) != std::string_view::npos) {
-      const auto fields = static_cast<int>(std::count(text.begin(), text.end(), ',')) + 1;
-      fail_line(csv_, line, "expected 2 comma-separated fields 'timestamp_ns,filename', got " +
-                                std::to_string(fields) + " in '" + std::string(text) + "'");
-    }
-    const std::string_view t_text = trim(text.substr(0, comma));
-    const std::string_view name = trim(text.substr(comma + 1));
-    TimeNs t = 0;
-    const auto [ptr, err] = std::from_chars(t_text.data(), t_text.data() + t_text.size(), t);
-    if (t_text.empty() || err != std::errc() || ptr != t_text.data() + t_text.size() || t < 0 ||
-        t_text.front() == '-') {
-      fail_line(csv_, line, "expected a non-negative integer timestamp in nanoseconds, got '" +
-                                std::string(t_text) + "'");
-    }
-    if (name.empty()) fail_line(csv_, line, "expected a non-empty image filename after the timestamp");
-    if (rows_listed_ > 0 && t <= last_t) {
-      std::ostringstream os;
-      os << "timestamp " << t << (t == last_t ? " repeats" : " is less than") << " timestamp "
-         << last_t << " at line " << prev_line << " (expected strictly increasing timestamps)";
-      fail_line(csv_, line, os.str());
-    }
-    last_t = t;
-    prev_line = line;
+  std::error_code ec;
+  while (csv.next(FieldSeparator::comma)) {
+    csv.expect_fields(2, "timestamp_ns, filename");
+    const TimeNs t = csv.timestamp_ns(0);
+    const std::string_view name = csv.field(1);
+    if (name.empty()) csv.fail("expected a non-empty image filename after the timestamp");
+    csv.check_increasing(t);
     ++rows_listed_;
     std::filesystem::path file = data_dir / std::string(name);
     if (!std::filesystem::is_regular_file(file, ec)) {
-      warnings_.push_back(csv_.string() + ": line " + std::to_string(line) + ": image file " +
+      warnings_.push_back(csv_.string() + ": line " + std::to_string(csv.line()) + ": image file " +
                           file.string() + " not found; row skipped");
       continue;
     }
-    entries_.push_back(EurocImageEntry{t, std::move(file), line});
+    entries_.push_back(EurocImageEntry{t, std::move(file), csv.line()});
   }
   if (rows_listed_ == 0) {
     throw InputError(csv_.string() + ": no image rows (expected 't_ns,filename' rows after the header)");

@@ -75,6 +75,11 @@ void TextTableReader::expect_fields(std::size_t expected, std::string_view colum
   msg += columns;
   msg += "), got ";
   msg += std::to_string(fields_.size());
+  // The row itself, shortened: a row of the wrong shape is easiest to recognise as written.
+  constexpr std::size_t kShown = 80;
+  msg += " in '";
+  msg += text_.substr(0, kShown);
+  msg += text_.size() > kShown ? "...'" : "'";
   fail(msg);
 }
 

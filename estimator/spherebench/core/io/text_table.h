@@ -33,7 +33,7 @@ class TextTableReader {
   // The current data line, trimmed.
   std::string_view text() const { return text_; }
   std::size_t field_count() const { return fields_.size(); }
-  // Fails unless the current row has `expected` fields ("... (columns), got N").
+  // Fails unless the current row has `expected` fields ("... (columns), got N in '<row>'").
   void expect_fields(std::size_t expected, std::string_view columns) const;
 
   // The current row's field i, trimmed (text fields such as an image file name).
