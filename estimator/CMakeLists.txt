@@ -12,6 +12,7 @@ sb_add_library(core
   spherebench/core/io/euroc_csv.cpp
   spherebench/core/io/euroc_images.cpp
   spherebench/core/io/number_text.cpp
+  spherebench/core/io/read_report.cpp
   spherebench/core/io/text_table.cpp
   spherebench/core/io/yaml_reader.cpp
   spherebench/core/rig/euroc_io.cpp

@@ -185,7 +185,7 @@ TEST(CliEval, FullRunReportsTheKnownErrorsInEveryOutput) {
   }
 
   // The aligned trajectory (alignment none: the estimate itself, bit for bit in position).
-  const auto aligned = read_trajectory(out / "aligned_trajectory.tum");
+  const auto aligned = read_trajectory(out / "aligned_trajectory.tum").poses;
   ASSERT_EQ(aligned.size(), est.size());
   for (std::size_t k = 0; k < est.size(); ++k) {
     EXPECT_EQ(aligned[k].T_world_body.translation(), est[k].T_world_body.translation());

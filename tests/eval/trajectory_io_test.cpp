@@ -48,9 +48,9 @@ constexpr double kRotTol = 1e-15;
 TEST(TrajectoryRead, EurocGroundTruthCsv) {
   const auto f = write("data.csv", std::string(kEurocHeader) + "100," + "1,2,3," + kQw + "," + kQx + "," + kQy +
                                        "," + kQz + ",0,0,0,0,0,0,0,0,0\n" + "200,4,5,6,1,0,0,0,0,0,0,0,0,0,0,0,0\n");
-  TrajectoryFormat format{};
-  const auto poses = read_trajectory(f, &format);
-  EXPECT_EQ(format, TrajectoryFormat::euroc_ground_truth);
+  const TrajectoryRead read = read_trajectory(f);
+  const auto& poses = read.poses;
+  EXPECT_EQ(read.format, TrajectoryFormat::euroc_ground_truth);
   ASSERT_EQ(poses.size(), 2u);
   EXPECT_EQ(poses[0].t_ns, 100);
   EXPECT_EQ(poses[0].T_world_body.translation(), Vec3(1, 2, 3));
@@ -61,9 +61,9 @@ TEST(TrajectoryRead, EurocGroundTruthCsv) {
 TEST(TrajectoryRead, TumViMocapCsvWithCrlf) {
   const auto f = write("mocap.csv", std::string(kMocapHeader) + "\r\n" + "1520530308189679351, 0.5 ,-1,2," + kQw +
                                         "," + kQx + "," + kQy + "," + kQz + "\r\n" + mocap_row("1520530308198012351"));
-  TrajectoryFormat format{};
-  const auto poses = read_trajectory(f, &format);
-  EXPECT_EQ(format, TrajectoryFormat::tumvi_mocap);
+  const TrajectoryRead read = read_trajectory(f);
+  const auto& poses = read.poses;
+  EXPECT_EQ(read.format, TrajectoryFormat::tumvi_mocap);
   ASSERT_EQ(poses.size(), 2u);
   EXPECT_EQ(poses[0].t_ns, 1520530308189679351LL);
   EXPECT_EQ(poses[1].t_ns, 1520530308198012351LL);
@@ -74,9 +74,9 @@ TEST(TrajectoryRead, TumViMocapCsvWithCrlf) {
 TEST(TrajectoryRead, TumTextWithCommentsTabsAndQuaternionLast) {
   const auto f = write("traj.txt", std::string("# timestamp tx ty tz qx qy qz qw\n\n") + tum_row("1403715274.30214") +
                                        "1403715274.3071\t4  5\t6 0 0 0 1\n# trailing comment\n");
-  TrajectoryFormat format{};
-  const auto poses = read_trajectory(f, &format);
-  EXPECT_EQ(format, TrajectoryFormat::tum);
+  const TrajectoryRead read = read_trajectory(f);
+  const auto& poses = read.poses;
+  EXPECT_EQ(read.format, TrajectoryFormat::tum);
   ASSERT_EQ(poses.size(), 2u);
   EXPECT_EQ(poses[0].t_ns, 1403715274302140000LL);
   EXPECT_EQ(poses[1].t_ns, 1403715274307100000LL);
@@ -87,7 +87,7 @@ TEST(TrajectoryRead, TumTextWithCommentsTabsAndQuaternionLast) {
 TEST(TrajectoryRead, TumSecondsConvertToExactNanoseconds) {
   const auto f = write("t.txt", tum_row("0.5") + tum_row("12") + tum_row("1403636579.763555584") +
                                     tum_row("1403636579.7635555845") + tum_row("2.5e9"));
-  const auto poses = read_trajectory(f);
+  const auto poses = read_trajectory(f).poses;
   ASSERT_EQ(poses.size(), 5u);
   EXPECT_EQ(poses[0].t_ns, 500000000LL);
   EXPECT_EQ(poses[1].t_ns, 12000000000LL);
@@ -100,14 +100,14 @@ TEST(TrajectoryRead, DatasetFolderPrefersGroundTruthThenMocap) {
   const fs::path root = test::temp_path("dataset");
   fs::remove_all(root);
   test::write_text(root / "mav0" / "mocap0" / "data.csv", std::string(kMocapHeader) + mocap_row("7"));
-  TrajectoryFormat format{};
-  EXPECT_EQ(read_trajectory(root, &format).front().t_ns, 7);
-  EXPECT_EQ(format, TrajectoryFormat::tumvi_mocap);
-  EXPECT_EQ(read_trajectory(root / "mav0").front().t_ns, 7);
+  EXPECT_EQ(read_trajectory(root).poses.front().t_ns, 7);
+  EXPECT_EQ(read_trajectory(root).format, TrajectoryFormat::tumvi_mocap);
+  EXPECT_EQ(read_trajectory(root / "mav0").poses.front().t_ns, 7);
   test::write_text(root / "mav0" / "state_groundtruth_estimate0" / "data.csv",
                    std::string(kEurocHeader) + "9,1,2,3,1,0,0,0,0,0,0,0,0,0,0,0,0\n");
-  EXPECT_EQ(read_trajectory(root, &format).front().t_ns, 9);
-  EXPECT_EQ(format, TrajectoryFormat::euroc_ground_truth);
+  EXPECT_EQ(read_trajectory(root).poses.front().t_ns, 9);
+  EXPECT_EQ(read_trajectory(root).format, TrajectoryFormat::euroc_ground_truth);
+  EXPECT_EQ(read_trajectory(root).report.file, root / "mav0" / "state_groundtruth_estimate0" / "data.csv");
 }
 
 TEST(TrajectoryWrite, TumRoundTripIsLossless) {
@@ -117,7 +117,7 @@ TEST(TrajectoryWrite, TumRoundTripIsLossless) {
   const fs::path f = test::temp_path("round_trip.tum");
   write_tum_trajectory(f, poses);
   EXPECT_NE(test::read_text(f).find("\n1403636579.763555584 "), std::string::npos);
-  const auto back = read_trajectory(f);
+  const auto back = read_trajectory(f).poses;
   ASSERT_EQ(back.size(), poses.size());
   for (std::size_t k = 0; k < poses.size(); ++k) {
     EXPECT_EQ(back[k].t_ns, poses[k].t_ns);
@@ -132,18 +132,23 @@ TEST(TrajectoryWrite, TumRoundTripIsLossless) {
 TEST(TrajectoryRead, RealEurocTumViAndTumFiles) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
   const fs::path data = test::shared_dir() / "data";
-  TrajectoryFormat format{};
-  const auto euroc = read_trajectory(data / "euroc_v101_micro", &format);
-  EXPECT_EQ(format, TrajectoryFormat::euroc_ground_truth);
+  const TrajectoryRead euroc_read = read_trajectory(data / "euroc_v101_micro");
+  const auto& euroc = euroc_read.poses;
+  EXPECT_EQ(euroc_read.format, TrajectoryFormat::euroc_ground_truth);
+  EXPECT_FALSE(euroc_read.report.any_skipped());
   ASSERT_EQ(euroc.size(), 2895u);
   EXPECT_EQ(euroc.front().t_ns, 1403715273262142976LL);
-  const auto tum = read_trajectory(data / "euroc_v101_micro/extras/V1_01_easy_original_groundtruth.tum.txt", &format);
-  EXPECT_EQ(format, TrajectoryFormat::tum);
+  const TrajectoryRead tum_read = read_trajectory(data / "euroc_v101_micro/extras/V1_01_easy_original_groundtruth.tum.txt");
+  const auto& tum = tum_read.poses;
+  EXPECT_EQ(tum_read.format, TrajectoryFormat::tum);
+  EXPECT_FALSE(tum_read.report.any_skipped());
   ASSERT_EQ(tum.size(), 28712u);
   EXPECT_EQ(tum.front().t_ns, 1403715274302140000LL);  // "1403715274.30214"
   EXPECT_EQ(tum.front().T_world_body.translation(), Vec3(0.878612, 2.142470, 0.947262));
-  const auto mocap = read_trajectory(data / "tumvi_room1_calib_gt/dataset-room1_512_16", &format);
-  EXPECT_EQ(format, TrajectoryFormat::tumvi_mocap);
+  const TrajectoryRead mocap_read = read_trajectory(data / "tumvi_room1_calib_gt/dataset-room1_512_16");
+  const auto& mocap = mocap_read.poses;
+  EXPECT_EQ(mocap_read.format, TrajectoryFormat::tumvi_mocap);
+  EXPECT_FALSE(mocap_read.report.any_skipped());
   ASSERT_EQ(mocap.size(), 16541u);
   EXPECT_EQ(mocap.front().t_ns, 1520530308189679351LL);
   EXPECT_EQ(mocap.front().T_world_body.translation(), Vec3(0.8417820384, -0.2193354118, 1.2499749141));
@@ -212,14 +217,62 @@ TEST(TrajectoryReadErrors, NonMonotonicTimestamps) {
        "strictly increasing"}));
 }
 
-TEST(TrajectoryReadErrors, DuplicateTimestamps) {
+TEST(TrajectoryRead, RepeatedTimestampKeepsTheFirstRowAndCountsTheOthers) {
+  // TUM RGB-D ground truth style: a stamp listed three times with different poses.
+  const auto tum = write("repeat.txt", std::string("# timestamp tx ty tz qx qy qz qw\n") + tum_row("1.5", "1 2 3") +
+                                           tum_row("2.5", "4 5 6") + tum_row("2.5", "7 8 9") + tum_row("2.5", "0 0 0") +
+                                           tum_row("3.5", "1 1 1"));
+  const TrajectoryRead read = read_trajectory(tum);
+  ASSERT_EQ(read.poses.size(), 3u);
+  EXPECT_EQ(read.poses[1].t_ns, 2500000000LL);
+  EXPECT_EQ(read.poses[1].T_world_body.translation(), Vec3(4, 5, 6));  // the first row of 2.5 s
+  EXPECT_EQ(read.poses[2].t_ns, 3500000000LL);
+  EXPECT_EQ(read.report.file, tum);
+  EXPECT_EQ(read.report.rows_kept, 3);
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 2);
+  EXPECT_EQ(read.report.first_repeated_line, 4);
+  EXPECT_EQ(read.report.first_repeated_kept_line, 3);
+  const std::vector<std::string> warnings = read_warnings(read.report);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], tum.string() + ": 2 rows with a repeated timestamp skipped (the first at line 4 repeats "
+                                        "line 3; the first row of each timestamp is kept)");
+}
+
+TEST(TrajectoryRead, RepeatedTimestampPolicyIsTheSameInEveryFormat) {
+  const auto mocap = write("mocap.csv", std::string(kMocapHeader) + mocap_row("5", "1,2,3") + mocap_row("5", "4,5,6"));
+  const auto euroc = write("gt.csv", std::string(kEurocHeader) + "5,1,2,3,1,0,0,0,0,0,0,0,0,0,0,0,0\n" +
+                                         "5,4,5,6,1,0,0,0,0,0,0,0,0,0,0,0,0\n");
+  // 1.0000000001 s rounds to the same nanosecond as 1 s.
+  const auto tum = write("tum.txt", tum_row("1", "1 2 3") + tum_row("1.0000000001", "4 5 6"));
+  for (const fs::path& f : {mocap, euroc, tum}) {
+    const TrajectoryRead read = read_trajectory(f);
+    ASSERT_EQ(read.poses.size(), 1u) << f;
+    EXPECT_EQ(read.poses[0].T_world_body.translation(), Vec3(1, 2, 3)) << f;
+    EXPECT_EQ(read.report.repeated_stamps_skipped, 1) << f;
+  }
+}
+
+TEST(TrajectoryReadErrors, StrictRefusesARepeatedTimestampNamingBothLines) {
   const auto mocap = write("mocap.csv", std::string(kMocapHeader) + mocap_row("5") + mocap_row("5"));
   EXPECT_TRUE(test::throws_input_error_containing(
-      [&] { read_trajectory(mocap); }, {mocap.string() + ": line 3: timestamp 5 ns repeats timestamp 5 ns at line 2"}));
-  // 1.0000000001 s rounds to the same nanosecond as 1 s.
+      [&] { read_trajectory(mocap, RepeatedStamps::refuse); },
+      {mocap.string() + ": line 3: timestamp 5 ns repeats timestamp 5 ns at line 2", "strictly increasing"}));
   const auto tum = write("tum.txt", tum_row("1") + tum_row("1.0000000001"));
-  EXPECT_TRUE(test::throws_input_error_containing([&] { read_trajectory(tum); },
+  EXPECT_TRUE(test::throws_input_error_containing([&] { read_trajectory(tum, RepeatedStamps::refuse); },
                                                   {tum.string() + ": line 2: timestamp 1000000000 ns repeats"}));
+}
+
+TEST(TrajectoryReadErrors, DecreasingTimestampAfterARepeatIsStillAnError) {
+  const auto tum = write("tum.txt", tum_row("2") + tum_row("2") + tum_row("1"));
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_trajectory(tum); },
+      {tum.string() + ": line 3: timestamp 1000000000 ns is less than timestamp 2000000000 ns at line 1"}));
+}
+
+TEST(TrajectoryReadErrors, ASkippedRepeatIsStillValidated) {
+  const auto tum = write("tum.txt", tum_row("2") + tum_row("2", "1 abc 3"));
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_trajectory(tum); }, {tum.string() + ": line 2: column 3: expected a number, got 'abc'"}));
 }
 
 TEST(TrajectoryReadErrors, NonUnitQuaternion) {

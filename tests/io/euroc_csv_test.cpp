@@ -31,7 +31,9 @@ std::filesystem::path write(const std::string& name, const std::string& text) {
 
 TEST(EurocCsv, RealEurocGroundTruth) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const auto gt = read_ground_truth_csv(euroc_mav0() / "state_groundtruth_estimate0" / "data.csv");
+  const ReadRows<GroundTruthState> read = read_ground_truth_csv(euroc_mav0() / "state_groundtruth_estimate0" / "data.csv");
+  EXPECT_FALSE(read.report.any_skipped());
+  const std::vector<GroundTruthState>& gt = read.rows;
   ASSERT_EQ(gt.size(), 2895u);
   // First row: 1403715273262142976,0.878895,2.1834,0.948427,0.069433,-0.824237,-0.106942,-0.551702,
   // 0.00157587,0.00179383,-0.00231615,-0.00224703,0.0215352,0.0770299,-0.0180115,0.0659796,0.0309774
@@ -51,7 +53,10 @@ TEST(EurocCsv, RealEurocGroundTruth) {
 
 TEST(EurocCsv, RealEurocImu) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const auto imu = read_imu_csv(euroc_mav0() / "imu0" / "data.csv");
+  const ReadRows<ImuSample> read = read_imu_csv(euroc_mav0() / "imu0" / "data.csv");
+  EXPECT_FALSE(read.report.any_skipped());
+  EXPECT_EQ(read.report.rows_kept, 29120);
+  const std::vector<ImuSample>& imu = read.rows;
   ASSERT_EQ(imu.size(), 29120u);
   EXPECT_EQ(imu[0].t_ns, 1403715273262142976LL);
   EXPECT_EQ(imu[0].gyro_radps, Vec3(-0.0020943951023931952, 0.017453292519943295, 0.07749261878854824));
@@ -64,7 +69,7 @@ TEST(EurocCsv, NumbersReadBackBitForBitAndFormattingIsTolerated) {
   const auto f = write("imu.csv", std::string(kImuHeader) + "\n# comment\n" +
                                       "100, 0.1 ,-0,1e-300,+2.5,-1.7976931348623157e308,4.9406564584124654e-324\r\n" +
                                       "200,1,2,3,4,5,6\n\n");
-  const auto imu = read_imu_csv(f);
+  const auto imu = read_imu_csv(f).rows;
   ASSERT_EQ(imu.size(), 2u);
   EXPECT_EQ(imu[0].t_ns, 100);
   EXPECT_TRUE(test::same_bits(imu[0].gyro_radps.x(), 0.1));
@@ -120,10 +125,18 @@ TEST(EurocCsvErrors, NonMonotonicTimestamps) {
                                                   {t.string() + ": line 2: timestamp 10 ns is less than"}));
 }
 
-TEST(EurocCsvErrors, DuplicateTimestamps) {
+TEST(EurocCsvErrors, StrictRefusesARepeatedTimestampNamingBothLines) {
   const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n5,0,0,0,0,0,9.8\n");
-  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i); },
-                                                  {i.string() + ": line 3: timestamp 5 ns repeats timestamp 5 ns at line 2"}));
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_imu_csv(i, RepeatedStamps::refuse); },
+      {i.string() + ": line 3: timestamp 5 ns repeats timestamp 5 ns at line 2", "strictly increasing"}));
+  const auto g = write("gt.csv", std::string(kGtHeader) + gt_row(1) + gt_row(2) + gt_row(2));
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_ground_truth_csv(g, RepeatedStamps::refuse); },
+      {g.string() + ": line 4: timestamp 2 ns repeats timestamp 2 ns at line 3"}));
+}
+
+TEST(EurocCsvErrors, DuplicateIdsInTracksAndLandmarks) {
   const auto t = write("tracks.csv", "5,1,0,0\n5,2,0,0\n5,1,3,3\n");
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_tracks_csv(t); },
                                                   {t.string() + ": line 3: landmark id 1 appears twice"}));
@@ -132,17 +145,35 @@ TEST(EurocCsvErrors, DuplicateTimestamps) {
                                                   {l.string() + ": line 2: landmark id 1 repeats"}));
 }
 
-TEST(EurocCsv, ImuDuplicatesCanBeSkippedAndCounted) {
-  const auto i = write("imu_dup.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,2,0,0,0,0,9.8\n10,3,0,0,0,0,9.8\n");
-  long skipped = -1;
-  const std::vector<ImuSample> imu = read_imu_csv(i, &skipped);
-  ASSERT_EQ(imu.size(), 2u);
-  EXPECT_EQ(skipped, 1);
-  EXPECT_EQ(imu[0].gyro_radps.x(), 1.0);  // the first of the repeated rows is kept
-  EXPECT_EQ(imu[1].t_ns, 10);
-  // A skipped row is still validated.
-  const auto bad = write("imu_dup_nan.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,nan,0,0,0,0,9.8\n");
-  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(bad, &skipped); }, {bad.string() + ": line 3"}));
+TEST(EurocCsv, ImuRepeatedTimestampsKeepTheFirstRowAndAreCounted) {
+  // The Seeker rig's IMU logs some samples twice, with other readings.
+  const auto i = write("imu_dup.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,2,0,0,0,0,9.8\n10,3,0,0,0,0,9.8\n" +
+                                          "15,4,0,0,0,0,9.8\n15,5,0,0,0,0,9.8\n");
+  const ReadRows<ImuSample> read = read_imu_csv(i);
+  ASSERT_EQ(read.rows.size(), 3u);
+  EXPECT_EQ(read.rows[0].gyro_radps.x(), 1.0);  // the first of the repeated rows is kept
+  EXPECT_EQ(read.rows[1].t_ns, 10);
+  EXPECT_EQ(read.rows[2].gyro_radps.x(), 4.0);
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 2);
+  EXPECT_EQ(read.report.first_repeated_line, 3);
+  EXPECT_EQ(read.report.first_repeated_kept_line, 2);
+  EXPECT_EQ(read.report.rows_kept, 3);
+}
+
+TEST(EurocCsv, GroundTruthRepeatedTimestampsKeepTheFirstRowAndAreCounted) {
+  const auto g = write("gt_dup.csv", std::string(kGtHeader) + gt_row(1) + gt_row(2) +
+                                         "2,9,9,9,1,0,0,0,0,0,0,0,0,0,0,0,0\n" + gt_row(3));
+  const ReadRows<GroundTruthState> read = read_ground_truth_csv(g);
+  ASSERT_EQ(read.rows.size(), 3u);
+  EXPECT_EQ(read.rows[1].p_world, Vec3(1, 2, 3));
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 1);
+  EXPECT_EQ(read.report.first_repeated_line, 4);
+}
+
+TEST(EurocCsvErrors, ASkippedRepeatIsStillValidated) {
+  const auto bad = write("imu_dup_bad.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,abc,0,0,0,0,9.8\n");
+  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(bad); },
+                                                  {bad.string() + ": line 3: column 2: expected a number, got 'abc'"}));
 }
 
 TEST(EurocCsvErrors, NanReading) {

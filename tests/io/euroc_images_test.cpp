@@ -244,12 +244,37 @@ TEST(EurocImagesTemp, NonIntegerTimestampNamesFileLineAndValue) {
   }
 }
 
-TEST(EurocImagesTemp, DuplicateTimestampNamesBothLines) {
+TEST(EurocImagesTemp, StrictRefusesARepeatedTimestampNamingBothLines) {
   TempDataset d;
   d.write_csv(0, "10,a.png\n20,b.png\n20,c.png\n");
-  EXPECT_TRUE(throws_input_error_containing([&] { EurocCameraStream s(d.cam_dir(0)); },
+  EXPECT_TRUE(throws_input_error_containing([&] { EurocCameraStream s(d.cam_dir(0), RepeatedStamps::refuse); },
                                             {d.csv(0).string(), "line 4", "at line 3", "repeats",
                                              "expected strictly increasing timestamps"}));
+}
+
+TEST(EurocImagesTemp, RepeatedTimestampKeepsTheFirstRowAndIsCountedAndReported) {
+  TempDataset d;
+  d.write_camera(0, {10, 20, 30});
+  d.write_csv(0, "10,10.png\n20,20.png\n20,30.png\n30,30.png\n");
+  const EurocCameraStream s(d.cam_dir(0));
+  ASSERT_EQ(s.entries().size(), 3u);
+  EXPECT_EQ(s.entries()[1].file.filename(), "20.png");  // the first row of t = 20
+  EXPECT_EQ(s.rows_listed(), 3u);
+  EXPECT_EQ(s.missing_files(), 0u);
+  EXPECT_EQ(s.report().repeated_stamps_skipped, 1);
+  EXPECT_EQ(s.report().first_repeated_line, 4);
+  ASSERT_EQ(s.warnings().size(), 1u);
+  EXPECT_NE(s.warnings()[0].find(d.csv(0).string() + ": 1 row with a repeated timestamp skipped (the first at line 4 "
+                                                      "repeats line 3"),
+            std::string::npos)
+      << s.warnings()[0];
+  // The synchronised frames see each timestamp once, and carry the warning.
+  d.write_camera(1, {10, 20, 30});
+  const EurocFrames frames(d.root, rig_of(2, 16, 12));
+  EXPECT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames.stream(0).report().repeated_stamps_skipped, 1);
+  ASSERT_EQ(frames.warnings().size(), 1u);
+  EXPECT_NE(frames.warnings()[0].find("repeated timestamp"), std::string::npos);
 }
 
 TEST(EurocImagesTemp, DecreasingTimestampNamesBothLines) {

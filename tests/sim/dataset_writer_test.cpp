@@ -245,7 +245,7 @@ TEST_F(DatasetWriterTest, EurocSensorYamlGivesTheSameRig) {
 }
 
 TEST_F(DatasetWriterTest, GroundTruthReadsBackIdentically) {
-  const auto gt = read_ground_truth_csv(*root_ / "mav0/state_groundtruth_estimate0/data.csv");
+  const auto gt = read_ground_truth_csv(*root_ / "mav0/state_groundtruth_estimate0/data.csv").rows;
   ASSERT_EQ(gt.size(), synthetic_->states.size());
   for (std::size_t i = 0; i < gt.size(); ++i) {
     const GroundTruthState& e = synthetic_->states[i];
@@ -264,8 +264,8 @@ TEST_F(DatasetWriterTest, GroundTruthReadsBackIdentically) {
 }
 
 TEST_F(DatasetWriterTest, ImuReadsBackIdentically) {
-  const auto measured = read_imu_csv(*root_ / "mav0/imu0/data.csv");
-  const auto truth = read_imu_csv(*root_ / "mav0/imu0/truth.csv");
+  const auto measured = read_imu_csv(*root_ / "mav0/imu0/data.csv").rows;
+  const auto truth = read_imu_csv(*root_ / "mav0/imu0/truth.csv").rows;
   ASSERT_EQ(measured.size(), synthetic_->measured.size());
   ASSERT_EQ(truth.size(), synthetic_->truth.size());
   for (std::size_t i = 0; i < measured.size(); ++i) {

@@ -107,7 +107,7 @@ TEST(SequenceGenerator, ExportedCalibrationAndGroundTruthReproduceTheTracks) {
   const fs::path d = generated();
   const Rig rig = load_kalibr_camchain(d / "camchain-imucam.yaml");
   std::map<TimeNs, GroundTruthState> gt;
-  for (const auto& s : read_ground_truth_csv(d / "mav0/state_groundtruth_estimate0/data.csv")) gt[s.t_ns] = s;
+  for (const auto& s : read_ground_truth_csv(d / "mav0/state_groundtruth_estimate0/data.csv").rows) gt[s.t_ns] = s;
   std::map<int, Vec3> lm;
   for (const auto& l : read_landmarks_csv(d / "landmarks.csv")) lm[l.id] = l.p_world;
   double worst = 0.0;
@@ -139,7 +139,7 @@ TEST(SequenceGenerator, RenderedRangeAtTrackPixelsIsTheLandmarkDistance) {
   const fs::path d = generated();
   const Rig rig = load_kalibr_camchain(d / "camchain-imucam.yaml");
   std::map<TimeNs, GroundTruthState> gt;
-  for (const auto& s : read_ground_truth_csv(d / "mav0/state_groundtruth_estimate0/data.csv")) gt[s.t_ns] = s;
+  for (const auto& s : read_ground_truth_csv(d / "mav0/state_groundtruth_estimate0/data.csv").rows) gt[s.t_ns] = s;
   std::map<int, Vec3> lm;
   for (const auto& l : read_landmarks_csv(d / "landmarks.csv")) lm[l.id] = l.p_world;
   std::vector<double> err;

@@ -117,8 +117,12 @@ int run_eval(const std::vector<std::string>& args, Streams io) {
     io.err << kUsage;
     throw InputError("eval needs --gt PATH, --est PATH and -o OUTDIR");
   }
-  const std::vector<eval::StampedPose> gt = eval::read_trajectory(inputs.gt_path, &inputs.gt_format);
-  const std::vector<eval::StampedPose> est = eval::read_trajectory(inputs.est_path, &inputs.est_format);
+  const eval::TrajectoryRead gt_read = eval::read_trajectory(inputs.gt_path);
+  const eval::TrajectoryRead est_read = eval::read_trajectory(inputs.est_path);
+  inputs.gt_format = gt_read.format;
+  inputs.est_format = est_read.format;
+  const std::vector<eval::StampedPose>& gt = gt_read.poses;
+  const std::vector<eval::StampedPose>& est = est_read.poses;
   std::optional<std::vector<eval::PoseCovariance>> cov;
   if (!inputs.covariance_path.empty()) cov = eval::read_pose_covariance_csv(inputs.covariance_path);
   const eval::EvalResult result = eval::evaluate(est, gt, cov ? &*cov : nullptr, inputs.options);

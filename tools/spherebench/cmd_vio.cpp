@@ -153,6 +153,9 @@ int run_vio(const std::vector<std::string>& args, Streams io) {
   if (sigma_given && !sigma_set_by_config) config.eskf.pixel_sigma_px = std::max(pixel_sigma, 1e-3);
 
   const vio::TruthFeatureSequence seq = vio::load_truth_feature_sequence(sequence, rig_file);
+  for (const ReadReport* r : {&seq.imu_report, &seq.ground_truth_report}) {
+    for (const std::string& w : read_warnings(*r)) io.err << "spherebench vio: warning: " << w << "\n";
+  }
   long dropped = 0;
   const std::vector<vio::TruthFeatureFrame> frames = vio::add_pixel_noise(seq, pixel_sigma, seed, &dropped);
   vio::VioRunOptions run_options;

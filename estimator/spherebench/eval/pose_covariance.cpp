@@ -23,7 +23,8 @@ std::vector<PoseCovariance> read_pose_covariance_csv(const std::filesystem::path
     table.expect_fields(22, kColumns);
     PoseCovariance row;
     row.t_ns = table.timestamp_ns(0);
-    table.check_increasing(row.t_ns);
+    // Written with the estimate, one row per pose: a repeat is a broken file.
+    table.admit(row.t_ns, RepeatedStamps::refuse);
     std::size_t field = 1;
     for (int r = 0; r < 6; ++r) {
       for (int c = r; c < 6; ++c) {

@@ -34,7 +34,7 @@ Transform make_pose(const TextTableReader& table, const Vec3& p, const Eigen::Qu
   return T;
 }
 
-std::vector<StampedPose> read_rows(const std::filesystem::path& file, FieldSeparator separator) {
+TrajectoryRead read_rows(const std::filesystem::path& file, FieldSeparator separator, RepeatedStamps repeats) {
   TextTableReader table(file, kExpected);
   std::vector<StampedPose> out;
   const bool tum = separator == FieldSeparator::whitespace;
@@ -42,7 +42,6 @@ std::vector<StampedPose> read_rows(const std::filesystem::path& file, FieldSepar
     table.expect_fields(8, tum ? kTumColumns : kMocapColumns);
     StampedPose pose;
     pose.t_ns = tum ? table.timestamp_s(0) : table.timestamp_ns(0);
-    table.check_increasing(pose.t_ns);
     const Vec3 p = table.vec3(1);
     if (tum) {
       const Eigen::Quaterniond q(table.number(7), table.number(4), table.number(5), table.number(6));
@@ -51,13 +50,18 @@ std::vector<StampedPose> read_rows(const std::filesystem::path& file, FieldSepar
       const Eigen::Quaterniond q(table.number(4), table.number(5), table.number(6), table.number(7));
       pose.T_world_body = make_pose(table, p, q, "5-8 (q_w, q_x, q_y, q_z)");
     }
-    out.push_back(pose);
+    // Ordered after the fields are validated, so that a skipped repeat is a well-formed row too.
+    if (table.admit(pose.t_ns, repeats)) out.push_back(pose);
   }
   if (out.empty()) {
     throw InputError(file.string() + ": no poses (expected " + (tum ? kTumColumns : kMocapColumns) +
                      " rows after the comments)");
   }
-  return out;
+  TrajectoryRead read;
+  read.poses = std::move(out);
+  read.format = tum ? TrajectoryFormat::tum : TrajectoryFormat::tumvi_mocap;
+  read.report = table.report();
+  return read;
 }
 
 std::filesystem::path resolve_trajectory_file(const std::filesystem::path& path) {
@@ -83,7 +87,7 @@ std::string_view to_string(TrajectoryFormat format) {
   return "unknown";
 }
 
-std::vector<StampedPose> read_trajectory(const std::filesystem::path& path, TrajectoryFormat* format) {
+TrajectoryRead read_trajectory(const std::filesystem::path& path, RepeatedStamps repeats) {
   const std::filesystem::path file = resolve_trajectory_file(path);
   TrajectoryFormat detected = TrajectoryFormat::tum;
   {
@@ -102,22 +106,22 @@ std::vector<StampedPose> read_trajectory(const std::filesystem::path& path, Traj
       }
     }
   }
-  if (format) *format = detected;
-  std::vector<StampedPose> out;
-  switch (detected) {
-    case TrajectoryFormat::euroc_ground_truth:
-      for (const GroundTruthState& s : read_ground_truth_csv(file)) {
-        StampedPose pose;
-        pose.t_ns = s.t_ns;
-        pose.T_world_body.linear() = s.q_world_body.normalized().toRotationMatrix();
-        pose.T_world_body.translation() = s.p_world;
-        out.push_back(pose);
-      }
-      return out;
-    case TrajectoryFormat::tumvi_mocap: return read_rows(file, FieldSeparator::comma);
-    case TrajectoryFormat::tum: return read_rows(file, FieldSeparator::whitespace);
+  if (detected == TrajectoryFormat::euroc_ground_truth) {
+    const ReadRows<GroundTruthState> gt = read_ground_truth_csv(file, repeats);
+    TrajectoryRead read;
+    read.format = detected;
+    read.report = gt.report;
+    for (const GroundTruthState& s : gt.rows) {
+      StampedPose pose;
+      pose.t_ns = s.t_ns;
+      pose.T_world_body.linear() = s.q_world_body.normalized().toRotationMatrix();
+      pose.T_world_body.translation() = s.p_world;
+      read.poses.push_back(pose);
+    }
+    return read;
   }
-  return out;
+  return read_rows(file, detected == TrajectoryFormat::tum ? FieldSeparator::whitespace : FieldSeparator::comma,
+                   repeats);
 }
 
 void write_tum_trajectory(const std::filesystem::path& file, const std::vector<StampedPose>& poses) {

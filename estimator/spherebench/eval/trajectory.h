@@ -8,9 +8,14 @@
 //   TUM trajectory text  8 space-separated columns t[s] x y z qx qy qz qw, '#' comments
 // read_trajectory takes a file or a dataset folder (DIR/mav0 or mav0 itself: the ground truth if
 // present, else the mocap file) and tells the format apart by the first data row: commas and 17
-// or 8 fields, or whitespace and 8 fields. Timestamps strictly increase, quaternions have a norm
-// within 1e-3 of 1 (normalised on reading), positions are finite; anything else, and a file
-// without poses, is an InputError "<file>: line N: <what was expected>".
+// or 8 fields, or whitespace and 8 fields. Timestamps increase, quaternions have a norm within
+// 1e-3 of 1 (normalised on reading), positions are finite; anything else, and a file without
+// poses, is an InputError "<file>: line N: <what was expected>". A row repeating the previous kept
+// timestamp (TUM RGB-D ground truth has such rows, with another pose; so has an estimate exported
+// in rounded float seconds) is skipped and counted in the returned report — the FIRST row of each
+// timestamp is kept, which is also the pose evo associates with that timestamp — or, under
+// RepeatedStamps::refuse, is an error naming both lines (read_report.h). A decreasing timestamp
+// is always an error.
 //
 // write_tum_trajectory prints the timestamp as exact decimal seconds from the integer nanoseconds
 // and every other number shortest-round-trip, so times and positions read back bit for bit and
@@ -22,6 +27,7 @@
 #include <vector>
 
 #include "spherebench/core/common/types.h"
+#include "spherebench/core/io/read_report.h"
 
 namespace sb::eval {
 
@@ -33,8 +39,13 @@ struct StampedPose {
 enum class TrajectoryFormat { euroc_ground_truth, tumvi_mocap, tum };
 std::string_view to_string(TrajectoryFormat format);
 
-// `format`, when given, receives the detected format.
-std::vector<StampedPose> read_trajectory(const std::filesystem::path& path, TrajectoryFormat* format = nullptr);
+struct TrajectoryRead {
+  std::vector<StampedPose> poses;
+  TrajectoryFormat format = TrajectoryFormat::tum;  // as detected
+  ReadReport report;                                // report.file: the file read (a folder resolved)
+};
+
+TrajectoryRead read_trajectory(const std::filesystem::path& path, RepeatedStamps repeats = RepeatedStamps::skip);
 
 void write_tum_trajectory(const std::filesystem::path& file, const std::vector<StampedPose>& poses);
 

@@ -22,14 +22,13 @@ void require_rows(const TextTableReader& table, std::size_t rows, const char* wh
 
 }  // namespace
 
-std::vector<GroundTruthState> read_ground_truth_csv(const std::filesystem::path& file) {
+ReadRows<GroundTruthState> read_ground_truth_csv(const std::filesystem::path& file, RepeatedStamps repeats) {
   TextTableReader csv(file, "an EuRoC state_groundtruth_estimate0/data.csv with 17 columns");
   std::vector<GroundTruthState> out;
   while (csv.next(FieldSeparator::comma)) {
     csv.expect_fields(17, kGtColumns);
     GroundTruthState s;
     s.t_ns = csv.timestamp_ns(0);
-    csv.check_increasing(s.t_ns);
     s.p_world = csv.vec3(1);
     s.q_world_body = Eigen::Quaterniond(csv.number(4), csv.number(5), csv.number(6), csv.number(7));
     const double norm = s.q_world_body.norm();
@@ -42,33 +41,26 @@ std::vector<GroundTruthState> read_ground_truth_csv(const std::filesystem::path&
     s.v_world = csv.vec3(8);
     s.gyro_bias = csv.vec3(11);
     s.accel_bias = csv.vec3(14);
-    out.push_back(s);
+    // Ordered after the fields are validated, so that a skipped repeat is a well-formed row too.
+    if (csv.admit(s.t_ns, repeats)) out.push_back(s);
   }
   require_rows(csv, out.size(), "17-column ground-truth rows after the header");
-  return out;
+  return {std::move(out), csv.report()};
 }
 
-std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file, long* duplicates_skipped) {
+ReadRows<ImuSample> read_imu_csv(const std::filesystem::path& file, RepeatedStamps repeats) {
   TextTableReader csv(file, "an EuRoC imu0/data.csv with 7 columns, gyro first");
   std::vector<ImuSample> out;
-  if (duplicates_skipped) *duplicates_skipped = 0;
   while (csv.next(FieldSeparator::comma)) {
     csv.expect_fields(7, kImuColumns);
     ImuSample s;
     s.t_ns = csv.timestamp_ns(0);
-    if (duplicates_skipped && !out.empty() && s.t_ns == out.back().t_ns) {
-      csv.vec3(1);  // still validated
-      csv.vec3(4);
-      ++*duplicates_skipped;
-      continue;
-    }
-    csv.check_increasing(s.t_ns);
     s.gyro_radps = csv.vec3(1);
     s.accel_mps2 = csv.vec3(4);
-    out.push_back(s);
+    if (csv.admit(s.t_ns, repeats)) out.push_back(s);
   }
   require_rows(csv, out.size(), "7-column IMU rows after the header");
-  return out;
+  return {std::move(out), csv.report()};
 }
 
 std::vector<TrackObservation> read_tracks_csv(const std::filesystem::path& file) {

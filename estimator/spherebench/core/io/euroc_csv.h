@@ -12,7 +12,9 @@
 // are rejected). Numbers are parsed exactly (number_text.h), so a value printed shortest or with
 // %.17g reads back bit for bit. Any violation is an InputError "<file>: line N: <what was expected>".
 //
-// Order: ground-truth and IMU timestamps strictly increase (a repeat is an error); track rows are
+// Order: ground-truth and IMU timestamps increase; a row repeating the previous kept timestamp is
+// skipped and counted in the returned ReadReport (the first row of each timestamp is kept; its
+// repeats are still validated), or an error under RepeatedStamps::refuse (read_report.h); track rows are
 // grouped by frame, timestamps non-decreasing, and an id appears at most once per frame and camera;
 // landmark ids are unique. The quaternion is stored as read (not renormalised), but its norm must
 // be within 1e-3 of 1 (EuRoC prints 6 digits: |‖q‖ − 1| < 1e-6 there).
@@ -24,13 +26,13 @@
 #include <vector>
 
 #include "spherebench/core/common/measurements.h"
+#include "spherebench/core/io/read_report.h"
 
 namespace sb {
 
-std::vector<GroundTruthState> read_ground_truth_csv(const std::filesystem::path& file);
-// With `duplicates_skipped`, a row repeating the previous timestamp is skipped (the first one is
-// kept) and counted instead of being an error; its fields are still validated.
-std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file, long* duplicates_skipped = nullptr);
+ReadRows<GroundTruthState> read_ground_truth_csv(const std::filesystem::path& file,
+                                                 RepeatedStamps repeats = RepeatedStamps::skip);
+ReadRows<ImuSample> read_imu_csv(const std::filesystem::path& file, RepeatedStamps repeats = RepeatedStamps::skip);
 std::vector<TrackObservation> read_tracks_csv(const std::filesystem::path& file);
 std::vector<Landmark> read_landmarks_csv(const std::filesystem::path& file);
 

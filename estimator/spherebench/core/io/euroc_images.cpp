@@ -30,7 +30,7 @@ std::string depth_name(int depth) {
 
 }  // namespace
 
-EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir)
+EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir, RepeatedStamps repeats)
     : csv_(camera_dir / "data.csv") {
   TextTableReader csv(csv_, "the image list of an EuRoC/ASL camera folder: '#timestamp [ns],filename' rows");
   const std::filesystem::path data_dir = camera_dir / "data";
@@ -40,7 +40,7 @@ EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir)
     const TimeNs t = csv.timestamp_ns(0);
     const std::string_view name = csv.field(1);
     if (name.empty()) csv.fail("expected a non-empty image filename after the timestamp");
-    csv.check_increasing(t);
+    if (!csv.admit(t, repeats)) continue;
     ++rows_listed_;
     std::filesystem::path file = data_dir / std::string(name);
     if (!std::filesystem::is_regular_file(file, ec)) {
@@ -50,12 +50,14 @@ EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir)
     }
     entries_.push_back(EurocImageEntry{t, std::move(file), csv.line()});
   }
+  report_ = csv.report();
+  for (std::string& w : read_warnings(report_)) warnings_.push_back(std::move(w));
   if (rows_listed_ == 0) {
     throw InputError(csv_.string() + ": no image rows (expected 't_ns,filename' rows after the header)");
   }
 }
 
-EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig) {
+EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig, RepeatedStamps repeats) {
   if (rig.cameras.empty()) throw InputError(dataset.string() + ": the rig has no cameras");
   const std::filesystem::path mav0 = resolve_mav0(dataset);
   const std::size_t n = rig.cameras.size();
@@ -66,7 +68,7 @@ EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig) {
       throw InputError(dir.string() + ": camera folder not found (the rig has " + std::to_string(n) +
                        " cameras, expected mav0/cam0 … mav0/cam" + std::to_string(n - 1) + ")");
     }
-    streams_.emplace_back(dir);
+    streams_.emplace_back(dir, repeats);
     cameras_.push_back(CameraInfo{label, rig.cameras[k].camera.width_px(),
                                   rig.cameras[k].camera.height_px(), false});
     const auto& w = streams_.back().warnings();

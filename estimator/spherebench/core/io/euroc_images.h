@@ -3,7 +3,9 @@
 // data.csv: lines starting with '#' are headers/comments (EuRoC: "#timestamp [ns],filename"),
 // blank lines are ignored, CRLF line ends and spaces around fields are tolerated. Every other line
 // must be "t_ns,filename": exactly two fields, t_ns a non-negative integer (int64 ns), a non-empty
-// filename (relative to camK/data/). Timestamps must be strictly increasing. Any violation is an
+// filename (relative to camK/data/). Timestamps must increase; a row repeating the previous
+// timestamp is skipped (the first row of each timestamp kept), counted in report() and summarised
+// in one warning, or is an error under RepeatedStamps::refuse (read_report.h). Any violation is an
 // InputError "<data.csv>: line N: <what was expected>". A row whose image file does not exist is
 // skipped and recorded as a warning (real recordings have such gaps: the EuRoC V1_01 slice lists
 // 4 cam1 rows without a file); warnings are collected for the caller to print, never logged.
@@ -31,6 +33,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "spherebench/core/common/types.h"
+#include "spherebench/core/io/read_report.h"
 #include "spherebench/core/rig/rig.h"
 
 namespace sb {
@@ -45,21 +48,27 @@ struct EurocImageEntry {
 class EurocCameraStream {
  public:
   // `camera_dir` is mav0/camK. Throws InputError on a missing or malformed data.csv.
-  explicit EurocCameraStream(const std::filesystem::path& camera_dir);
+  explicit EurocCameraStream(const std::filesystem::path& camera_dir,
+                             RepeatedStamps repeats = RepeatedStamps::skip);
 
   const std::filesystem::path& csv_file() const { return csv_; }
   // The rows whose image exists, in file (= time) order.
   const std::vector<EurocImageEntry>& entries() const { return entries_; }
-  // Rows listed in data.csv (including those skipped for a missing file).
+  // Rows of data.csv with their own timestamp (including those skipped for a missing file, not the
+  // repeats of a timestamp).
   std::size_t rows_listed() const { return rows_listed_; }
   std::size_t missing_files() const { return rows_listed_ - entries_.size(); }
-  // One message per skipped row, naming data.csv, the line and the missing file.
+  // The rows skipped for a repeated timestamp.
+  const ReadReport& report() const { return report_; }
+  // One message per row skipped for a missing file, naming data.csv, the line and the file, then
+  // one summarising the repeated timestamps (when there are any).
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   std::filesystem::path csv_;
   std::vector<EurocImageEntry> entries_;
   std::size_t rows_listed_ = 0;
+  ReadReport report_;
   std::vector<std::string> warnings_;
 };
 
@@ -69,8 +78,8 @@ class EurocFrames {
   // Reads mav0/cam0 … mav0/cam{N-1}/data.csv, N = rig.cameras.size(); the rig gives the expected
   // image sizes. `dataset` may be the folder holding mav0/ or mav0/ itself. Throws InputError when
   // a camera folder or data.csv is missing or malformed, or when no timestamp is common to all
-  // cameras.
-  EurocFrames(const std::filesystem::path& dataset, const Rig& rig);
+  // cameras. `repeats` applies to every camera's data.csv.
+  EurocFrames(const std::filesystem::path& dataset, const Rig& rig, RepeatedStamps repeats = RepeatedStamps::skip);
 
   int num_cameras() const { return static_cast<int>(streams_.size()); }
   std::size_t size() const { return t_ns_.size(); }
@@ -93,8 +102,8 @@ class EurocFrames {
   const EurocCameraStream& stream(int cam) const { return streams_.at(cam); }
   // Rows of camera `cam` (with an existing file) whose timestamp is not in every camera.
   std::size_t unmatched(int cam) const { return unmatched_.at(cam); }
-  // Everything worth telling the user, in order: missing files, unmatched timestamps, colour
-  // images converted to gray (added by load()).
+  // Everything worth telling the user, in order: per camera the missing files and the repeated
+  // timestamps, then unmatched timestamps, colour images converted to gray (added by load()).
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:

@@ -23,6 +23,7 @@ constexpr TimeNs kNsPerS = 1000000000;
 }  // namespace
 
 TextTableReader::TextTableReader(const std::filesystem::path& file, std::string_view expected) : file_(file) {
+  report_.file = file;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
     std::string msg = file.string();
@@ -126,6 +127,13 @@ double TextTableReader::number(std::size_t i) const {
   return *v;
 }
 
+double TextTableReader::number_or_nonfinite(std::size_t i) const {
+  const std::string_view f = fields_[i];
+  const std::optional<double> v = parse_double(f);
+  if (!v) fail(column(i) + "expected a number, got '" + std::string(f) + "'");
+  return *v;
+}
+
 int TextTableReader::integer(std::size_t i, std::string_view what) const {
   const std::string_view f = fields_[i];
   const std::optional<int> v = parse_integer<int>(f);
@@ -137,16 +145,39 @@ void TextTableReader::fail(const std::string& what) const {
   throw InputError(file_.string() + ": line " + std::to_string(line_) + ": " + what);
 }
 
-void TextTableReader::check_increasing(TimeNs t) {
-  if (have_last_ && t <= last_t_) {
+bool TextTableReader::admit(TimeNs t, RepeatedStamps repeats, std::optional<std::size_t> nonfinite_field) {
+  auto out_of_order = [&](const char* relation, TimeNs other, int other_line) {
     std::ostringstream os;
-    os << "timestamp " << t << " ns" << (t == last_t_ ? " repeats" : " is less than") << " timestamp "
-       << last_t_ << " ns at line " << last_line_ << " (expected strictly increasing timestamps)";
+    os << "timestamp " << t << " ns " << relation << " timestamp " << other << " ns at line " << other_line
+       << " (expected strictly increasing timestamps)";
     fail(os.str());
+  };
+  if (have_seen_ && t < last_seen_t_) out_of_order("is less than", last_seen_t_, last_seen_line_);
+  if (repeats == RepeatedStamps::refuse && have_seen_ && t == last_seen_t_) {
+    out_of_order("repeats", last_seen_t_, last_seen_line_);
   }
-  have_last_ = true;
-  last_t_ = t;
-  last_line_ = line_;
+  if (have_kept_ && t == last_kept_t_) {
+    if (report_.repeated_stamps_skipped++ == 0) {
+      report_.first_repeated_line = line_;
+      report_.first_repeated_kept_line = last_kept_line_;
+    }
+    return false;
+  }
+  have_seen_ = true;
+  last_seen_t_ = t;
+  last_seen_line_ = line_;
+  if (nonfinite_field) {
+    if (report_.nonfinite_rows_skipped++ == 0) {
+      report_.first_nonfinite_line = line_;
+      report_.first_nonfinite_field = column(*nonfinite_field) + "'" + std::string(fields_[*nonfinite_field]) + "'";
+    }
+    return false;
+  }
+  have_kept_ = true;
+  last_kept_t_ = t;
+  last_kept_line_ = line_;
+  ++report_.rows_kept;
+  return true;
 }
 
 }  // namespace sb

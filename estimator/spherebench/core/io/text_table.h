@@ -7,16 +7,22 @@
 // failure is an InputError "<file>: line N: <what was expected>". Rows are split either at commas
 // (CSV) or at runs of spaces and tabs (TUM text). The number formatters of the tables SphereBench
 // writes are in number_text.h, included here.
+//
+// Timestamp order (admit): a decreasing timestamp is an error naming both lines; a repeated one is
+// skipped and counted (the first row of each timestamp kept) or, under RepeatedStamps::refuse, an
+// error naming both lines; see read_report.h.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "spherebench/core/common/types.h"
 #include "spherebench/core/io/number_text.h"
+#include "spherebench/core/io/read_report.h"
 
 namespace sb {
 
@@ -46,6 +52,8 @@ class TextTableReader {
   TimeNs timestamp_s(std::size_t i) const;
   // A finite number.
   double number(std::size_t i) const;
+  // A number, NaN and inf included (for readers that skip such rows rather than refuse them).
+  double number_or_nonfinite(std::size_t i) const;
   // An int; `what` names it in the message ("expected an integer <what>").
   int integer(std::size_t i, std::string_view what) const;
   Vec3 vec3(std::size_t first) const { return Vec3(number(first), number(first + 1), number(first + 2)); }
@@ -53,8 +61,14 @@ class TextTableReader {
   int line() const { return line_; }
   const std::filesystem::path& file() const { return file_; }
   [[noreturn]] void fail(const std::string& what) const;
-  // Fails unless t is strictly greater than the previous row's timestamp (when there is one).
-  void check_increasing(TimeNs t);
+  // The order policy for the current row, whose timestamp is t: fails when t is less than the
+  // previous row's; when t equals the last kept row's, skips the row (false; counted in report())
+  // or, under `refuse`, fails — `refuse` also fails on t equal to a skipped row's. Otherwise the
+  // row is kept (true) unless `nonfinite_field` names a field with a non-finite value: then the
+  // row is skipped and counted as such (false).
+  bool admit(TimeNs t, RepeatedStamps repeats, std::optional<std::size_t> nonfinite_field = std::nullopt);
+  // What admit() kept and skipped so far.
+  const ReadReport& report() const { return report_; }
 
  private:
   std::string column(std::size_t i) const { return "column " + std::to_string(i + 1) + ": "; }
@@ -66,9 +80,10 @@ class TextTableReader {
   std::vector<std::string_view> fields_;
   FieldSeparator separator_ = FieldSeparator::comma;
   int line_ = 0;
-  bool have_last_ = false;
-  TimeNs last_t_ = 0;
-  int last_line_ = 0;
+  ReadReport report_;
+  bool have_seen_ = false, have_kept_ = false;
+  TimeNs last_seen_t_ = 0, last_kept_t_ = 0;
+  int last_seen_line_ = 0, last_kept_line_ = 0;
 };
 
 }  // namespace sb

@@ -38,9 +38,12 @@ TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::
   }
   s.rig = load_kalibr_camchain(camchain);
   s.imu_noise = fs::is_regular_file(dir / "imu.yaml") ? load_kalibr_imu(dir / "imu.yaml") : load_euroc_imu(dir);
-  s.imu = read_imu_csv(mav0 / "imu0" / "data.csv", &s.imu_duplicates_skipped);
-  const fs::path gt_file = mav0 / "state_groundtruth_estimate0" / "data.csv";
-  s.ground_truth = read_ground_truth_csv(gt_file);
+  ReadRows<ImuSample> imu = read_imu_csv(mav0 / "imu0" / "data.csv");
+  s.imu = std::move(imu.rows);
+  s.imu_report = std::move(imu.report);
+  ReadRows<GroundTruthState> gt = read_ground_truth_csv(mav0 / "state_groundtruth_estimate0" / "data.csv");
+  s.ground_truth = std::move(gt.rows);
+  s.ground_truth_report = std::move(gt.report);
   std::map<TimeNs, TruthFeatureFrame> frames;
   for (std::size_t k = 0; k < s.rig.cameras.size(); ++k) {
     const RigCamera& c = s.rig.cameras[k];
@@ -162,7 +165,7 @@ VioRunResult run_truth_features(const TruthFeatureSequence& seq, const std::vect
     if (progress) progress(i + 1, frames.size());
   }
   out.stats = filter.stats();
-  out.stats.propagation.duplicates_skipped += seq.imu_duplicates_skipped;
+  out.stats.propagation.duplicates_skipped += seq.imu_report.repeated_stamps_skipped;
   return out;
 }
 
