@@ -9,6 +9,7 @@ function(sb_add_test name)
   target_compile_definitions(${name} PRIVATE
     SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
     SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}"
+    SPHEREBENCH_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SPHEREBENCH_BIN="$<TARGET_FILE:spherebench>")
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main sb_warnings sb_sanitize)
   set(env "")

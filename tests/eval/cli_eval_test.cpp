@@ -96,8 +96,8 @@ TEST(CliEval, HelpDescribesEveryOption) {
   const RunResult r = run_eval("--help");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   for (const char* s : {"usage: spherebench eval", "--gt PATH", "--est PATH", "-o OUTDIR", "--align", "posyaw",
-                        "--max-dt", "--rpe-lengths", "--covariance", "eval.yaml", "errors.csv", "aligned_trajectory.tum",
-                        "nees.png"}) {
+                        "--max-dt", "--rpe-lengths", "--covariance", "--strict", "eval.yaml", "errors.csv",
+                        "aligned_trajectory.tum", "nees.png"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
   }
 }
@@ -310,6 +310,146 @@ TEST(CliEval, RealEurocRecomputedTruthAgainstOriginalAslTruth) {
               "se3 %.4f m / %.3f deg\n",
               none["poses"]["matched"].as<int>(), ate_none, none["ate"]["rotation_deg"]["rmse"].as<double>(), ate_se3,
               se3["ate"]["rotation_deg"]["rmse"].as<double>());
+}
+
+
+// ---- repeated timestamps, against evo ----
+//
+// tests/eval/data (README.md there): a real TUM RGB-D fr2_desk ground-truth excerpt that lists
+// 1311868229.5760 twice with two poses (lines 104 and 105), and a float-seconds estimate of EuRoC
+// V1_01 whose 6-decimal stamps repeat three times (first at line 503, repeating line 502). The
+// expected ATE figures are what evo_ape computes for these files (-a, i.e. SE(3) Umeyama; max_diff
+// 0.01 s), from the independent oracle tests/eval/data/evo_reference.py. Regenerate them with
+// (one command each, from the source root):
+//   /usr/bin/python3 tests/eval/data/evo_reference.py --ref tests/eval/data/fr2_desk_groundtruth_excerpt.txt
+//       --est tests/eval/data/fr2_desk_estimate.txt --align se3
+//   /usr/bin/python3 tests/eval/data/evo_reference.py --ref-format euroc
+//       --ref ../shared/data/euroc_v101_micro/mav0/state_groundtruth_estimate0/data.csv
+//       --est tests/eval/data/euroc_v101_float_seconds_estimate.txt --align se3
+// Both compute the same closed form from the same decimal inputs in double precision; they differ
+// in summation order and SVD routine (Eigen vs LAPACK), measured at ≤ 1e-13 relative. 1e-12
+// relative leaves that margin and is far below the effect of matching the other row of a repeat
+// (≈ 1e-4 relative here).
+constexpr double kEvoRelTol = 1e-12;
+
+fs::path eval_data() { return test::tests_dir() / "eval" / "data"; }
+
+struct EvoApe {
+  int matched;
+  double rmse, mean, median, max;
+};
+
+void expect_evo_ate(const YAML::Node& y, const EvoApe& evo) {
+  EXPECT_EQ(y["poses"]["matched"].as<int>(), evo.matched);
+  const YAML::Node ate = y["ate"]["translation_m"];
+  EXPECT_NEAR(ate["rmse"].as<double>(), evo.rmse, kEvoRelTol * evo.rmse);
+  EXPECT_NEAR(ate["mean"].as<double>(), evo.mean, kEvoRelTol * evo.mean);
+  EXPECT_NEAR(ate["median"].as<double>(), evo.median, kEvoRelTol * evo.median);
+  EXPECT_NEAR(ate["max"].as<double>(), evo.max, kEvoRelTol * evo.max);
+}
+
+// Lines of `text` containing `needle`.
+std::vector<std::string> lines_with(const std::string& text, const std::string& needle) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(needle) != std::string::npos) out.push_back(line);
+  }
+  return out;
+}
+
+const std::string kFr2Args = " --align se3 --max-dt 0.01";
+
+std::string fr2_args(const fs::path& out) {
+  return "--gt " + (eval_data() / "fr2_desk_groundtruth_excerpt.txt").string() + " --est " +
+         (eval_data() / "fr2_desk_estimate.txt").string() + kFr2Args + " -o " + out.string();
+}
+
+std::string euroc_float_args(const fs::path& out) {
+  return "--gt " + (test::shared_dir() / "data" / "euroc_v101_micro").string() + " --est " +
+         (eval_data() / "euroc_v101_float_seconds_estimate.txt").string() + kFr2Args + " -o " + out.string();
+}
+
+TEST(CliEvalRepeatedStamps, TumRgbdGroundTruthRepeatGivesEvosAte) {
+  const fs::path out = test::temp_path("out");
+  const RunResult r = run_eval(fr2_args(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string());
+  EXPECT_EQ(y["poses"]["gt"].as<int>(), 237);  // 238 rows, the repeat skipped
+  EXPECT_EQ(y["poses"]["est"].as<int>(), 24);
+  // evo_reference.py: 24 of 24 matched, the estimate at 1311868229.576633 to the FIRST row of
+  // 1311868229.5760 (truth row 100, 0-based).
+  expect_evo_ate(y, {24, 0.001202294179933761, 0.0011629805033591045, 0.0011813226392816624, 0.00172492277812197});
+}
+
+TEST(CliEvalRepeatedStamps, FloatSecondsEurocEstimateRepeatGivesEvosAte) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const fs::path out = test::temp_path("out");
+  const RunResult r = run_eval(euroc_float_args(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string());
+  EXPECT_EQ(y["poses"]["gt"].as<int>(), 2895);
+  EXPECT_EQ(y["poses"]["est"].as<int>(), 2895);  // 2898 rows, three repeats skipped
+  // evo_reference.py: the estimate (2898 rows) is the longer trajectory, so evo matches each truth
+  // pose to its nearest estimate row, the FIRST of a repeated stamp: 2895 pairs.
+  expect_evo_ate(y, {2895, 0.003674762956180918, 0.0035794307917685676, 0.003771097149318455, 0.005074170253275369});
+}
+
+TEST(CliEvalRepeatedStamps, OneWarningPerFileWithTheCountAndTheFirstLine) {
+  const fs::path out = test::temp_path("out");
+  const RunResult r = run_eval(fr2_args(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto warnings = lines_with(r.err, "warning:");
+  ASSERT_EQ(warnings.size(), 1u) << r.err;
+  EXPECT_EQ(warnings[0], "spherebench eval: warning: " + (eval_data() / "fr2_desk_groundtruth_excerpt.txt").string() +
+                             ": 1 row with a repeated timestamp skipped (the first at line 105 repeats line 104; the "
+                             "first row of each timestamp is kept) (--strict refuses such files)");
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const RunResult e = run_eval(euroc_float_args(test::temp_path("out_euroc")));
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto euroc_warnings = lines_with(e.err, "warning:");
+  ASSERT_EQ(euroc_warnings.size(), 1u) << e.err;
+  EXPECT_NE(euroc_warnings[0].find("euroc_v101_float_seconds_estimate.txt: 3 rows with a repeated timestamp skipped "
+                                   "(the first at line 503 repeats line 502;"),
+            std::string::npos)
+      << euroc_warnings[0];
+}
+
+TEST(CliEvalRepeatedStamps, EvalYamlRecordsTheSkippedRowsPerInput) {
+  const fs::path out = test::temp_path("out");
+  ASSERT_EQ(run_eval(fr2_args(out)).exit_code, 0);
+  const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string())["repeated_timestamps"];
+  EXPECT_EQ(y["policy"].as<std::string>(), "skip");
+  EXPECT_EQ(y["gt"]["skipped"].as<int>(), 1);
+  EXPECT_EQ(y["gt"]["first_line"].as<int>(), 105);
+  EXPECT_EQ(y["est"]["skipped"].as<int>(), 0);
+  EXPECT_TRUE(y["est"]["first_line"].IsNull());
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const fs::path out_euroc = test::temp_path("out_euroc");
+  ASSERT_EQ(run_eval(euroc_float_args(out_euroc)).exit_code, 0);
+  const YAML::Node e = YAML::LoadFile((out_euroc / "eval.yaml").string())["repeated_timestamps"];
+  EXPECT_EQ(e["gt"]["skipped"].as<int>(), 0);
+  EXPECT_EQ(e["est"]["skipped"].as<int>(), 3);
+  EXPECT_EQ(e["est"]["first_line"].as<int>(), 503);
+}
+
+TEST(CliEvalRepeatedStamps, StrictRefusesARepeatNamingFileAndLines) {
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);  // a leftover of an earlier run would hide a written eval.yaml
+  const RunResult r = run_eval(fr2_args(out) + " --strict");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("spherebench eval: error: " + (eval_data() / "fr2_desk_groundtruth_excerpt.txt").string() +
+                       ": line 105: timestamp 1311868229576000000 ns repeats timestamp 1311868229576000000 ns at "
+                       "line 104 (expected strictly increasing timestamps)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "eval.yaml"));
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const RunResult e = run_eval(euroc_float_args(test::temp_path("out_euroc")) + " --strict");
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("euroc_v101_float_seconds_estimate.txt: line 503: timestamp 1403715298262143000 ns repeats"),
+            std::string::npos)
+      << e.err;
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: spherebench eval --gt PATH --est PATH -o OUTDIR [--align se3|sim3|posyaw|none]\n"
-    "                        [--max-dt S] [--rpe-lengths L1,L2,...] [--covariance FILE]\n"
+    "                        [--max-dt S] [--rpe-lengths L1,L2,...] [--covariance FILE] [--strict]\n"
     "\n"
     "Compares an estimated trajectory with ground truth: associates poses by time, aligns the\n"
     "estimate to the truth, and reports the absolute trajectory error (ATE), the relative pose\n"
@@ -42,6 +42,9 @@ constexpr const char* kUsage =
     "  --covariance FILE pose_covariance.csv written with the estimate: t_ns and the 21\n"
     "                    upper-triangle entries of the 6x6 covariance of [dtheta_body, dp_world];\n"
     "                    enables the NEES (orientation 3 DoF, position 3 DoF, pose 6 DoF)\n"
+    "  --strict          refuse a trajectory with a repeated timestamp (an error naming the line).\n"
+    "                    By default the first row of each timestamp is kept, the others are\n"
+    "                    skipped, counted in eval.yaml and reported in one warning per file\n"
     "\n"
     "Errors: dtheta = Log(R_est^T R_true) (body frame), dp = p_true - p_est (world frame).\n"
     "Writes to OUTDIR:\n"
@@ -107,6 +110,8 @@ int run_eval(const std::vector<std::string>& args, Streams io) {
       inputs.options.rpe_lengths_m = parse_lengths(value("--rpe-lengths"));
     } else if (a == "--covariance") {
       inputs.covariance_path = value("--covariance");
+    } else if (a == "--strict") {
+      inputs.repeats = RepeatedStamps::refuse;
     } else if (!a.empty() && a[0] == '-') {
       throw InputError("unknown option '" + a + "' (see spherebench eval --help)");
     } else {
@@ -117,10 +122,17 @@ int run_eval(const std::vector<std::string>& args, Streams io) {
     io.err << kUsage;
     throw InputError("eval needs --gt PATH, --est PATH and -o OUTDIR");
   }
-  const eval::TrajectoryRead gt_read = eval::read_trajectory(inputs.gt_path);
-  const eval::TrajectoryRead est_read = eval::read_trajectory(inputs.est_path);
+  const eval::TrajectoryRead gt_read = eval::read_trajectory(inputs.gt_path, inputs.repeats);
+  const eval::TrajectoryRead est_read = eval::read_trajectory(inputs.est_path, inputs.repeats);
   inputs.gt_format = gt_read.format;
   inputs.est_format = est_read.format;
+  inputs.gt_read = gt_read.report;
+  inputs.est_read = est_read.report;
+  for (const ReadReport* r : {&gt_read.report, &est_read.report}) {
+    for (const std::string& w : read_warnings(*r)) {
+      io.err << "spherebench eval: warning: " << w << " (--strict refuses such files)\n";
+    }
+  }
   const std::vector<eval::StampedPose>& gt = gt_read.poses;
   const std::vector<eval::StampedPose>& est = est_read.poses;
   std::optional<std::vector<eval::PoseCovariance>> cov;

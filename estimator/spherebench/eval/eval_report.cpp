@@ -117,6 +117,18 @@ void write_eval_yaml(const std::filesystem::path& file, const EvalInputs& inputs
   y += std::to_string(r.est_poses);
   y += "\n  matched: ";
   y += std::to_string(r.pairs.size());
+  y += "\nrepeated_timestamps:  # rows skipped: the first row of each timestamp is kept\n  policy: ";
+  y += inputs.repeats == RepeatedStamps::skip ? "skip" : "refuse";
+  for (const auto& [name, read] : {std::pair<const char*, const ReadReport*>{"gt", &inputs.gt_read},
+                                   std::pair<const char*, const ReadReport*>{"est", &inputs.est_read}}) {
+    y += "\n  ";
+    y += name;
+    y += ": {skipped: ";
+    y += std::to_string(read->repeated_stamps_skipped);
+    y += ", first_line: ";
+    y += read->repeated_stamps_skipped > 0 ? std::to_string(read->first_repeated_line) : std::string("null");
+    y += "}";
+  }
   y += "\nassociation:\n  max_dt_s: ";
   y += num(inputs.options.max_dt_s);
   y += "\nalignment:\n  mode: ";

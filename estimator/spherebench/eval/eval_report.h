@@ -1,5 +1,6 @@
 // Writing an evaluation (evaluation.h) for people and for scripts:
-//   eval.yaml                 every figure, machine-readable (doubles shortest-round-trip, NaN as .nan)
+//   eval.yaml                 every figure, machine-readable (doubles shortest-round-trip, NaN as .nan),
+//                             and per input the rows skipped for a repeated timestamp
 //   errors.csv                per matched pose: t_ns, translation error [m], rotation error [deg],
 //                             and with covariances the orientation, position and pose NEES
 //   aligned_trajectory.tum    every estimate pose, aligned into the truth frame (TUM text)
@@ -17,11 +18,13 @@
 
 namespace sb::eval {
 
-// Where the inputs came from, echoed in eval.yaml.
+// Where the inputs came from and what their readers skipped, echoed in eval.yaml.
 struct EvalInputs {
   std::string gt_path, est_path, covariance_path;  // covariance_path empty: none
   TrajectoryFormat gt_format = TrajectoryFormat::tum;
   TrajectoryFormat est_format = TrajectoryFormat::tum;
+  RepeatedStamps repeats = RepeatedStamps::skip;  // how the trajectories were read
+  ReadReport gt_read, est_read;                   // rows their readers skipped
   EvalOptions options;
 };
 
