@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "spherebench/core/io/euroc_csv.h"
 #include "rig/rig_test_util.h"
@@ -63,6 +67,65 @@ TEST(EurocCsv, RealEurocImu) {
   EXPECT_EQ(imu[0].accel_mps2, Vec3(9.0874956666666655, 0.13075533333333333, -3.6938381666666662));
   // At rest the specific force is about g.
   EXPECT_NEAR(imu[0].accel_mps2.norm(), 9.81, 0.2);
+}
+
+// The real EuRoC V1_01 IMU log (29 120 rows, a header line first) with data row `row` changed by
+// `edit` (given the row's fields), written under `name`; returns the file and the row's line.
+std::pair<std::filesystem::path, int> real_imu_log_with(const std::string& name, std::size_t row,
+                                                        const std::function<void(std::vector<std::string>&)>& edit) {
+  std::istringstream in(test::read_text(euroc_mav0() / "imu0" / "data.csv"));
+  std::string text;
+  int line = 0, edited_line = 0;
+  std::size_t data_row = 0;
+  for (std::string l; std::getline(in, l);) {
+    ++line;
+    if (!l.empty() && l[0] != '#' && data_row++ == row) {
+      std::vector<std::string> fields;
+      std::stringstream ls(l);
+      for (std::string f; std::getline(ls, f, ',');) fields.push_back(f);
+      edit(fields);
+      l.clear();
+      for (std::size_t k = 0; k < fields.size(); ++k) l += (k ? "," : "") + fields[k];
+      edited_line = line;
+    }
+    text += l + "\n";
+  }
+  return {write(name, text), edited_line};
+}
+
+TEST(EurocCsv, RealImuLogWithOneNonFiniteRowLosesOnlyThatRow) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const std::vector<ImuSample> clean = read_imu_csv(euroc_mav0() / "imu0" / "data.csv").rows;
+  const std::size_t row = 12000;
+  const auto [file, line] = real_imu_log_with("imu_nan.csv", row, [](std::vector<std::string>& f) { f[5] = "nan"; });
+  EXPECT_EQ(line, 12002);  // header on line 1
+  const ReadRows<ImuSample> read = read_imu_csv(file);
+  ASSERT_EQ(read.rows.size(), clean.size() - 1);
+  EXPECT_EQ(read.report.nonfinite_rows_skipped, 1);
+  EXPECT_EQ(read.report.first_nonfinite_line, line);
+  EXPECT_EQ(read.report.first_nonfinite_field, "column 6: 'nan'");
+  // Every other sample is read as in the clean log: a 10 ms gap instead of two 5 ms steps.
+  for (std::size_t k = 0; k < read.rows.size(); ++k) {
+    const ImuSample& want = clean[k < row ? k : k + 1];
+    ASSERT_EQ(read.rows[k].t_ns, want.t_ns) << k;
+    ASSERT_EQ(read.rows[k].gyro_radps, want.gyro_radps) << k;
+    ASSERT_EQ(read.rows[k].accel_mps2, want.accel_mps2) << k;
+  }
+  EXPECT_EQ(read.rows[row].t_ns - read.rows[row - 1].t_ns, clean[row + 1].t_ns - clean[row - 1].t_ns);
+}
+
+TEST(EurocCsvErrors, RealImuLogWithOneMalformedRowIsAnErrorNamingFileAndLine) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const auto [text_file, text_line] =
+      real_imu_log_with("imu_text.csv", 20000, [](std::vector<std::string>& f) { f[2] = "0.01x"; });
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_imu_csv(text_file); },
+      {text_file.string() + ": line " + std::to_string(text_line) + ": column 3: expected a number, got '0.01x'"}));
+  const auto [short_file, short_line] =
+      real_imu_log_with("imu_short.csv", 20000, [](std::vector<std::string>& f) { f.pop_back(); });
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_imu_csv(short_file); },
+      {short_file.string() + ": line " + std::to_string(short_line) + ": expected 7 comma-separated fields", "got 6"}));
 }
 
 TEST(EurocCsv, NumbersReadBackBitForBitAndFormattingIsTolerated) {
@@ -176,10 +239,37 @@ TEST(EurocCsvErrors, ASkippedRepeatIsStillValidated) {
                                                   {bad.string() + ": line 3: column 2: expected a number, got 'abc'"}));
 }
 
+TEST(EurocCsv, ImuRowWithANonFiniteReadingIsSkippedAndCounted) {
+  const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n10,0,nan,0,0,0,9.8\n" +
+                                      "15,0,0,0,-inf,0,9.8\n20,1,0,0,0,0,9.8\n");
+  const ReadRows<ImuSample> read = read_imu_csv(i);
+  ASSERT_EQ(read.rows.size(), 2u);
+  EXPECT_EQ(read.rows[0].t_ns, 5);
+  EXPECT_EQ(read.rows[1].t_ns, 20);  // 10 and 15 are a gap
+  EXPECT_EQ(read.report.nonfinite_rows_skipped, 2);
+  EXPECT_EQ(read.report.first_nonfinite_line, 3);
+  EXPECT_EQ(read.report.first_nonfinite_field, "column 3: 'nan'");
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 0);
+  const std::vector<std::string> warnings = read_warnings(read.report);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], i.string() + ": 2 rows with a non-finite reading skipped (the first at line 3, column 3: "
+                                      "'nan'; the stream has a gap there)");
+}
+
+TEST(EurocCsv, ImuRowAfterANonFiniteRowWithItsTimestampIsKept) {
+  // The first row of t = 10 is unusable; the next row of t = 10 is the first usable one.
+  const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n10,inf,0,0,0,0,9.8\n10,2,0,0,0,0,9.8\n");
+  const ReadRows<ImuSample> read = read_imu_csv(i);
+  ASSERT_EQ(read.rows.size(), 2u);
+  EXPECT_EQ(read.rows[1].gyro_radps.x(), 2.0);
+  EXPECT_EQ(read.report.nonfinite_rows_skipped, 1);
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 0);
+  // Strict reading still refuses the repeated timestamp.
+  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i, RepeatedStamps::refuse); },
+                                                  {i.string() + ": line 4: timestamp 10 ns repeats timestamp 10 ns at line 3"}));
+}
+
 TEST(EurocCsvErrors, NanReading) {
-  const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n10,0,nan,0,0,0,9.8\n");
-  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i); },
-                                                  {i.string() + ": line 3: column 3: expected a finite number, got 'nan'"}));
   const auto g = write("gt.csv", std::string(kGtHeader) + gt_row(1, "1,0,0,inf"));
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_ground_truth_csv(g); },
                                                   {g.string() + ": line 2: column 8: expected a finite number"}));

@@ -254,6 +254,7 @@ int run_vio(const std::vector<std::string>& args, Streams io) {
       << st.landmarks_rejected_chi2 << "\n  observations_rejected: " << st.observations_rejected
       << "\n  pixels_not_lifted: " << st.pixels_not_lifted << "\n  imu_steps: " << st.propagation.steps
       << "\n  imu_duplicates_skipped: " << st.propagation.duplicates_skipped
+      << "\n  imu_nonfinite_rows_skipped: " << seq.imu_report.nonfinite_rows_skipped
       << "\n  imu_gaps_substepped: " << st.propagation.gaps_substepped << "\n"
       << "time_per_frame_ms:\n  median: " << shortest(percentile(ms, 0.5)) << "\n  mean: " << shortest(mean_ms)
       << "\n  p95: " << shortest(percentile(ms, 0.95)) << "\n  max: " << shortest(percentile(ms, 1.0)) << "\n"

@@ -1,6 +1,7 @@
 #include "spherebench/core/io/euroc_csv.h"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <unordered_set>
@@ -55,9 +56,17 @@ ReadRows<ImuSample> read_imu_csv(const std::filesystem::path& file, RepeatedStam
     csv.expect_fields(7, kImuColumns);
     ImuSample s;
     s.t_ns = csv.timestamp_ns(0);
-    s.gyro_radps = csv.vec3(1);
-    s.accel_mps2 = csv.vec3(4);
-    if (csv.admit(s.t_ns, repeats)) out.push_back(s);
+    // A reading that is a number but not finite (a sensor glitch logged as NaN or inf) makes the
+    // row a gap in the stream, skipped and counted; text that is no number stays an error.
+    std::optional<std::size_t> nonfinite;
+    double v[6];
+    for (std::size_t k = 0; k < 6; ++k) {
+      v[k] = csv.number_or_nonfinite(k + 1);
+      if (!nonfinite && !std::isfinite(v[k])) nonfinite = k + 1;
+    }
+    s.gyro_radps = Vec3(v[0], v[1], v[2]);
+    s.accel_mps2 = Vec3(v[3], v[4], v[5]);
+    if (csv.admit(s.t_ns, repeats, nonfinite)) out.push_back(s);
   }
   require_rows(csv, out.size(), "7-column IMU rows after the header");
   return {std::move(out), csv.report()};

@@ -9,8 +9,10 @@
 // headers/comments, blank lines are ignored, CRLF line ends and spaces around fields are tolerated.
 // Every other line must have exactly the stated number of comma-separated fields; timestamps are
 // non-negative integers (int64 ns), ids integers, every other field a finite number (NaN and inf
-// are rejected). Numbers are parsed exactly (number_text.h), so a value printed shortest or with
-// %.17g reads back bit for bit. Any violation is an InputError "<file>: line N: <what was expected>".
+// are rejected) — except in the IMU file, where a row with a NaN or inf reading is skipped and
+// counted in the ReadReport: the stream then has a gap there. Numbers
+// are parsed exactly (number_text.h), so a value printed shortest or with %.17g reads back bit
+// for bit. Any violation is an InputError "<file>: line N: <what was expected>".
 //
 // Order: ground-truth and IMU timestamps increase; a row repeating the previous kept timestamp is
 // skipped and counted in the returned ReadReport (the first row of each timestamp is kept; its
