@@ -1,7 +1,6 @@
 // spherebench eval: accuracy (ATE, RPE) and consistency (NEES) of an estimated trajectory against
 // ground truth, from files (the ov_eval analogue). The work is estimator/eval/; this file parses
 // the command line and prints the summary.
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -11,6 +10,7 @@
 
 #include "commands.h"
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 #include "spherebench/eval/eval_report.h"
 #include "spherebench/eval/evaluation.h"
 #include "spherebench/eval/pose_covariance.h"
@@ -57,16 +57,15 @@ constexpr const char* kUsage =
     "  nees.png                with --covariance: NEES over time against its 95 % chi2 bounds\n";
 
 double parse_number(std::string_view text, const char* option) {
-  double v = 0.0;
-  const auto [ptr, err] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || err != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v) || !(v > 0.0)) {
+  const std::optional<double> v = parse_double(text);
+  if (!v || !std::isfinite(*v) || !(*v > 0.0)) {
     std::string msg = option;
     msg += ": expected a positive number, got '";
     msg += text;
     msg += "'";
     throw InputError(msg);
   }
-  return v;
+  return *v;
 }
 
 std::vector<double> parse_lengths(const std::string& text) {

@@ -1,4 +1,4 @@
-// The back-end test path `spherebench vio --truth-features` (issue 5 §8): the filter driven by a
+// The back-end test path `spherebench vio --truth-features`: the filter driven by a
 // simulated sequence's ground-truth landmark tracks (mav0/camK/tracks.csv, exact pixels) with
 // Gaussian pixel noise of a chosen σ and seed, instead of an image front-end.
 //
