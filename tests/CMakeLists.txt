@@ -9,6 +9,7 @@ function(sb_add_test name)
   target_compile_definitions(${name} PRIVATE
     SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
     SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}"
+    SPHEREBENCH_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SPHEREBENCH_BIN="$<TARGET_FILE:spherebench>")
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main sb_warnings sb_sanitize)
   set(env "")
@@ -86,6 +87,8 @@ sb_add_test(cli_pano_test LABEL cli
 add_dependencies(cli_pano_test spherebench)
 sb_add_test(euroc_csv_test LABEL io
   SOURCES io/euroc_csv_test.cpp LIBS sb::core)
+sb_add_test(number_text_test LABEL unit
+  SOURCES io/number_text_test.cpp LIBS sb::core)
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(cli_vio_test LABEL cli
     SOURCES tools/cli_vio_test.cpp LIBS sb::sim)

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "spherebench/core/io/euroc_csv.h"
 #include "rig/rig_test_util.h"
@@ -31,7 +35,9 @@ std::filesystem::path write(const std::string& name, const std::string& text) {
 
 TEST(EurocCsv, RealEurocGroundTruth) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const auto gt = read_ground_truth_csv(euroc_mav0() / "state_groundtruth_estimate0" / "data.csv");
+  const ReadRows<GroundTruthState> read = read_ground_truth_csv(euroc_mav0() / "state_groundtruth_estimate0" / "data.csv");
+  EXPECT_FALSE(read.report.any_skipped());
+  const std::vector<GroundTruthState>& gt = read.rows;
   ASSERT_EQ(gt.size(), 2895u);
   // First row: 1403715273262142976,0.878895,2.1834,0.948427,0.069433,-0.824237,-0.106942,-0.551702,
   // 0.00157587,0.00179383,-0.00231615,-0.00224703,0.0215352,0.0770299,-0.0180115,0.0659796,0.0309774
@@ -51,7 +57,10 @@ TEST(EurocCsv, RealEurocGroundTruth) {
 
 TEST(EurocCsv, RealEurocImu) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const auto imu = read_imu_csv(euroc_mav0() / "imu0" / "data.csv");
+  const ReadRows<ImuSample> read = read_imu_csv(euroc_mav0() / "imu0" / "data.csv");
+  EXPECT_FALSE(read.report.any_skipped());
+  EXPECT_EQ(read.report.rows_kept, 29120);
+  const std::vector<ImuSample>& imu = read.rows;
   ASSERT_EQ(imu.size(), 29120u);
   EXPECT_EQ(imu[0].t_ns, 1403715273262142976LL);
   EXPECT_EQ(imu[0].gyro_radps, Vec3(-0.0020943951023931952, 0.017453292519943295, 0.07749261878854824));
@@ -60,11 +69,70 @@ TEST(EurocCsv, RealEurocImu) {
   EXPECT_NEAR(imu[0].accel_mps2.norm(), 9.81, 0.2);
 }
 
+// The real EuRoC V1_01 IMU log (29 120 rows, a header line first) with data row `row` changed by
+// `edit` (given the row's fields), written under `name`; returns the file and the row's line.
+std::pair<std::filesystem::path, int> real_imu_log_with(const std::string& name, std::size_t row,
+                                                        const std::function<void(std::vector<std::string>&)>& edit) {
+  std::istringstream in(test::read_text(euroc_mav0() / "imu0" / "data.csv"));
+  std::string text;
+  int line = 0, edited_line = 0;
+  std::size_t data_row = 0;
+  for (std::string l; std::getline(in, l);) {
+    ++line;
+    if (!l.empty() && l[0] != '#' && data_row++ == row) {
+      std::vector<std::string> fields;
+      std::stringstream ls(l);
+      for (std::string f; std::getline(ls, f, ',');) fields.push_back(f);
+      edit(fields);
+      l.clear();
+      for (std::size_t k = 0; k < fields.size(); ++k) l += (k ? "," : "") + fields[k];
+      edited_line = line;
+    }
+    text += l + "\n";
+  }
+  return {write(name, text), edited_line};
+}
+
+TEST(EurocCsv, RealImuLogWithOneNonFiniteRowLosesOnlyThatRow) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const std::vector<ImuSample> clean = read_imu_csv(euroc_mav0() / "imu0" / "data.csv").rows;
+  const std::size_t row = 12000;
+  const auto [file, line] = real_imu_log_with("imu_nan.csv", row, [](std::vector<std::string>& f) { f[5] = "nan"; });
+  EXPECT_EQ(line, 12002);  // header on line 1
+  const ReadRows<ImuSample> read = read_imu_csv(file);
+  ASSERT_EQ(read.rows.size(), clean.size() - 1);
+  EXPECT_EQ(read.report.nonfinite_rows_skipped, 1);
+  EXPECT_EQ(read.report.first_nonfinite_line, line);
+  EXPECT_EQ(read.report.first_nonfinite_field, "column 6: 'nan'");
+  // Every other sample is read as in the clean log: a 10 ms gap instead of two 5 ms steps.
+  for (std::size_t k = 0; k < read.rows.size(); ++k) {
+    const ImuSample& want = clean[k < row ? k : k + 1];
+    ASSERT_EQ(read.rows[k].t_ns, want.t_ns) << k;
+    ASSERT_EQ(read.rows[k].gyro_radps, want.gyro_radps) << k;
+    ASSERT_EQ(read.rows[k].accel_mps2, want.accel_mps2) << k;
+  }
+  EXPECT_EQ(read.rows[row].t_ns - read.rows[row - 1].t_ns, clean[row + 1].t_ns - clean[row - 1].t_ns);
+}
+
+TEST(EurocCsvErrors, RealImuLogWithOneMalformedRowIsAnErrorNamingFileAndLine) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const auto [text_file, text_line] =
+      real_imu_log_with("imu_text.csv", 20000, [](std::vector<std::string>& f) { f[2] = "0.01x"; });
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_imu_csv(text_file); },
+      {text_file.string() + ": line " + std::to_string(text_line) + ": column 3: expected a number, got '0.01x'"}));
+  const auto [short_file, short_line] =
+      real_imu_log_with("imu_short.csv", 20000, [](std::vector<std::string>& f) { f.pop_back(); });
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_imu_csv(short_file); },
+      {short_file.string() + ": line " + std::to_string(short_line) + ": expected 7 comma-separated fields", "got 6"}));
+}
+
 TEST(EurocCsv, NumbersReadBackBitForBitAndFormattingIsTolerated) {
   const auto f = write("imu.csv", std::string(kImuHeader) + "\n# comment\n" +
                                       "100, 0.1 ,-0,1e-300,+2.5,-1.7976931348623157e308,4.9406564584124654e-324\r\n" +
                                       "200,1,2,3,4,5,6\n\n");
-  const auto imu = read_imu_csv(f);
+  const auto imu = read_imu_csv(f).rows;
   ASSERT_EQ(imu.size(), 2u);
   EXPECT_EQ(imu[0].t_ns, 100);
   EXPECT_TRUE(test::same_bits(imu[0].gyro_radps.x(), 0.1));
@@ -114,16 +182,24 @@ TEST(EurocCsvErrors, NonMonotonicTimestamps) {
   const auto g = write("gt.csv", std::string(kGtHeader) + gt_row(10) + gt_row(20) + gt_row(15));
   EXPECT_TRUE(test::throws_input_error_containing(
       [&] { read_ground_truth_csv(g); },
-      {g.string() + ": line 4: timestamp 15 is less than timestamp 20 at line 3", "strictly increasing"}));
+      {g.string() + ": line 4: timestamp 15 ns is less than timestamp 20 ns at line 3", "strictly increasing"}));
   const auto t = write("tracks.csv", "20,1,0,0\n10,1,0,0\n");
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_tracks_csv(t); },
-                                                  {t.string() + ": line 2: timestamp 10 is less than"}));
+                                                  {t.string() + ": line 2: timestamp 10 ns is less than"}));
 }
 
-TEST(EurocCsvErrors, DuplicateTimestamps) {
+TEST(EurocCsvErrors, StrictRefusesARepeatedTimestampNamingBothLines) {
   const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n5,0,0,0,0,0,9.8\n");
-  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i); },
-                                                  {i.string() + ": line 3: timestamp 5 repeats timestamp 5 at line 2"}));
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_imu_csv(i, RepeatedStamps::refuse); },
+      {i.string() + ": line 3: timestamp 5 ns repeats timestamp 5 ns at line 2", "strictly increasing"}));
+  const auto g = write("gt.csv", std::string(kGtHeader) + gt_row(1) + gt_row(2) + gt_row(2));
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_ground_truth_csv(g, RepeatedStamps::refuse); },
+      {g.string() + ": line 4: timestamp 2 ns repeats timestamp 2 ns at line 3"}));
+}
+
+TEST(EurocCsvErrors, DuplicateIdsInTracksAndLandmarks) {
   const auto t = write("tracks.csv", "5,1,0,0\n5,2,0,0\n5,1,3,3\n");
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_tracks_csv(t); },
                                                   {t.string() + ": line 3: landmark id 1 appears twice"}));
@@ -132,23 +208,68 @@ TEST(EurocCsvErrors, DuplicateTimestamps) {
                                                   {l.string() + ": line 2: landmark id 1 repeats"}));
 }
 
-TEST(EurocCsv, ImuDuplicatesCanBeSkippedAndCounted) {
-  const auto i = write("imu_dup.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,2,0,0,0,0,9.8\n10,3,0,0,0,0,9.8\n");
-  long skipped = -1;
-  const std::vector<ImuSample> imu = read_imu_csv(i, &skipped);
-  ASSERT_EQ(imu.size(), 2u);
-  EXPECT_EQ(skipped, 1);
-  EXPECT_EQ(imu[0].gyro_radps.x(), 1.0);  // the first of the repeated rows is kept
-  EXPECT_EQ(imu[1].t_ns, 10);
-  // A skipped row is still validated.
-  const auto bad = write("imu_dup_nan.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,nan,0,0,0,0,9.8\n");
-  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(bad, &skipped); }, {bad.string() + ": line 3"}));
+TEST(EurocCsv, ImuRepeatedTimestampsKeepTheFirstRowAndAreCounted) {
+  // The Seeker rig's IMU logs some samples twice, with other readings.
+  const auto i = write("imu_dup.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,2,0,0,0,0,9.8\n10,3,0,0,0,0,9.8\n" +
+                                          "15,4,0,0,0,0,9.8\n15,5,0,0,0,0,9.8\n");
+  const ReadRows<ImuSample> read = read_imu_csv(i);
+  ASSERT_EQ(read.rows.size(), 3u);
+  EXPECT_EQ(read.rows[0].gyro_radps.x(), 1.0);  // the first of the repeated rows is kept
+  EXPECT_EQ(read.rows[1].t_ns, 10);
+  EXPECT_EQ(read.rows[2].gyro_radps.x(), 4.0);
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 2);
+  EXPECT_EQ(read.report.first_repeated_line, 3);
+  EXPECT_EQ(read.report.first_repeated_kept_line, 2);
+  EXPECT_EQ(read.report.rows_kept, 3);
+}
+
+TEST(EurocCsv, GroundTruthRepeatedTimestampsKeepTheFirstRowAndAreCounted) {
+  const auto g = write("gt_dup.csv", std::string(kGtHeader) + gt_row(1) + gt_row(2) +
+                                         "2,9,9,9,1,0,0,0,0,0,0,0,0,0,0,0,0\n" + gt_row(3));
+  const ReadRows<GroundTruthState> read = read_ground_truth_csv(g);
+  ASSERT_EQ(read.rows.size(), 3u);
+  EXPECT_EQ(read.rows[1].p_world, Vec3(1, 2, 3));
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 1);
+  EXPECT_EQ(read.report.first_repeated_line, 4);
+}
+
+TEST(EurocCsvErrors, ASkippedRepeatIsStillValidated) {
+  const auto bad = write("imu_dup_bad.csv", std::string(kImuHeader) + "5,1,0,0,0,0,9.8\n5,abc,0,0,0,0,9.8\n");
+  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(bad); },
+                                                  {bad.string() + ": line 3: column 2: expected a number, got 'abc'"}));
+}
+
+TEST(EurocCsv, ImuRowWithANonFiniteReadingIsSkippedAndCounted) {
+  const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n10,0,nan,0,0,0,9.8\n" +
+                                      "15,0,0,0,-inf,0,9.8\n20,1,0,0,0,0,9.8\n");
+  const ReadRows<ImuSample> read = read_imu_csv(i);
+  ASSERT_EQ(read.rows.size(), 2u);
+  EXPECT_EQ(read.rows[0].t_ns, 5);
+  EXPECT_EQ(read.rows[1].t_ns, 20);  // 10 and 15 are a gap
+  EXPECT_EQ(read.report.nonfinite_rows_skipped, 2);
+  EXPECT_EQ(read.report.first_nonfinite_line, 3);
+  EXPECT_EQ(read.report.first_nonfinite_field, "column 3: 'nan'");
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 0);
+  const std::vector<std::string> warnings = read_warnings(read.report);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], i.string() + ": 2 rows with a non-finite reading skipped (the first at line 3, column 3: "
+                                      "'nan'; the stream has a gap there)");
+}
+
+TEST(EurocCsv, ImuRowAfterANonFiniteRowWithItsTimestampIsKept) {
+  // The first row of t = 10 is unusable; the next row of t = 10 is the first usable one.
+  const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n10,inf,0,0,0,0,9.8\n10,2,0,0,0,0,9.8\n");
+  const ReadRows<ImuSample> read = read_imu_csv(i);
+  ASSERT_EQ(read.rows.size(), 2u);
+  EXPECT_EQ(read.rows[1].gyro_radps.x(), 2.0);
+  EXPECT_EQ(read.report.nonfinite_rows_skipped, 1);
+  EXPECT_EQ(read.report.repeated_stamps_skipped, 0);
+  // Strict reading still refuses the repeated timestamp.
+  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i, RepeatedStamps::refuse); },
+                                                  {i.string() + ": line 4: timestamp 10 ns repeats timestamp 10 ns at line 3"}));
 }
 
 TEST(EurocCsvErrors, NanReading) {
-  const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n10,0,nan,0,0,0,9.8\n");
-  EXPECT_TRUE(test::throws_input_error_containing([&] { read_imu_csv(i); },
-                                                  {i.string() + ": line 3: column 3: expected a finite number, got 'nan'"}));
   const auto g = write("gt.csv", std::string(kGtHeader) + gt_row(1, "1,0,0,inf"));
   EXPECT_TRUE(test::throws_input_error_containing([&] { read_ground_truth_csv(g); },
                                                   {g.string() + ": line 2: column 8: expected a finite number"}));

@@ -39,7 +39,7 @@ Command add_eval_command(CLI::App& parent, Streams io) {
   auto options = std::make_shared<eval::EvalRunOptions>();
   CLI::App* cmd = add_command(parent, "eval", "ATE, RPE and NEES of an estimated trajectory against ground truth",
                               {.arguments = "--gt PATH --est PATH -o OUTDIR [--align se3|sim3|posyaw|none]\n"
-                                            "[--max-dt SECONDS] [--rpe-lengths L1,L2,...] [--covariance FILE]",
+                                            "[--max-dt SECONDS] [--rpe-lengths L1,L2,...] [--covariance FILE] [--strict]",
                                .about = kAbout,
                                .footer = kOutputs});
   cmd->add_option("--gt", options->gt_path, "ground truth: a file or an EuRoC/ASL dataset folder")
@@ -68,7 +68,12 @@ Command add_eval_command(CLI::App& parent, Streams io) {
                   "dp_world]; enables the NEES (orientation 3 DoF, position 3 DoF,\n"
                   "pose 6 DoF)")
       ->type_name("FILE");
-  auto run = [=] { eval::run_eval(*options, io.out); };
+  cmd->add_flag_callback(
+      "--strict", [options] { options->repeats = RepeatedStamps::refuse; },
+      "refuse a trajectory with a repeated timestamp (an error naming the line).\n"
+      "By default the first row of each timestamp is kept, the others are\n"
+      "skipped, counted in eval.yaml and reported in one warning per file");
+  auto run = [=] { eval::run_eval(*options, io.out, io.err); };
   return {cmd, run};
 }
 

@@ -94,7 +94,7 @@ Command add_vio_command(CLI::App& parent, Streams io) {
                        "panorama) is later work. Run: spherebench vio " + options->run.sequence_dir.string() +
                        " --truth-features -o " + options->run.output_dir.string());
     }
-    vio::run_truth_vio(options->run, options->quiet ? vio::VioProgress{} : progress_line(io.err), io.out);
+    vio::run_truth_vio(options->run, options->quiet ? vio::VioProgress{} : progress_line(io.err), io.out, io.err);
   };
   return {cmd, run};
 }

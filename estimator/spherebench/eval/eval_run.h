@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iosfwd>
 
+#include "spherebench/core/io/read_report.h"
 #include "spherebench/eval/evaluation.h"
 
 namespace sb::eval {
@@ -17,9 +18,12 @@ struct EvalRunOptions {
   std::filesystem::path covariance_path;  // empty: no covariances, no NEES
   std::filesystem::path output_dir;       // created
   EvalOptions evaluation;
+  // Repeated timestamps: skip (keep the first, count the rest, one warning per file) or refuse.
+  RepeatedStamps repeats = RepeatedStamps::skip;
 };
 
-// Writes the summary, ending with "-> <output_dir>", to `summary`.
-EvalResult run_eval(const EvalRunOptions& options, std::ostream& summary);
+// Writes the summary, ending with "-> <output_dir>", to `summary`, and one line per input file
+// with skipped rows to `warnings`.
+EvalResult run_eval(const EvalRunOptions& options, std::ostream& summary, std::ostream& warnings);
 
 }  // namespace sb::eval

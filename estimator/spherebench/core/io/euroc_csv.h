@@ -5,14 +5,18 @@
 //   mav0/camK/tracks.csv                       4 columns: t_ns, landmark id, u, v [px]
 //   landmarks.csv                              4 columns: landmark id, x, y, z [m] (world)
 //
-// Common rules: lines starting with '#' are headers/comments, blank lines are ignored, CRLF line
-// ends and spaces around fields are tolerated. Every other line must have exactly the stated
-// number of comma-separated fields; timestamps are non-negative integers (int64 ns), ids integers,
-// every other field a finite number (NaN and inf are rejected). Numbers are parsed with
-// std::from_chars, so a value printed with %.17g reads back bit for bit. Any violation is an
-// InputError "<file>: line N: <what was expected>".
+// Common rules (read through TextTableReader, text_table.h): lines starting with '#' are
+// headers/comments, blank lines are ignored, CRLF line ends and spaces around fields are tolerated.
+// Every other line must have exactly the stated number of comma-separated fields; timestamps are
+// non-negative integers (int64 ns), ids integers, every other field a finite number (NaN and inf
+// are rejected) — except in the IMU file, where a row with a NaN or inf reading is skipped and
+// counted in the ReadReport: the stream then has a gap there. Numbers
+// are parsed exactly (number_text.h), so a value printed shortest or with %.17g reads back bit
+// for bit. Any violation is an InputError "<file>: line N: <what was expected>".
 //
-// Order: ground-truth and IMU timestamps strictly increase (a repeat is an error); track rows are
+// Order: ground-truth and IMU timestamps increase; a row repeating the previous kept timestamp is
+// skipped and counted in the returned ReadReport (the first row of each timestamp is kept; its
+// repeats are still validated), or an error under RepeatedStamps::refuse (read_report.h); track rows are
 // grouped by frame, timestamps non-decreasing, and an id appears at most once per frame and camera;
 // landmark ids are unique. The quaternion is stored as read (not renormalised), but its norm must
 // be within 1e-3 of 1 (EuRoC prints 6 digits: |‖q‖ − 1| < 1e-6 there).
@@ -24,13 +28,13 @@
 #include <vector>
 
 #include "spherebench/core/common/measurements.h"
+#include "spherebench/core/io/read_report.h"
 
 namespace sb {
 
-std::vector<GroundTruthState> read_ground_truth_csv(const std::filesystem::path& file);
-// With `duplicates_skipped`, a row repeating the previous timestamp is skipped (the first one is
-// kept) and counted instead of being an error; its fields are still validated.
-std::vector<ImuSample> read_imu_csv(const std::filesystem::path& file, long* duplicates_skipped = nullptr);
+ReadRows<GroundTruthState> read_ground_truth_csv(const std::filesystem::path& file,
+                                                 RepeatedStamps repeats = RepeatedStamps::skip);
+ReadRows<ImuSample> read_imu_csv(const std::filesystem::path& file, RepeatedStamps repeats = RepeatedStamps::skip);
 std::vector<TrackObservation> read_tracks_csv(const std::filesystem::path& file);
 std::vector<Landmark> read_landmarks_csv(const std::filesystem::path& file);
 

@@ -2,19 +2,27 @@
 // covariance files), and lossless number formatting for the tables it writes.
 //
 // Rules, as spherebench/core/io/euroc_csv.h: lines starting with '#' and blank lines are skipped; CRLF
-// line ends and spaces around fields are tolerated; numbers are parsed with std::from_chars (a
-// value printed shortest or with %.17g reads back bit for bit), NaN and inf are rejected, and every
+// line ends and spaces around fields are tolerated; numbers are parsed by number_text.h (a value
+// printed shortest or with %.17g reads back bit for bit), NaN and inf are rejected, and every
 // failure is an InputError "<file>: line N: <what was expected>". Rows are split either at commas
-// (CSV) or at runs of spaces and tabs (TUM text).
+// (CSV) or at runs of spaces and tabs (TUM text). The number formatters of the tables SphereBench
+// writes are in number_text.h, included here.
+//
+// Timestamp order (admit): a decreasing timestamp is an error naming both lines; a repeated one is
+// skipped and counted (the first row of each timestamp kept) or, under RepeatedStamps::refuse, an
+// error naming both lines; see read_report.h.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "spherebench/core/common/types.h"
+#include "spherebench/core/io/number_text.h"
+#include "spherebench/core/io/read_report.h"
 
 namespace sb {
 
@@ -31,9 +39,11 @@ class TextTableReader {
   // The current data line, trimmed.
   std::string_view text() const { return text_; }
   std::size_t field_count() const { return fields_.size(); }
-  // Fails unless the current row has `expected` fields ("... (columns), got N").
+  // Fails unless the current row has `expected` fields ("... (columns), got N in '<row>'").
   void expect_fields(std::size_t expected, std::string_view columns) const;
 
+  // The current row's field i, trimmed (text fields such as an image file name).
+  std::string_view field(std::size_t i) const { return fields_.at(i); }
   // Non-negative integer nanoseconds.
   TimeNs timestamp_ns(std::size_t i) const;
   // Non-negative decimal seconds, converted to integer nanoseconds exactly for plain decimals
@@ -42,13 +52,23 @@ class TextTableReader {
   TimeNs timestamp_s(std::size_t i) const;
   // A finite number.
   double number(std::size_t i) const;
+  // A number, NaN and inf included (for readers that skip such rows rather than refuse them).
+  double number_or_nonfinite(std::size_t i) const;
+  // An int; `what` names it in the message ("expected an integer <what>").
+  int integer(std::size_t i, std::string_view what) const;
   Vec3 vec3(std::size_t first) const { return Vec3(number(first), number(first + 1), number(first + 2)); }
 
   int line() const { return line_; }
   const std::filesystem::path& file() const { return file_; }
   [[noreturn]] void fail(const std::string& what) const;
-  // Fails unless t is strictly greater than the previous row's timestamp (when there is one).
-  void check_increasing(TimeNs t);
+  // The order policy for the current row, whose timestamp is t: fails when t is less than the
+  // previous row's; when t equals the last kept row's, skips the row (false; counted in report())
+  // or, under `refuse`, fails — `refuse` also fails on t equal to a skipped row's. Otherwise the
+  // row is kept (true) unless `nonfinite_field` names a field with a non-finite value: then the
+  // row is skipped and counted as such (false).
+  bool admit(TimeNs t, RepeatedStamps repeats, std::optional<std::size_t> nonfinite_field = std::nullopt);
+  // What admit() kept and skipped so far.
+  const ReadReport& report() const { return report_; }
 
  private:
   std::string column(std::size_t i) const { return "column " + std::to_string(i + 1) + ": "; }
@@ -60,16 +80,10 @@ class TextTableReader {
   std::vector<std::string_view> fields_;
   FieldSeparator separator_ = FieldSeparator::comma;
   int line_ = 0;
-  bool have_last_ = false;
-  TimeNs last_t_ = 0;
-  int last_line_ = 0;
+  ReadReport report_;
+  bool have_seen_ = false, have_kept_ = false;
+  TimeNs last_seen_t_ = 0, last_kept_t_ = 0;
+  int last_seen_line_ = 0, last_kept_line_ = 0;
 };
-
-// Appends the shortest text that reads back as the same double (std::to_chars).
-void append_shortest(std::string& s, double v);
-std::string format_shortest(double v);
-// Integer nanoseconds as exact decimal seconds, nine decimals: 1403636579763555584 →
-// "1403636579.763555584".
-std::string format_seconds_exact(TimeNs t_ns);
 
 }  // namespace sb

@@ -133,6 +133,16 @@ void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run) 
   }
 }
 
+namespace {
+
+double longest_gap_s(const eskf::PropagationStats& p) {
+  double longest = 0.0;
+  for (const eskf::ImuGap& g : p.gaps) longest = std::max(longest, g.length_s());
+  return longest;
+}
+
+}  // namespace
+
 void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& inputs, const EstimatorConfig& config,
                     const eskf::EskfStats& st, const VioRunFigures& f) {
   std::ofstream y = open_out(file);
@@ -147,7 +157,17 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     << st.landmarks_rejected_chi2 << "\n  observations_rejected: " << st.observations_rejected
     << "\n  pixels_not_lifted: " << st.pixels_not_lifted << "\n  imu_steps: " << st.propagation.steps
     << "\n  imu_duplicates_skipped: " << st.propagation.duplicates_skipped
+    << "\n  imu_nonfinite_rows_skipped: " << inputs.imu_read.nonfinite_rows_skipped + st.propagation.non_finite_skipped
+    << "\n  ground_truth_repeated_stamps_skipped: " << inputs.ground_truth_read.repeated_stamps_skipped
     << "\n  imu_gaps_substepped: " << st.propagation.gaps_substepped << "\n"
+    << "imu_gaps:   # sample intervals longer than eskf.max_imu_gap_s (covariance grown over them)\n"
+    << "  count: " << st.propagation.gaps.size() << "\n  longest_s: " << shortest(longest_gap_s(st.propagation))
+    << "\n  events:" << (st.propagation.gaps.empty() ? " []\n" : "\n");
+  for (const eskf::ImuGap& g : st.propagation.gaps) {
+    y << "    - {t_begin_ns: " << g.t_begin_ns << ", t_end_ns: " << g.t_end_ns << ", length_s: " << shortest(g.length_s())
+      << "}\n";
+  }
+  y
     << "time_per_frame_ms:\n  median: " << shortest(f.time_median_ms) << "\n  mean: " << shortest(f.time_mean_ms)
     << "\n  p95: " << shortest(f.time_p95_ms) << "\n  max: " << shortest(f.time_max_ms) << "\n"
     << "mean_nees:\n  orientation: " << shortest(f.mean_nees_orientation)

@@ -20,6 +20,7 @@
 
 #include "spherebench/eval/evaluation.h"
 #include "spherebench/vio/config/estimator_config.h"
+#include "spherebench/core/io/read_report.h"
 #include "spherebench/vio/pipeline/truth_feature_run.h"
 
 namespace sb::vio {
@@ -54,6 +55,8 @@ struct VioRunInputs {
   InitMode init = InitMode::truth;
   long observations_in_tracks = 0;
   long observations_dropped_outside_image = 0;
+  ReadReport imu_read;           // rows mav0/imu0/data.csv's reader skipped
+  ReadReport ground_truth_read;  // rows the ground truth's reader skipped
 };
 
 void write_covariance_diag_csv(const std::filesystem::path& file, const VioRunResult& run);

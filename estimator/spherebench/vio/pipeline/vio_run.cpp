@@ -53,7 +53,8 @@ eval::EvalResult evaluate_run(const TruthVioOptions& options, const VioRunResult
 
 }  // namespace
 
-TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& progress, std::ostream& summary) {
+TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& progress, std::ostream& summary,
+                             std::ostream& warnings) {
   TruthVioResult result;
   result.config = resolve_config(options);
 
@@ -64,6 +65,11 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   inputs.seed = options.seed;
   inputs.init = options.init;
   inputs.observations_in_tracks = seq.observations;
+  inputs.imu_read = seq.imu_report;
+  inputs.ground_truth_read = seq.ground_truth_report;
+  for (const ReadReport* r : {&seq.imu_report, &seq.ground_truth_report}) {
+    for (const std::string& w : read_warnings(*r)) warnings << "spherebench vio: warning: " << w << "\n";
+  }
   const std::vector<TruthFeatureFrame> frames =
       add_pixel_noise(seq, inputs.pixel_sigma_px, options.seed, &inputs.observations_dropped_outside_image);
 
@@ -79,6 +85,10 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   result.evaluation = evaluate_run(options, result.run);
   result.figures = vio_run_figures(result.run, result.evaluation);
   write_vio_yaml(options.output_dir / "vio.yaml", inputs, result.config, result.run.stats, result.figures);
+  for (const eskf::ImuGap& g : result.run.stats.propagation.gaps) {
+    warnings << "spherebench vio: warning: no IMU samples for " << g.length_s() << " s (t_ns " << g.t_begin_ns
+             << " to " << g.t_end_ns << "); propagated across the gap with its covariance grown\n";
+  }
 
   summary << format_vio_summary(result.run.stats, result.figures) << "vio: wrote " << options.output_dir.string()
           << "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, vio.yaml, eval/}\n";

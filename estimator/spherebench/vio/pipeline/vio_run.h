@@ -44,7 +44,8 @@ struct TruthVioResult {
 };
 
 // `progress` is called after every frame; the summary (format_vio_summary and the list of files
-// written) goes to `summary`.
-TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& progress, std::ostream& summary);
+// written) goes to `summary`; one line per kind of skipped input row and per IMU gap to `warnings`.
+TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& progress, std::ostream& summary,
+                             std::ostream& warnings);
 
 }  // namespace sb::vio
