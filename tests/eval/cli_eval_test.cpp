@@ -332,7 +332,8 @@ TEST(CliEval, RealEurocRecomputedTruthAgainstOriginalAslTruth) {
 // (≈ 1e-4 relative here).
 constexpr double kEvoRelTol = 1e-12;
 
-fs::path eval_data() { return test::tests_dir() / "eval" / "data"; }
+// The committed fixtures (SPHEREBENCH_TESTS_DIR: the source tree's tests/ folder).
+fs::path eval_data() { return fs::path(SPHEREBENCH_TESTS_DIR) / "eval" / "data"; }
 
 struct EvoApe {
   int matched;

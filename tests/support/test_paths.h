@@ -1,6 +1,5 @@
-// Paths the tests read: the committed rigs/ and tests/ fixture files, and the read-only ../shared/
-// folder (absent outside the development and CI machines; tests that need it skip with a message
-// saying so).
+// Paths the tests read: the committed rigs/ and the read-only ../shared/ folder (absent outside the
+// development and CI machines; tests that need it skip with a message saying so).
 #pragma once
 
 #include <filesystem>
@@ -10,8 +9,6 @@ namespace sb::test {
 
 inline std::filesystem::path rigs_dir() { return SPHEREBENCH_RIGS_DIR; }
 inline std::filesystem::path shared_dir() { return SPHEREBENCH_SHARED_DIR; }
-// The tests/ folder of the source tree (committed fixtures under tests/<area>/data/).
-inline std::filesystem::path tests_dir() { return SPHEREBENCH_TESTS_DIR; }
 inline bool shared_available() { return std::filesystem::is_directory(shared_dir() / "data"); }
 inline std::string shared_missing_message() {
   return "skipped: ../shared/ not found at " + shared_dir().string() +
