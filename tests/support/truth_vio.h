@@ -164,12 +164,6 @@ struct FilterRun {
   std::vector<eskf::FrameResult> results;
 };
 
-inline double nees_block(const eskf::Vec15& e, const eskf::Mat15& P, int at, int n) {
-  const Eigen::MatrixXd Pb = P.block(at, at, n, n);
-  const Eigen::VectorXd eb = e.segment(at, n);
-  return eb.dot(Pb.ldlt().solve(eb));
-}
-
 // P0 and the initial estimate truth ⊞ n, n ~ N(0, P0) from `init_seed` (0: start exactly at truth).
 inline eskf::Mat15 default_P0() {
   eskf::Vec15 sd;
@@ -197,8 +191,8 @@ inline FilterRun run_filter(const TruthVio& data, const eskf::EskfOptions& optio
     const eskf::Vec15 e = eskf::boxminus(data.truth_at(f.t_ns), filter.state());
     const eskf::Mat15 P = filter.imu_covariance();
     run.t_ns.push_back(f.t_ns);
-    run.nees_theta.push_back(nees_block(e, P, eskf::kTheta, 3));
-    run.nees_pos.push_back(nees_block(e, P, eskf::kPos, 3));
+    run.nees_theta.push_back(eskf::block_nees(e, P, eskf::kTheta, 3));
+    run.nees_pos.push_back(eskf::block_nees(e, P, eskf::kPos, 3));
     run.nees_full.push_back(e.dot(P.ldlt().solve(e)));
     run.err_pos_m.push_back(e.segment<3>(eskf::kPos).norm());
     run.err_theta_rad.push_back(e.segment<3>(eskf::kTheta).norm());

@@ -1,5 +1,7 @@
 #include "spherebench/vio/eskf/imu_state.h"
 
+#include <Eigen/Cholesky>
+
 #include "spherebench/core/geometry/so3.h"
 
 namespace sb::eskf {
@@ -33,6 +35,12 @@ Vec15 boxminus(const ImuState& x_true, const ImuState& x_est) {
   d.segment<3>(kBa) = x_true.accel_bias - x_est.accel_bias;
   d.segment<3>(kBg) = x_true.gyro_bias - x_est.gyro_bias;
   return d;
+}
+
+double block_nees(const Vec15& e, const Mat15& P, int at, int n) {
+  const MatX P_bb = P.block(at, at, n, n);
+  const VecX e_b = e.segment(at, n);
+  return e_b.dot(P_bb.ldlt().solve(e_b));
 }
 
 }  // namespace sb::eskf

@@ -39,4 +39,10 @@ ImuState boxplus(const ImuState& x, const Vec15& dx);
 // The error δx = x_true ⊟ x_est (inverse of boxplus).
 Vec15 boxminus(const ImuState& x_true, const ImuState& x_est);
 
+// The NEES of one block of that error, e_bᵀ P_bb⁻¹ e_b, with e_b = e.segment(at, n) and P_bb the
+// matching diagonal block of the error covariance P (e.g. at = kTheta, n = 3 for the orientation;
+// at = 0, n = kImuDim for the whole IMU state). e must be boxminus(truth, estimate): the
+// covariance describes the error in this convention only.
+double block_nees(const Vec15& e, const Mat15& P, int at, int n);
+
 }  // namespace sb::eskf

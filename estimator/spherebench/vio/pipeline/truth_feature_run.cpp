@@ -18,12 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double block_nees(const eskf::Vec15& e, const eskf::Mat15& P, int at, int n) {
-  const Eigen::MatrixXd Pb = P.block(at, at, n, n);
-  const Eigen::VectorXd eb = e.segment(at, n);
-  return eb.dot(Pb.ldlt().solve(eb));
-}
-
 }  // namespace
 
 TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::path& rig_file) {
@@ -153,8 +147,8 @@ VioRunResult run_truth_features(const TruthFeatureSequence& seq, const std::vect
     g.v_world = out.T_filter_truth.linear() * g.v_world;
     r.truth = g;
     const eskf::Vec15 e = eskf::boxminus(g, r.state);
-    r.nees_theta = block_nees(e, r.P, eskf::kTheta, 3);
-    r.nees_pos = block_nees(e, r.P, eskf::kPos, 3);
+    r.nees_theta = eskf::block_nees(e, r.P, eskf::kTheta, 3);
+    r.nees_pos = eskf::block_nees(e, r.P, eskf::kPos, 3);
     r.nees_full = e.dot(r.P.ldlt().solve(e));
     r.err_pos_m = e.segment<3>(eskf::kPos).norm();
     r.err_theta_rad = e.segment<3>(eskf::kTheta).norm();
