@@ -78,10 +78,17 @@ inline TruthVio make_truth_vio(const TruthVioConfig& c) {
   const sim::Trajectory trajectory(test_trajectory(c.duration_s));
   sim::ImuSynthOptions options;
   options.seed = c.seed;
-  // The noise-free IMU is the truth reading itself: no bias either.
+  // The noise-free IMU is the truth reading itself: no bias either, so the synthesiser's biases
+  // (the truth the filter's bias estimates are compared with) must not random-walk. The filter
+  // still assumes the preset's noise densities.
   options.initial_gyro_bias_radps = c.imu_noise ? c.initial_gyro_bias : Vec3::Zero();
   options.initial_accel_bias_mps2 = c.imu_noise ? c.initial_accel_bias : Vec3::Zero();
-  out.synth = std::make_unique<sim::ImuSynthesizer>(trajectory, out.imu_noise, options);
+  ImuNoise synth_noise = out.imu_noise;
+  if (!c.imu_noise) {
+    synth_noise.accel_white_mps2_per_rthz = synth_noise.accel_walk_mps3_per_rthz = 0.0;
+    synth_noise.gyro_white_radps_per_rthz = synth_noise.gyro_walk_radps2_per_rthz = 0.0;
+  }
+  out.synth = std::make_unique<sim::ImuSynthesizer>(trajectory, synth_noise, options);
   for (const sim::ImuRecord& r : out.synth->generate_all()) out.imu.push_back(c.imu_noise ? r.measured : r.truth);
 
   // Landmarks on the walls, by area: x = ±3 (5 × 3 m each), y = ±2.5 (6 × 3), floor and ceiling (6 × 5).
@@ -162,6 +169,7 @@ struct FilterRun {
   std::vector<double> err_pos_m, err_theta_rad;
   eskf::EskfStats stats;
   std::vector<eskf::FrameResult> results;
+  std::vector<eskf::ImuState> estimates;
 };
 
 // P0 and the initial estimate truth ⊞ n, n ~ N(0, P0) from `init_seed` (0: start exactly at truth).
@@ -171,34 +179,45 @@ inline eskf::Mat15 default_P0() {
   return sd.array().square().matrix().asDiagonal();
 }
 
-inline FilterRun run_filter(const TruthVio& data, const eskf::EskfOptions& options, const eskf::Mat15& P0,
-                            std::uint64_t init_seed, bool vision = true) {
+inline eskf::ImuState initial_estimate(const TruthVio& data, const eskf::Mat15& P0, std::uint64_t init_seed) {
+  eskf::ImuState x0 = data.truth_at(0);
+  if (init_seed == 0) return x0;
+  const Eigen::LLT<eskf::Mat15> llt(P0);
+  eskf::Vec15 n;
+  for (int i = 0; i < 15; ++i) n(i) = standard_normal(init_seed, 400, 0, static_cast<std::uint64_t>(i));
+  return eskf::boxplus(x0, llt.matrixL() * n);
+}
+
+// Runs the filter from x0 and scores it frame by frame against truth(t_ns).
+template <class Truth>
+FilterRun run_filter_from(const TruthVio& data, const eskf::EskfOptions& options, const eskf::Mat15& P0,
+                          const eskf::ImuState& x0, bool vision, const Truth& truth) {
   FilterRun run;
   eskf::Eskf filter(data.rig, data.imu_noise, options);
-  eskf::ImuState x0 = data.truth_at(0);
-  if (init_seed != 0) {
-    const Eigen::LLT<eskf::Mat15> llt(P0);
-    eskf::Vec15 n;
-    for (int i = 0; i < 15; ++i) n(i) = standard_normal(init_seed, 400, 0, static_cast<std::uint64_t>(i));
-    x0 = eskf::boxplus(x0, llt.matrixL() * n);
-  }
   filter.initialize(x0, P0);
   std::size_t next = 0;
   const std::vector<eskf::PixelObservation> none;
   for (const TruthVioFrame& f : data.frames) {
     feed_imu_until(data, f.t_ns, &next, &filter);
     run.results.push_back(filter.process_frame(f.t_ns, vision ? f.observations : none));
-    const eskf::Vec15 e = eskf::boxminus(data.truth_at(f.t_ns), filter.state());
+    const eskf::Vec15 e = eskf::boxminus(truth(f.t_ns), filter.state());
     const eskf::Mat15 P = filter.imu_covariance();
     run.t_ns.push_back(f.t_ns);
     run.nees_theta.push_back(eskf::block_nees(e, P, eskf::kTheta, 3));
     run.nees_pos.push_back(eskf::block_nees(e, P, eskf::kPos, 3));
-    run.nees_full.push_back(e.dot(P.ldlt().solve(e)));
+    run.nees_full.push_back(eskf::block_nees(e, P, 0, eskf::kImuDim));
     run.err_pos_m.push_back(e.segment<3>(eskf::kPos).norm());
     run.err_theta_rad.push_back(e.segment<3>(eskf::kTheta).norm());
+    run.estimates.push_back(filter.state());
   }
   run.stats = filter.stats();
   return run;
+}
+
+inline FilterRun run_filter(const TruthVio& data, const eskf::EskfOptions& options, const eskf::Mat15& P0,
+                            std::uint64_t init_seed, bool vision = true) {
+  return run_filter_from(data, options, P0, initial_estimate(data, P0, init_seed), vision,
+                         [&](TimeNs t_ns) { return data.truth_at(t_ns); });
 }
 
 }  // namespace sb::test
