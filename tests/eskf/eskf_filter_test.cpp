@@ -1,8 +1,8 @@
 // The whole filter against simulation truth (measurements synthesised from the exact trajectory and
 // landmarks, no rendering; tests/support/truth_vio.h): with perfect data it holds a start that is
 // off truth only where a VIO cannot see (yaw and translation) at the IMU floor, and from a start
-// drawn from P0 it converges without its error ever outgrowing its covariance; its covariance tells
-// the truth about its error over 20 seeds, and it rejects outlier bearings.
+// drawn from P0 it converges without its error ever outgrowing its covariance; over 20 seeds its
+// covariance tells the truth about its error; it rejects outlier bearings.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -166,80 +166,147 @@ TEST(EskfClosedLoop, PerfectDataFromAStartDrawnFromP0ConvergesInsideItsCovarianc
   EXPECT_NO_FATAL_FAILURE(check_convergence_from_a_start_drawn_from_P0("hetero_mix"));
 }
 
+// ---- Monte Carlo consistency --------------------------------------------------------------------
+
+// One n-dof NEES over N runs of F frames.
+struct NeesFigures {
+  explicit NeesFigures(int n) : dof(n) {}
+  int dof;
+  std::vector<double> run_average;   // per frame: the mean over the runs
+  std::vector<double> time_average;  // per run: the mean over the frames
+  long frames_inside = 0, frames = 0;  // single-run frames inside the one-run 95 % interval
+
+  void add_run(const std::vector<double>& nees, int runs) {
+    if (run_average.empty()) run_average.assign(nees.size(), 0.0);
+    const eval::Chi2Interval one = eval::averaged_nees_interval(dof, 1);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < nees.size(); ++k) {
+      run_average[k] += nees[k] / runs;
+      sum += nees[k];
+      frames_inside += nees[k] >= one.lower && nees[k] <= one.upper ? 1 : 0;
+    }
+    frames += static_cast<long>(nees.size());
+    time_average.push_back(sum / static_cast<double>(nees.size()));
+  }
+  double mean() const {
+    double m = 0.0;
+    for (const double x : time_average) m += x / static_cast<double>(time_average.size());
+    return m;
+  }
+  double pooled_fraction_inside() const { return static_cast<double>(frames_inside) / static_cast<double>(frames); }
+  // The fraction of frames whose run average lies in the N-run 95 % interval.
+  double run_average_fraction_inside() const {
+    const eval::Chi2Interval b = eval::averaged_nees_interval(dof, static_cast<int>(time_average.size()));
+    double inside = 0.0;
+    for (const double x : run_average) inside += x >= b.lower && x <= b.upper ? 1.0 : 0.0;
+    return inside / static_cast<double>(run_average.size());
+  }
+  // The effective dof ν of one run's time average (below), from the spread of the N time averages.
+  double effective_dof() const {
+    const double m = mean(), N = static_cast<double>(time_average.size());
+    double s2 = 0.0;
+    for (const double x : time_average) s2 += (x - m) * (x - m) / (N - 1.0);
+    const double n = dof, F = static_cast<double>(run_average.size());
+    return std::clamp(2.0 * m * m / s2, n, F * n);
+  }
+  // The 1 − alpha interval of the mean of the N time averages, mean().
+  //
+  // Frame k's whitened error w_k = P_k^(-1/2) e_k is N(0, I_n), but frames of one run share most of
+  // their error. A run's time average (1/F) Σ_k |w_k|² is then Σ_i μ_i z_i² with z_i independent
+  // N(0, 1) and μ_i the eigenvalues of the correlation matrix of the stacked w over F: Σ μ_i = n
+  // and 0 ≤ μ_i ≤ 1 (its n×n blocks have norm ≤ 1). Its mean is n, and its variance 2 Σ μ_i² lies
+  // between 2n/F (independent frames: χ²(F·n)/F) and 2n (all frames alike: χ²(n), the single-frame
+  // law). With the variance matched (Satterthwaite) it is (n/ν)·χ²(ν), ν = n²/Σ μ_i² in [n, F·n],
+  // and the mean of N independent runs is (n/(N·ν))·χ²(N·ν). ν is measured as 2·m̄²/s² from the
+  // runs' spread — relative to their own mean, so a covariance wrong by a constant factor does not
+  // widen its own bound. At ν = n this is averaged_nees_interval(n, N), the widest bound a time
+  // average can need; here ν is 5–65 (the frames of 20 s hold a few independent samples).
+  eval::Chi2Interval time_average_interval(double alpha) const {
+    const double nu_total = static_cast<double>(time_average.size()) * effective_dof();
+    const double scale = static_cast<double>(dof) / nu_total;
+    return {scale * chi2_quantile(0.5 * alpha, nu_total), scale * chi2_quantile(1.0 - 0.5 * alpha, nu_total)};
+  }
+};
+
 struct MonteCarlo {
-  double nees_theta = 0.0, nees_pos = 0.0, nees_full = 0.0;  // time averages of the run averages
-  double inside_theta = 0.0, inside_pos = 0.0;               // fraction of frames inside the bounds
+  NeesFigures theta{3}, pos{3}, full{15};
   double rmse_pos_m = 0.0;
 };
 
-MonteCarlo monte_carlo(ObservationPolicy policy, int runs, double duration_s) {
+MonteCarlo monte_carlo(const std::string& preset, ObservationPolicy policy, int runs, double duration_s) {
   test::TruthVioConfig c;
+  c.preset = preset;
   c.duration_s = duration_s;
   EskfOptions o;
   o.policy = policy;
-  std::vector<double> t, p, f;
+  MonteCarlo m;
   double se = 0.0;
   long samples = 0;
   for (int s = 1; s <= runs; ++s) {
     c.seed = static_cast<std::uint64_t>(s);
     const test::TruthVio d = test::make_truth_vio(c);
     const test::FilterRun r = test::run_filter(d, o, test::default_P0(), 1000 + static_cast<std::uint64_t>(s));
-    if (t.empty()) t.assign(r.t_ns.size(), 0.0), p = t, f = t;
-    for (std::size_t i = 0; i < r.t_ns.size(); ++i) {
-      t[i] += r.nees_theta[i] / runs;
-      p[i] += r.nees_pos[i] / runs;
-      f[i] += r.nees_full[i] / runs;
-      se += r.err_pos_m[i] * r.err_pos_m[i];
+    m.theta.add_run(r.nees_theta, runs);
+    m.pos.add_run(r.nees_pos, runs);
+    m.full.add_run(r.nees_full, runs);
+    for (const double e : r.err_pos_m) {
+      se += e * e;
       ++samples;
     }
-  }
-  MonteCarlo m;
-  const double n = static_cast<double>(t.size());
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    m.nees_theta += t[i] / n;
-    m.nees_pos += p[i] / n;
-    m.nees_full += f[i] / n;
-    // The run average of a 3-dof NEES lies in its 95 % interval (20 runs: [2.02, 4.16]).
-    const eval::Chi2Interval b = eval::averaged_nees_interval(3, runs);
-    m.inside_theta += (t[i] >= b.lower && t[i] <= b.upper) ? 1.0 / n : 0.0;
-    m.inside_pos += (p[i] >= b.lower && p[i] <= b.upper) ? 1.0 / n : 0.0;
   }
   m.rmse_pos_m = std::sqrt(se / static_cast<double>(samples));
   return m;
 }
 
-TEST(EskfConsistency, OnceModeNeesIsInsideTheChiSquareBoundsOverTwentySeeds) {
-  const MonteCarlo once = monte_carlo(ObservationPolicy::once, 20, 20.0);
-  std::printf("[ figures ] once, 20 seeds x 20 s, seeker_omni4, 1 px: mean NEES orientation %.2f, position %.2f, "
-              "full 15-dof %.2f; frames inside the 95%% bounds: orientation %.0f%%, position %.0f%%; position "
-              "RMSE %.4f m\n",
-              once.nees_theta, once.nees_pos, once.nees_full, 100 * once.inside_theta, 100 * once.inside_pos,
-              once.rmse_pos_m);
-  // Issue 5 §9: the average NEES of 20 runs of a 3-dof error inside its 95 % χ² bounds, [2.02,
-  // 4.16] (the issue rounds the upper one to 4.17); for the 15-dof state [12.7, 17.5].
-  const eval::Chi2Interval b3 = eval::averaged_nees_interval(3, 20), b15 = eval::averaged_nees_interval(15, 20);
-  EXPECT_GE(once.nees_theta, b3.lower);
-  EXPECT_LE(once.nees_theta, b3.upper);
-  EXPECT_GE(once.nees_pos, b3.lower);
-  EXPECT_LE(once.nees_pos, b3.upper);
-  EXPECT_GE(once.nees_full, b15.lower);
-  EXPECT_LE(once.nees_full, b15.upper);
-  // Frame by frame the run average falls inside the bounds 95 % of the time for a consistent
-  // filter; successive frames are correlated, so allow down to 80 %.
-  EXPECT_GE(once.inside_theta, 0.8);
-  EXPECT_GE(once.inside_pos, 0.8);
+void check_consistency(const std::string& preset) {
+  const int runs = 20;
+  const MonteCarlo mc = monte_carlo(preset, ObservationPolicy::once, runs, 20.0);
+  const double alpha = 0.01;
+  struct Row {
+    const char* name;
+    const NeesFigures& q;
+  };
+  for (const Row& row : {Row{"orientation", mc.theta}, Row{"position", mc.pos}, Row{"15-dof", mc.full}}) {
+    const eval::Chi2Interval b = row.q.time_average_interval(alpha);
+    std::printf("[ figures ] once, %d seeds x 20 s, %s, 1 px, %s NEES: time average %.2f in [%.2f, %.2f] (99 %%, "
+                "effective dof per run %.1f); frames inside the one-run 95 %% interval %.1f %% (pooled), frames "
+                "whose %d-run average is inside its 95 %% interval %.1f %%\n",
+                runs, preset.c_str(), row.name, row.q.mean(), b.lower, b.upper, row.q.effective_dof(),
+                100 * row.q.pooled_fraction_inside(), runs, 100 * row.q.run_average_fraction_inside());
+    SCOPED_TRACE(row.name);
+    EXPECT_GE(row.q.mean(), b.lower);
+    EXPECT_LE(row.q.mean(), b.upper);
+    // Each frame's NEES lies in its 95 % interval with probability 0.95. Pooled over 20
+    // independent runs, the fraction's standard error (from the spread of the runs' own
+    // fractions) is 0.010–0.025 at these seeds, so 0.90 is 2–5 standard errors below 0.95.
+    EXPECT_GE(row.q.pooled_fraction_inside(), 0.90);
+    // The run average frame by frame is a far weaker statistic: it shares its error from frame
+    // to frame for seconds (position and yaw are unobservable and drift slowly), so 20 s hold
+    // only a few independent samples of it. Sets of 20 out of 40 seeker_omni4 seeds score below
+    // 0.90 in 10 % (orientation) to 27 % (position) of the sets and below 0.80 in 1–11 %; seeds
+    // 1–20 give 0.89 for position, seeds 21–40 give 1.00.
+    EXPECT_GE(row.q.run_average_fraction_inside(), 0.80);
+  }
+  std::printf("[ figures ] once, %s: position RMSE %.4f m\n", preset.c_str(), mc.rmse_pos_m);
+}
+
+TEST(EskfConsistency, OnceModeNeesMatchesTheCovarianceOverTwentySeedsForSeekerOmni4) {
+  EXPECT_NO_FATAL_FAILURE(check_consistency("seeker_omni4"));
+}
+TEST(EskfConsistency, OnceModeNeesMatchesTheCovarianceOverTwentySeedsForHeteroMix) {
+  EXPECT_NO_FATAL_FAILURE(check_consistency("hetero_mix"));
 }
 
 TEST(EskfConsistency, WindowModeReusesObservationsAndIsOverConfident) {
-  const MonteCarlo once = monte_carlo(ObservationPolicy::once, 5, 10.0),
-                   window = monte_carlo(ObservationPolicy::window, 5, 10.0);
+  const MonteCarlo once = monte_carlo("seeker_omni4", ObservationPolicy::once, 5, 10.0),
+                   window = monte_carlo("seeker_omni4", ObservationPolicy::window, 5, 10.0);
   std::printf("[ figures ] 5 seeds x 10 s: window mode mean NEES orientation %.2f, position %.2f, full %.2f, "
               "position RMSE %.4f m; once mode %.2f, %.2f, %.2f, %.4f m\n",
-              window.nees_theta, window.nees_pos, window.nees_full, window.rmse_pos_m, once.nees_theta, once.nees_pos,
-              once.nees_full, once.rmse_pos_m);
+              window.theta.mean(), window.pos.mean(), window.full.mean(), window.rmse_pos_m, once.theta.mean(),
+              once.pos.mean(), once.full.mean(), once.rmse_pos_m);
   // Re-stacking every window observation each frame counts information up to N times: the
   // covariance shrinks more than the error, so the NEES is higher than in `once` mode.
-  EXPECT_GT(window.nees_full, once.nees_full);
+  EXPECT_GT(window.full.mean(), once.full.mean());
   EXPECT_LT(window.rmse_pos_m, 0.05);  // still a working estimator (once mode: ~1 cm)
 }
 
