@@ -2,7 +2,8 @@
 // landmarks, no rendering; tests/support/truth_vio.h): with perfect data it holds a start that is
 // off truth only where a VIO cannot see (yaw and translation) at the IMU floor, and from a start
 // drawn from P0 it converges without its error ever outgrowing its covariance; over 20 seeds its
-// covariance tells the truth about its error; it rejects outlier bearings.
+// covariance tells the truth about its error; it rejects outlier bearings, and inliers only at the
+// gate's false-alarm rate.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -310,36 +311,80 @@ TEST(EskfConsistency, WindowModeReusesObservationsAndIsOverConfident) {
   EXPECT_LT(window.rmse_pos_m, 0.05);  // still a working estimator (once mode: ~1 cm)
 }
 
-TEST(EskfOutliers, RejectsAtLeast95PercentOfRandomBearings) {
+// ---- Outliers -----------------------------------------------------------------------------------
+
+struct OutlierRun {
+  long outliers = 0, outliers_rejected = 0, inliers = 0, inliers_rejected = 0;
+  long gate_decisions = 0;  // landmarks the χ² gate accepted or rejected
+  double final_pos_err_m = 0.0;
+};
+
+const std::uint64_t kOutlierSeeds[] = {1, 2, 3};
+
+// 10 s with 10 % of the bearings replaced by a random pixel of the image.
+OutlierRun run_with_outliers(std::uint64_t seed) {
   test::TruthVioConfig c;
   c.duration_s = 10.0;
   c.outlier_fraction = 0.10;
+  c.seed = seed;
   const test::TruthVio d = test::make_truth_vio(c);
-  const test::FilterRun r = test::run_filter(d, EskfOptions{}, test::default_P0(), 77);
+  const test::FilterRun r = test::run_filter(d, EskfOptions{}, test::default_P0(), 76 + seed);
   std::set<std::tuple<TimeNs, int, int>> rejected;
   for (const FrameResult& fr : r.results)
     for (const ObservationRef& o : fr.rejected) rejected.insert({o.t_ns, o.cam, o.id});
-  long outliers = 0, outliers_rejected = 0, inliers = 0, inliers_rejected = 0;
+  OutlierRun out;
   for (const test::TruthVioFrame& f : d.frames) {
     for (std::size_t i = 0; i < f.observations.size(); ++i) {
       const bool hit = rejected.count({f.t_ns, f.observations[i].cam, f.observations[i].id}) > 0;
       if (f.outlier[i]) {
-        ++outliers;
-        outliers_rejected += hit ? 1 : 0;
+        ++out.outliers;
+        out.outliers_rejected += hit ? 1 : 0;
       } else {
-        ++inliers;
-        inliers_rejected += hit ? 1 : 0;
+        ++out.inliers;
+        out.inliers_rejected += hit ? 1 : 0;
       }
     }
   }
-  const double frac = static_cast<double>(outliers_rejected) / static_cast<double>(outliers);
-  std::printf("[ figures ] 10 %% outliers, 10 s: %ld of %ld outlier bearings rejected (%.1f %%), %.2f %% of inliers "
-              "rejected; final position error %.4f m\n",
-              outliers_rejected, outliers, 100 * frac, 100.0 * static_cast<double>(inliers_rejected) / static_cast<double>(inliers),
-              r.err_pos_m.back());
-  EXPECT_GT(outliers, 1000);
-  EXPECT_GE(frac, 0.95);  // issue 5 §9
-  EXPECT_LT(r.err_pos_m.back(), 0.05);
+  out.gate_decisions = r.stats.landmarks_used + r.stats.landmarks_rejected_chi2;
+  out.final_pos_err_m = r.err_pos_m.back();
+  return out;
+}
+
+TEST(EskfOutliers, RejectsAtLeast95PercentOfRandomBearingsOnThreeSeeds) {
+  for (const std::uint64_t seed : kOutlierSeeds) {
+    const OutlierRun r = run_with_outliers(seed);
+    const double frac = static_cast<double>(r.outliers_rejected) / static_cast<double>(r.outliers);
+    std::printf("[ figures ] seed %lu, 10 %% outliers, 10 s: %ld of %ld outlier bearings rejected (%.1f %%); final "
+                "position error %.4f m\n",
+                static_cast<unsigned long>(seed), r.outliers_rejected, r.outliers, 100 * frac, r.final_pos_err_m);
+    SCOPED_TRACE(seed);
+    EXPECT_GT(r.outliers, 10000);  // 10 % of ~150k bearings
+    EXPECT_GE(frac, 0.95);         // measured 98.4–98.5 %
+    EXPECT_LT(r.final_pos_err_m, 0.05);  // the outliers do not derail it (without outliers: 0.8–2.8 cm)
+  }
+}
+
+TEST(EskfOutliers, RejectsInliersAtAboutTheGateFalseAlarmRateOnThreeSeeds) {
+  const double alpha = 1.0 - EskfOptions{}.chi2_probability;  // the per-landmark gate's false alarms
+  for (const std::uint64_t seed : kOutlierSeeds) {
+    const OutlierRun r = run_with_outliers(seed);
+    const double rate = static_cast<double>(r.inliers_rejected) / static_cast<double>(r.inliers);
+    // An inlier goes when the gate refuses its whole landmark: a clean landmark is refused with
+    // probability alpha, so about alpha of the inliers go, and the count of refused landmarks is
+    // binomial over the gate decisions (~11.7k in 10 s: sd 0.09 % of the rate).
+    const double sd = std::sqrt(alpha * (1.0 - alpha) / static_cast<double>(r.gate_decisions));
+    std::printf("[ figures ] seed %lu, 10 %% outliers, 10 s: %ld of %ld inliers rejected (%.2f %%; gate false-alarm "
+                "rate %.0f %%, binomial sd %.2f %% over %ld gate decisions)\n",
+                static_cast<unsigned long>(seed), r.inliers_rejected, r.inliers, 100 * rate, 100 * alpha, 100 * sd,
+                r.gate_decisions);
+    SCOPED_TRACE(seed);
+    // Lower: 4 sd below alpha — a gate that is skipped or too loose rejects almost no inliers.
+    EXPECT_GE(rate, alpha - 4.0 * sd);
+    // Upper: alpha + 4 sd from the clean landmarks, plus the inliers that leave with an outlier the
+    // triangulation could not single out (0.24–0.33 % more than the same seeds without outliers,
+    // which reject 0.96–1.19 %): 2·alpha. Measured 1.29–1.43 % on seeds 1–3.
+    EXPECT_LE(rate, 2.0 * alpha);
+  }
 }
 
 }  // namespace
