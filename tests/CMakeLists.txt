@@ -22,6 +22,10 @@ sb_add_test(camera_properties_test LABEL unit
   SOURCES camera/camera_properties_test.cpp LIBS sb::core)
 sb_add_test(opencv_crosscheck_test LABEL unit
   SOURCES camera/opencv_crosscheck_test.cpp LIBS sb::core)
+sb_add_test(camera_reference_test LABEL unit
+  SOURCES camera/camera_reference_test.cpp LIBS sb::core)
+sb_add_test(camera_equivalence_test LABEL unit
+  SOURCES camera/camera_equivalence_test.cpp LIBS sb::core)
 sb_add_test(rig_presets_test LABEL io
   SOURCES rig/rig_presets_test.cpp LIBS sb::core)
 sb_add_test(kalibr_io_test LABEL io
