@@ -9,6 +9,7 @@
 #include "spherebench/vio/panorama/pano_stitcher.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "support/panorama_truth.h"
 #include "support/sphere_scene.h"
 #include "support/test_paths.h"
 
@@ -34,7 +35,7 @@ Scene make_scene(const std::string& preset) {
   PanoramaStitcher stitcher(rig, uspm, CV_8UC1);
   std::vector<cv::Mat> images;
   for (int k = 0; k < uspm.num_cameras(); ++k) {
-    images.push_back(test::render_sphere(rig.cameras[k].camera, uspm.T_pano_cam(k), kRadius,
+    images.push_back(test::render_sphere(rig.cameras[k].camera, test::composed_T_pano_cam(rig, k), kRadius,
                                          test::corner_texture, CV_8UC1));
   }
   cv::Mat pano;
@@ -99,8 +100,9 @@ TEST(PanoFeatures, SourceCameraViewIsTheSampledPixelAndItsBearingMapsBackToTheFe
     bool has_source = false;
     for (int i = 0; i < p.num_views; ++i) {
       const CameraView& view = f.views[p.first_view + i];
-      // The USPM forward of each view's bearing is the feature's pixel (rounding only).
-      EXPECT_LT((s.uspm.forward(view.cam, view.bearing_cam) - p.uv_pano).norm(), 1e-9);
+      // The USPM forward of each view's bearing is the feature's pixel: rounding of closed forms
+      // and of the view's lift (measured ≤ 2.3e-13 px); 2e-11 px leaves ~90x.
+      EXPECT_LT((s.uspm.forward(view.cam, view.bearing_cam) - p.uv_pano).norm(), 2e-11);
       has_source = has_source || view.cam == p.source_cam;
     }
     EXPECT_TRUE(has_source);
@@ -109,8 +111,10 @@ TEST(PanoFeatures, SourceCameraViewIsTheSampledPixelAndItsBearingMapsBackToTheFe
 
 TEST(PanoFeatures, EveryViewPixelSeesTheFeaturesSpherePoint) {
   // The scene is the sphere, so each view pixel must be the true correspondence: its own ray,
-  // lifted by that camera's model and intersected with the sphere (independently of the USPM
-  // formulas), hits the feature's direction. 1e-9 rad: closed forms plus ≤ 3e-13 rad lifts.
+  // lifted by that camera's model and intersected with the sphere from the camera pose composed
+  // from the rig file (independently of the USPM formulas and extrinsics), hits the feature's
+  // direction. Closed forms plus the seeker lenses' lifts (≤ 2e-14 rad): measured ≤ 7.0e-15 rad;
+  // 5e-13 rad leaves ~70x.
   const Scene& s = seeker();
   const PanoFeatureSet f = detect(s, FeatureOptions{});
   int multi = 0;
@@ -120,12 +124,12 @@ TEST(PanoFeatures, EveryViewPixelSeesTheFeaturesSpherePoint) {
     for (int i = 0; i < p.num_views; ++i) {
       const CameraView& view = f.views[p.first_view + i];
       Vec3 hit;
-      ASSERT_TRUE(test::sphere_hit(s.rig.cameras[view.cam].camera, s.uspm.T_pano_cam(view.cam), kRadius,
+      ASSERT_TRUE(test::sphere_hit(s.rig.cameras[view.cam].camera, test::composed_T_pano_cam(s.rig, view.cam), kRadius,
                                    view.uv_px, &hit));
       worst = std::max(worst, (hit - p.n_pano).norm());
     }
   }
-  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst, 5e-13);
   EXPECT_GT(multi, 30);
   std::printf("[ figures  ] %zu features, %d seen by ≥ 2 cameras, worst view error %.2e rad\n",
               f.features.size(), multi, worst);

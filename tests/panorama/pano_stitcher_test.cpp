@@ -11,6 +11,7 @@
 #include "spherebench/vio/panorama/pano_stitcher.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "support/panorama_truth.h"
 #include "support/sphere_scene.h"
 #include "support/test_paths.h"
 
@@ -38,7 +39,9 @@ Stitched stitch_preset(const std::string& name, int width = 720, int height = 36
   PanoramaStitcher stitcher(rig, uspm, CV_32FC1);
   std::vector<cv::Mat> images;
   for (int k = 0; k < uspm.num_cameras(); ++k) {
-    images.push_back(test::render_sphere(rig.cameras[k].camera, uspm.T_pano_cam(k), kRadius, texture, CV_32FC1));
+    // Each camera sees the sphere from the pose composed from the rig file (not Uspm's own).
+    images.push_back(test::render_sphere(rig.cameras[k].camera, test::composed_T_pano_cam(rig, k), kRadius,
+                                         texture, CV_32FC1));
   }
   cv::Mat pano;
   stitcher.stitch(images, pano);
@@ -105,9 +108,9 @@ TEST(PanoramaStitcher, SourceIsTheCameraWithTheSmallestOffAxisAngle) {
       const int src = s.stitcher.source_camera().at<std::uint8_t>(v, u);
       if (src == PanoramaStitcher::kNoCamera) continue;
       const Vec3 X = kRadius * s.uspm.direction_from_pixel(Vec2(u, v));
-      const Vec3 Xs = s.uspm.T_cam_pano(src) * X;
+      const Vec3 Xs = test::composed_T_cam_pano(s.rig, src) * X;
       for (int k = 0; k < 4; ++k) {
-        const Vec3 Xk = s.uspm.T_cam_pano(k) * X;
+        const Vec3 Xk = test::composed_T_cam_pano(s.rig, k) * X;
         Vec2 uv;
         if (k == src || !s.rig.cameras[k].camera.project_to_image(Xk, &uv)) continue;
         EXPECT_GE(Xs.z() / Xs.norm(), Xk.z() / Xk.norm()) << u << "," << v;

@@ -11,6 +11,7 @@
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
 #include "support/numeric_jacobian.h"
+#include "support/panorama_truth.h"
 #include "support/test_paths.h"
 
 namespace sb {
@@ -62,7 +63,8 @@ TEST_P(UspmOnPresets, PointOnTheSphereMapsToOnePixelFromEveryCameraThatSeesIt) {
     const Vec2 expected = uspm.pixel_from_direction(n);
     int seen = 0;
     for (int k = 0; k < uspm.num_cameras(); ++k) {
-      const Vec3 X_cam = uspm.T_cam_pano(k) * X_pano;
+      // The sphere point in camera k by the extrinsic composed from the rig file, not Uspm's own.
+      const Vec3 X_cam = test::composed_T_cam_pano(rig, k) * X_pano;
       Vec2 uv_cam;
       if (!rig.cameras[k].camera.project_to_image(X_cam, &uv_cam)) continue;
       ++seen;
@@ -73,7 +75,8 @@ TEST_P(UspmOnPresets, PointOnTheSphereMapsToOnePixelFromEveryCameraThatSeesIt) {
     }
     multi += seen >= 2;
   }
-  // 1e-9 px: closed forms plus the camera round trip (≤ 3e-13 rad, ×W/2π px/rad ≈ 3e-11 px).
+  // 1e-9 px: closed forms plus the camera round trip, whose worst (Mei ξ ≈ 2, ~3e-13 rad near its
+  // domain edge) sets the measured 1.3e-10 px (quad_fisheye_omni); other presets ≤ 1.3e-12 px.
   EXPECT_LT(worst, 1e-9);
   EXPECT_GT(multi, 0) << "no direction seen by two cameras";
   std::printf("[ figures  ] %-22s same pixel from all cameras: worst %.2e px (%d multi-camera points)\n",
@@ -81,8 +84,9 @@ TEST_P(UspmOnPresets, PointOnTheSphereMapsToOnePixelFromEveryCameraThatSeesIt) {
 }
 
 TEST_P(UspmOnPresets, ForwardJacobianMatchesNumericalDifferentiation) {
-  // Relative 1e-6, Ridders' extrapolation (~1e-10 relative accuracy); bearings over the whole
-  // sphere, so > 90° off every optical axis, away from the poles and the ±180° seam.
+  // Ridders' extrapolation is accurate to ~1e-11 relative here (measured ≤ 6.6e-12): 5e-10 leaves
+  // ~75x. Bearings over the whole sphere, so > 90° off every optical axis, away from the poles and
+  // the ±180° seam.
   const Rig rig = preset(GetParam());
   const Uspm uspm(rig, small_spec(3.0));
   std::mt19937_64 rng(11);
@@ -101,11 +105,30 @@ TEST_P(UspmOnPresets, ForwardJacobianMatchesNumericalDifferentiation) {
           [&](const Vec3& x, Vec2* out) { *out = uspm.forward(k, x); return true; }, b, 1e-3, &ok);
       ASSERT_TRUE(ok);
       worst = std::max(worst, test::relative_error(J, Jn));
-      EXPECT_LT(test::relative_error(J, Jn), 1e-6) << GetParam() << " cam " << k;
+      EXPECT_LT(test::relative_error(J, Jn), 5e-10) << GetParam() << " cam " << k;
       ++tested;
     }
   }
   std::printf("[ figures  ] %-22s d(uv)/d(bearing) worst relative error %.2e\n", GetParam().c_str(), worst);
+}
+
+TEST_P(UspmOnPresets, CameraExtrinsicsAreTheRigFilesComposedIntoTheCam0OrientedBodyFrame) {
+  // Uspm's T_pano_cam against the composition of the file's T_cam_imu (support/panorama_truth.h):
+  // both take the nearest rotations (Uspm by SVD, the truth by the polar iteration) and the same
+  // camera centres, so they differ by rounding: measured ≤ 8.9e-16 in the rotation and ≤ 2.9e-17 m
+  // in the translation; 2e-14 and 1e-15 m leave ~20x and ~35x.
+  const Rig rig = preset(GetParam());
+  const Uspm uspm(rig, small_spec(3.0));
+  double worst_rot = 0.0, worst_t = 0.0;
+  for (int k = 0; k < uspm.num_cameras(); ++k) {
+    const Transform expected = test::composed_T_pano_cam(rig, k);
+    worst_rot = std::max(worst_rot, (uspm.T_pano_cam(k).linear() - expected.linear()).cwiseAbs().maxCoeff());
+    worst_t = std::max(worst_t, (uspm.T_pano_cam(k).translation() - expected.translation()).norm());
+  }
+  EXPECT_LT(worst_rot, 2e-14) << GetParam();
+  EXPECT_LT(worst_t, 1e-15) << GetParam();
+  std::printf("[ figures  ] %-22s T_pano_cam vs composed from the file: rotation %.2e, translation %.2e m\n",
+              GetParam().c_str(), worst_rot, worst_t);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPresets, UspmOnPresets, ::testing::ValuesIn(rig_preset_names()),
@@ -124,7 +147,7 @@ TEST(Uspm, PapersPrintedInverseDoesNotInvertTheForward) {
   const Vec2 via_paper = uspm.pixel_from_direction(paper);
   const Vec2 via_ours = uspm.pixel_from_direction(uspm.direction_from_pixel(uv));
   EXPECT_GT((via_paper - uv).norm(), 10.0);  // tens of pixels off
-  EXPECT_LT((via_ours - uv).norm(), 1e-9);   // rounding only
+  EXPECT_LT((via_ours - uv).norm(), 1e-12);  // rounding only (measured 0; ~20 ulps of 300 px)
 }
 
 TEST(Uspm, FullTurnOfAzimuthUsesEveryColumnAcrossTheSeam) {
@@ -139,7 +162,7 @@ TEST(Uspm, FullTurnOfAzimuthUsesEveryColumnAcrossTheSeam) {
   EXPECT_TRUE(uspm.in_panorama(right));
   // Straight ahead is the centre column, straight right a quarter turn further.
   EXPECT_NEAR(uspm.pixel_from_direction(Vec3::UnitZ()).x(), 255.5, 1e-12);
-  EXPECT_NEAR(uspm.pixel_from_direction(Vec3::UnitX()).x(), 255.5 + 128.0, 1e-9);
+  EXPECT_NEAR(uspm.pixel_from_direction(Vec3::UnitX()).x(), 255.5 + 128.0, 1e-12);  // measured 0
 }
 
 TEST(Uspm, PanoramaOfLessThanAFullTurnRoundTrips) {
@@ -152,12 +175,13 @@ TEST(Uspm, PanoramaOfLessThanAFullTurnRoundTrips) {
   for (int v = 0; v < 256; v += 5) {
     for (int u = 0; u < 512; u += 5) {
       const Vec2 uv(u, v);
-      EXPECT_LT((uspm.pixel_from_direction(uspm.direction_from_pixel(uv)) - uv).norm(), 1e-9);
+      // Rounding of closed forms (measured ≤ 4.0e-14 px): 2e-12 px leaves 50x.
+      EXPECT_LT((uspm.pixel_from_direction(uspm.direction_from_pixel(uv)) - uv).norm(), 2e-12);
     }
   }
   // 100° left is the left edge of the 200° span.
   const double a = 100.0 * std::numbers::pi / 180.0;
-  EXPECT_NEAR(uspm.pixel_from_direction(Vec3(-std::sin(a), 0.0, std::cos(a))).x(), -0.5, 1e-9);
+  EXPECT_NEAR(uspm.pixel_from_direction(Vec3(-std::sin(a), 0.0, std::cos(a))).x(), -0.5, 1e-12);  // measured 0
   EXPECT_FALSE(uspm.in_panorama(uspm.pixel_from_direction(-Vec3::UnitZ())));
 }
 
@@ -179,8 +203,9 @@ TEST(Uspm, DefaultPanoramaFrameIsCentredOnCam0) {
   const Uspm uspm(rig, small_spec(3.0));
   // cam0's optical axis is the panorama's centre column and middle row.
   const Vec2 uv = uspm.forward(0, Vec3::UnitZ());
-  EXPECT_NEAR(uv.x(), 255.5, 1e-9);
-  EXPECT_NEAR(uv.y(), 127.5, 1e-9);
+  // Exact up to rounding (measured 0): 1e-12 px is ~20 ulps of 255.5.
+  EXPECT_NEAR(uv.x(), 255.5, 1e-12);
+  EXPECT_NEAR(uv.y(), 127.5, 1e-12);
   EXPECT_LT(uspm.T_body_pano().translation().norm(), 1e-15);
 }
 

@@ -8,6 +8,7 @@
 #include "spherebench/vio/panorama/pano_stitcher.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "support/panorama_truth.h"
 #include "support/sphere_scene.h"
 #include "support/test_paths.h"
 #include "spherebench/vio/triangulation/cross_camera_matcher.h"
@@ -36,7 +37,7 @@ std::unique_ptr<Run> run(const std::string& preset) {
   spec.height_px = 512;
   r->uspm = std::make_unique<Uspm>(r->rig, spec);
   for (int k = 0; k < r->uspm->num_cameras(); ++k) {
-    r->images.push_back(test::render_sphere(r->rig.cameras[k].camera, r->uspm->T_pano_cam(k), kRadius,
+    r->images.push_back(test::render_sphere(r->rig.cameras[k].camera, test::composed_T_pano_cam(r->rig, k), kRadius,
                                             test::corner_texture, CV_8UC1));
   }
   PanoramaStitcher stitcher(r->rig, *r->uspm, CV_8UC1);
@@ -54,7 +55,7 @@ std::unique_ptr<Run> run(const std::string& preset) {
 double true_depth(const Run& r, const TriangulatedFeature& t) {
   Vec3 b;
   EXPECT_TRUE(r.rig.cameras[t.ref_cam].camera.unproject(t.ref_uv_px, &b));
-  const Transform& T = r.uspm->T_pano_cam(t.ref_cam);
+  const Transform T = test::composed_T_pano_cam(r.rig, t.ref_cam);
   const Vec3 o = T.translation(), d = T.linear() * b;
   const double B = 2.0 * o.dot(d), C = o.squaredNorm() - kRadius * kRadius;
   return 0.5 * (-B + std::sqrt(B * B - 4.0 * C));
