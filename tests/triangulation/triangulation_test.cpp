@@ -99,9 +99,11 @@ TriangulationOptions noise_free_options() {
   return o;
 }
 
-// 1e-9 m: exact bearings carry only rounding (~1e-16 rad), which the worst geometry here (20 m
-// over 10 cm) amplifies by depth/parallax ≈ 4000 to ~1e-12 m; 1e-9 leaves room only for bugs.
-constexpr double kNoiseFreeTol = 1e-9;
+// Exact bearings carry only rounding (~1e-16 rad), which each geometry amplifies by about
+// depth/parallax: ≈ 4000 for the narrow stereo's 20 m over 10 cm (measured 4.6e-13 m; 2e-11 m
+// leaves ~40x), ~1 for the wide fisheye pairs (measured 2.5e-16 m at 90° apart, 5.0e-15 m back to
+// back, where a few points lie nearly along the baseline; 2e-14 m and 2e-13 m leave ~80x and ~40x).
+constexpr double kNarrowStereoTolM = 2e-11, kFisheyes90TolM = 2e-14, kBackToBackTolM = 2e-13;
 
 // ---------------------------------------------------------------------------------------------
 // Noise-free exactness.
@@ -122,7 +124,7 @@ TEST(TriangulationNoiseFree, PinholeStereoTenCentimetreBaselineRecoversThePoint)
     const TriangulationResult r = triangulate(obs, noise_free_options());
     ASSERT_TRUE(r.ok()) << describe(r) << " X " << X.transpose();
     worst = std::max(worst, (r.point_ref - X).norm());
-    EXPECT_LT((r.point_ref - X).norm(), kNoiseFreeTol) << X.transpose();
+    EXPECT_LT((r.point_ref - X).norm(), kNarrowStereoTolM) << X.transpose();
     ++tested;
   }
   std::printf("[ figures  ] stereo noise-free worst error %.3g m over %d points\n", worst, tested);
@@ -155,7 +157,7 @@ TEST(TriangulationNoiseFree, FisheyesNinetyDegreesApartRecoverPointsBeyondNinety
     min_parallax = std::min(min_parallax, r.parallax_rad);
     max_parallax = std::max(max_parallax, r.parallax_rad);
     worst = std::max(worst, (r.point_ref - X).norm());
-    EXPECT_LT((r.point_ref - X).norm(), kNoiseFreeTol) << X.transpose();
+    EXPECT_LT((r.point_ref - X).norm(), kFisheyes90TolM) << X.transpose();
     ++tested;
   }
   EXPECT_EQ(tested, 500);
@@ -186,7 +188,7 @@ TEST(TriangulationNoiseFree, BackToBackFisheyesRecoverPointsBeyondNinetyDegreesO
     const TriangulationResult r = triangulate(obs, noise_free_options());
     ASSERT_TRUE(r.ok()) << describe(r) << " X " << X.transpose();
     worst = std::max(worst, (r.point_ref - X).norm());
-    EXPECT_LT((r.point_ref - X).norm(), kNoiseFreeTol) << X.transpose();
+    EXPECT_LT((r.point_ref - X).norm(), kBackToBackTolM) << X.transpose();
     ++tested;
   }
   EXPECT_EQ(tested, 1000);
@@ -197,19 +199,19 @@ TEST(TriangulationNoiseFree, BackToBackFisheyesRecoverPointsBeyondNinetyDegreesO
 // ---------------------------------------------------------------------------------------------
 // Predicted uncertainty under pixel noise.
 
-// Depth is 1/ρ: with e = (ρ̂ − ρ)/σ_ρ Gaussian and s = σ_d/d, the depth error in units of the
-// predicted σ_d is −e(1 + e·s), so the depth's 3σ contract holds only while s is small
-// (s = 0.05 puts 0.4 % beyond 3σ, s = 0.25 puts 2.3 %). The inverse depth has no such term.
-constexpr double kSmallRelativeSigma = 0.05;
+// Depth is 1/ρ: with e = (ρ̂ − ρ)/σ_ρ and s = σ_ρ/ρ (the predicted σ relative to the true inverse
+// depth), d̂ = 1/ρ̂ and σ_d = σ_ρ/ρ̂² give exactly (d − d̂)/σ_d = e(1 + e·s). So the depth's kσ_d
+// contract holds only while s is small (s = 0.05 puts 0.4 % of Gaussian e beyond 3σ_d, s = 0.25
+// puts 2.3 %), and where it is not, |e| ≤ k still bounds the depth error by kσ_d·(1 + k·s): that
+// widened interval is the depth contract for points of any s.
 
 struct NoiseFigures {
   int accepted = 0, drawn = 0, not_converged = 0, behind = 0;
   int within1 = 0, within3 = 0, inv_within1 = 0, inv_within3 = 0;
-  // The same depth counts over the points whose predicted σ_d/d ≤ kSmallRelativeSigma.
-  int small = 0, small_within1 = 0, small_within3 = 0;
+  // Depth errors inside the widened intervals kσ_d·(1 + k·s), s = σ_ρ/ρ from the true depth.
+  int wide_within1 = 0, wide_within3 = 0;
   int max_iterations = 0, total_iterations = 0;  // GN iterations of the accepted points
   double frac(int k) const { return static_cast<double>(k) / accepted; }
-  double small_frac(int k) const { return static_cast<double>(k) / small; }
 };
 
 // Points from random pixels of cam0 at depths 0.5–20 m, kept where cam1 sees them; 0.5 px noise
@@ -244,11 +246,9 @@ NoiseFigures run_pixel_noise(const Camera& cam0, const Transform& T0, const Came
     const double e = r.depth_m - true_depth;
     f.within1 += std::abs(e) <= r.depth_sigma_m;
     f.within3 += std::abs(e) <= 3.0 * r.depth_sigma_m;
-    if (r.depth_sigma_m <= kSmallRelativeSigma * r.depth_m) {
-      ++f.small;
-      f.small_within1 += std::abs(e) <= r.depth_sigma_m;
-      f.small_within3 += std::abs(e) <= 3.0 * r.depth_sigma_m;
-    }
+    const double s = r.inverse_depth_sigma * true_depth;  // σ_ρ/ρ
+    f.wide_within1 += std::abs(e) <= r.depth_sigma_m * (1.0 + s);
+    f.wide_within3 += std::abs(e) <= 3.0 * r.depth_sigma_m * (1.0 + 3.0 * s);
     const double e_inv = r.inverse_depth - 1.0 / true_depth;
     f.inv_within1 += std::abs(e_inv) <= r.inverse_depth_sigma;
     f.inv_within3 += std::abs(e_inv) <= 3.0 * r.inverse_depth_sigma;
@@ -258,13 +258,13 @@ NoiseFigures run_pixel_noise(const Camera& cam0, const Transform& T0, const Came
 
 void print_figures(const char* name, const NoiseFigures& f) {
   std::printf(
-      "[ figures  ] %s: %d accepted of %d drawn; depth within 1σ %.2f%%, 3σ %.2f%%; "
-      "inverse depth within 1σ %.2f%%, 3σ %.2f%%; the %d points with σ_d/d ≤ %.2f: depth "
-      "within 1σ %.2f%%, 3σ %.2f%%; GN iterations mean %.2f, max %d\n",
+      "[ figures  ] %s: %d accepted of %d drawn; depth within 1σ %.2f%%, 3σ %.2f%% (widened by "
+      "σ_ρ/ρ: 1σ %.2f%%, 3σ %.2f%%); inverse depth within 1σ %.2f%%, 3σ %.2f%%; GN iterations mean "
+      "%.2f, max %d\n",
       name, f.accepted, f.drawn, 100.0 * f.frac(f.within1), 100.0 * f.frac(f.within3),
-      100.0 * f.frac(f.inv_within1), 100.0 * f.frac(f.inv_within3), f.small, kSmallRelativeSigma,
-      100.0 * f.small_frac(f.small_within1), 100.0 * f.small_frac(f.small_within3),
-      static_cast<double>(f.total_iterations) / f.accepted, f.max_iterations);
+      100.0 * f.frac(f.wide_within1), 100.0 * f.frac(f.wide_within3), 100.0 * f.frac(f.inv_within1),
+      100.0 * f.frac(f.inv_within3), static_cast<double>(f.total_iterations) / f.accepted,
+      f.max_iterations);
 }
 
 // Bands for n = 2000 accepted points: a calibrated Gaussian puts 68.3 % inside 1σ with a binomial
@@ -293,12 +293,12 @@ TEST(TriangulationNoise, PredictedDepthSigmaIsCalibratedForPinholeStereo) {
 
 // A pinhole looking +z and a fisheye 20 cm to its right looking +x: the fisheye sees the shared
 // points 57–107° off its axis with ~3x coarser and direction-dependent angular resolution, which
-// only the per-pixel Σ_b = J Σ_uv Jᵀ captures. That coarseness makes σ_d/d reach ~25 % at the 1°
-// parallax gate, where depth = 1/ρ is far from linear (see kSmallRelativeSigma): over all points
-// only ~96.6 % of depth errors fall inside 3σ_d (40000-point run), while the inverse depth stays
-// calibrated (66.3 % / 99.70 %). So the contract is checked on the inverse depth for all points
-// and on the depth for the points with σ_d/d ≤ 5 %. 6000 points give ~1000 of those (binomial
-// spread of the 3σ fraction ≈ 0.2 %, of the 1σ fraction ≈ 1.5 %).
+// only the per-pixel Σ_b = J Σ_uv Jᵀ captures. That coarseness makes σ_ρ/ρ reach ~25 % at the 1°
+// parallax gate, where depth = 1/ρ is far from linear: over all points only ~96.8 % of depth errors
+// fall inside 3σ_d, while the inverse depth stays calibrated. So every accepted point is checked:
+// the inverse depth against the Gaussian bands, the depth against its widened intervals
+// kσ_d·(1 + k·s), which hold wherever |e| ≤ k does (lower bounds, as for the inverse depth), and
+// the plain 1σ_d fraction against the upper band, which an overstated σ_d would exceed.
 TEST(TriangulationNoise, PredictedSigmaIsCalibratedForPinholePlusFisheye) {
   constexpr int kPoints = 6000;
   const NoiseFigures f = run_pixel_noise(pinhole(), Transform::Identity(), fisheye(),
@@ -310,10 +310,9 @@ TEST(TriangulationNoise, PredictedSigmaIsCalibratedForPinholePlusFisheye) {
   EXPECT_GE(f.frac(f.inv_within3), kMin3Sigma);
   EXPECT_GE(f.frac(f.inv_within1), kMin1Sigma);
   EXPECT_LE(f.frac(f.inv_within1), kMax1Sigma);
-  ASSERT_GE(f.small, 500);
-  EXPECT_GE(f.small_frac(f.small_within3), kMin3Sigma);
-  EXPECT_GE(f.small_frac(f.small_within1), kMin1Sigma);
-  EXPECT_LE(f.small_frac(f.small_within1), kMax1Sigma);
+  EXPECT_GE(f.frac(f.wide_within3), kMin3Sigma);
+  EXPECT_GE(f.frac(f.wide_within1), kMin1Sigma);
+  EXPECT_LE(f.frac(f.within1), kMax1Sigma);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -340,14 +339,14 @@ TEST(TriangulationResidual, AnalyticJacobianMatchesCentralDifferences) {
     ASSERT_TRUE(triangulation_residual(*o, X, &r, &J));
     bool ok = false;
     // Step 1e-5 m against points ≥ 0.1 m from the centre: truncation ~(h/d)² ≤ 1e-8 relative and
-    // rounding ~1e-16·|r|/h, both far below the 1e-6 tolerance (numeric_jacobian.h).
+    // rounding ~1e-16·|r|/h (numeric_jacobian.h); measured ≤ 3.5e-10, so 2e-8 covers the
+    // truncation estimate with ~60x over the measured figure.
     const Mat23 Jn = test::numeric_jacobian<2, 3>(
         [&](const Vec3& x, Vec2* out) { return triangulation_residual(*o, x, out); }, X, 1e-5, &ok);
     ASSERT_TRUE(ok);
     const double rel = test::relative_error(J, Jn);
     worst = std::max(worst, rel);
-    // 1e-6 relative: the brief's contract; see the step-size note above.
-    EXPECT_LT(rel, 1e-6) << "X " << X.transpose();
+    EXPECT_LT(rel, 2e-8) << "X " << X.transpose();
     ++tested;
   }
   std::printf("[ figures  ] residual Jacobian worst relative error %.3g over %d cases\n", worst,
@@ -375,8 +374,9 @@ TEST(TriangulationGates, ParallaxThresholdIsAnOption) {
                        exact_observation(pose(0.0, Vec3(0.1, 0, 0)), X)};
   const TriangulationResult strict = triangulate(obs);
   EXPECT_EQ(strict.status, TriangulationStatus::kInsufficientParallax) << describe(strict);
-  // 1e-12 rad: the parallax is computed by atan2 from exact bearings, rounding only.
-  EXPECT_NEAR(strict.parallax_rad, 0.5 * kDeg, 1e-12);
+  // The parallax is computed by atan2 from exact bearings, rounding only (measured 0): 1e-16 rad
+  // is ~60 ulps of 8.7e-3 rad.
+  EXPECT_NEAR(strict.parallax_rad, 0.5 * kDeg, 1e-16);
   TriangulationOptions loose;
   loose.min_parallax_rad = 0.25 * kDeg;
   const TriangulationResult r = triangulate(obs, loose);
@@ -407,8 +407,9 @@ TEST(TriangulationGates, PointBehindOneCameraIsRejected) {
   const TriangulationResult r = triangulate(obs);
   EXPECT_EQ(r.status, TriangulationStatus::kBehindCamera) << describe(r);
   EXPECT_EQ(r.failed_observation, 1);
-  // 1e-9 m: the lines meet exactly at X, so cam1's depth is −‖X − c1‖ up to rounding.
-  EXPECT_NEAR(r.gate_value, -std::sqrt(26.0), 1e-9);
+  // The lines meet exactly at X, so cam1's depth is −‖X − c1‖ up to rounding (measured 3.8e-14 m;
+  // 2e-12 m leaves ~50x).
+  EXPECT_NEAR(r.gate_value, -std::sqrt(26.0), 2e-12);
 }
 
 TEST(TriangulationGates, DepthBeyondMaximumIsRejected) {
@@ -419,8 +420,8 @@ TEST(TriangulationGates, DepthBeyondMaximumIsRejected) {
   const TriangulationResult r = triangulate(obs);
   EXPECT_EQ(r.status, TriangulationStatus::kDepthOutOfRange) << describe(r);
   EXPECT_EQ(r.failed_observation, 0);
-  // 1e-6 m: exact bearings; 150 m over 1.9° amplifies rounding to ~1e-12 m.
-  EXPECT_NEAR(r.gate_value, 150.0, 1e-6);
+  // Exact bearings; 150 m over 1.9° amplifies rounding (measured 2.8e-14 m; 2e-12 m leaves ~70x).
+  EXPECT_NEAR(r.gate_value, 150.0, 2e-12);
   EXPECT_NE(describe(r).find("outside [0.1, 100]"), std::string::npos) << describe(r);
   TriangulationOptions far;
   far.max_depth_m = 200.0;
@@ -434,8 +435,8 @@ TEST(TriangulationGates, DepthBelowMinimumIsRejected) {
   const TriangulationResult r = triangulate(obs);
   EXPECT_EQ(r.status, TriangulationStatus::kDepthOutOfRange) << describe(r);
   EXPECT_EQ(r.failed_observation, 0);
-  // 1e-12 m: exact bearings crossing at 90°; rounding only.
-  EXPECT_NEAR(r.gate_value, std::sqrt(0.005), 1e-12);
+  // Exact bearings crossing at 90°; rounding only (measured 0): 1e-15 m is ~70 ulps of 0.07 m.
+  EXPECT_NEAR(r.gate_value, std::sqrt(0.005), 1e-15);
 }
 
 // Two views of X with cam1's bearing tilted by `tilt` rad out of the epipolar plane, which no
@@ -547,8 +548,9 @@ TEST(TriangulationUncertainty, InverseDepthSigmaFollowsFromTheDepthSigma) {
   EXPECT_NEAR(r.inverse_depth * r.depth_m, 1.0, 1e-15);
   EXPECT_NEAR(r.inverse_depth_sigma * r.depth_m * r.depth_m / r.depth_sigma_m, 1.0, 1e-15);
   const Vec3 b0 = obs[0].bearing_cam;
-  // 1e-12 m: the depth is b₀ᵀX for cam0 at the origin, up to rounding.
-  EXPECT_NEAR(r.depth_m, b0.dot(r.point_ref), 1e-12);
+  // The depth is b₀ᵀX for cam0 at the origin, up to rounding (measured 0): 1e-14 m is a few tens
+  // of ulps of the few-metre depth.
+  EXPECT_NEAR(r.depth_m, b0.dot(r.point_ref), 1e-14);
   // 1e-15 m²: σ_d² ≈ 1e-3 m² here, so this is rounding of one sqrt and one square.
   EXPECT_NEAR(r.depth_sigma_m * r.depth_sigma_m, b0.dot(r.point_cov * b0), 1e-15);
 }
