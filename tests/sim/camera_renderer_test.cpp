@@ -25,14 +25,18 @@ struct Marker {
 };
 
 // Small emissive white spheres in a black, unlit world, at `distance` around the camera (at the
-// world origin, camera frame = world frame) on rings of off-axis angle.
+// world origin, camera frame = world frame) on rings of off-axis angle 0.2 rad apart, 16 azimuths
+// per ring 22.5° apart, so that the image diagonals, where a fisheye's view reaches farthest (for
+// some only there beyond 90°), carry markers on every ring; only markers 6 px inside the image
+// are kept.
 std::vector<Marker> markers_for(const Camera& cam, double distance) {
   std::vector<Marker> out;
   const double theta_max = std::min(cam.fov().max_half_angle_rad, cam.fov().model_max_angle_rad) - 0.05;
-  for (double theta = 0.0; theta <= theta_max; theta += 0.2) {
-    const int n = theta < 1e-9 ? 1 : 8;
+  for (int i = 0; 0.2 * i <= theta_max; ++i) {
+    const double theta = 0.2 * i;
+    const int n = i == 0 ? 1 : 16;
     for (int j = 0; j < n; ++j) {
-      const double psi = 2.0 * std::numbers::pi * (j + 0.5 * (static_cast<int>(theta / 0.2) % 2)) / n;
+      const double psi = 2.0 * std::numbers::pi * j / n;
       const Vec3 d(std::sin(theta) * std::cos(psi), std::sin(theta) * std::sin(psi), std::cos(theta));
       Vec2 uv;
       if (!cam.project_to_image(d, &uv) || uv.x() < 6 || uv.y() < 6 || uv.x() > cam.width_px() - 7 ||
@@ -57,18 +61,26 @@ std::string marker_scene(const std::vector<Marker>& markers, double radius) {
   return os.str();
 }
 
-void check_markers_of(const std::string& preset, const Camera& cam) {
+// What a marker render measured: how many markers, how many of them beyond 90° off-axis, the
+// largest off-axis angle among them, and the worst centroid error over all of them.
+struct MarkerFigures {
+  int markers = 0, beyond_90 = 0;
+  double max_theta_rad = 0.0, worst_px = 0.0;
+};
+
+MarkerFigures check_markers_of(const std::string& preset, const Camera& cam) {
+  MarkerFigures f;
   const std::vector<Marker> markers = markers_for(cam, 2.0);
-  ASSERT_GT(markers.size(), 10u);
+  EXPECT_GT(markers.size(), 10u) << preset;
   MjScene scene = MjScene::from_string(marker_scene(markers, 0.025));
   CameraRenderer renderer(cam, 2);
   FaceRenderer gl(scene, renderer.max_face_width(), renderer.max_face_height());
   CameraImages img;
   renderer.render(gl, Transform::Identity(), 1.0, &img);
-  double worst = 0.0, worst_theta = 0.0, theta_seen = 0.0;
+  double worst_theta = 0.0;
   for (const Marker& m : markers) {
     Vec2 uv;
-    ASSERT_TRUE(cam.project(m.p_world, &uv));
+    EXPECT_TRUE(cam.project(m.p_world, &uv)) << preset;
     // Intensity-weighted centroid in a window around the projection.
     const int r = 8;
     double sw = 0.0, su = 0.0, sv = 0.0;
@@ -81,42 +93,70 @@ void check_markers_of(const std::string& preset, const Camera& cam) {
         sv += w * v;
       }
     }
-    ASSERT_GT(sw, 200.0) << preset << " marker not visible at " << uv.transpose();
+    // A marker counts as seen and measured only where its disc was rendered.
+    EXPECT_GT(sw, 200.0) << preset << " marker not visible at " << uv.transpose();
+    if (!(sw > 200.0)) continue;
     const double err = (Vec2(su / sw, sv / sw) - uv).norm();
     const double theta = std::acos(m.p_world.normalized().z());
-    theta_seen = std::max(theta_seen, theta);
-    if (err > worst) {
-      worst = err;
+    ++f.markers;
+    f.beyond_90 += theta > 0.5 * std::numbers::pi;
+    f.max_theta_rad = std::max(f.max_theta_rad, theta);
+    if (err > f.worst_px) {
+      f.worst_px = err;
       worst_theta = theta;
     }
   }
   // 0.5 px: the contract. Marker discs are 2–4 px across, so rasterisation and the blob's own
   // distortion set the floor (~0.1–0.3 px); a convention error (axis flip, half-pixel shift,
   // wrong frustum) shows up as ≥ 0.5 px.
-  EXPECT_LT(worst, 0.5) << preset << " worst at " << worst_theta * 180.0 / std::numbers::pi << " deg";
-  std::printf("[ figures  ] %-22s %zu markers up to %.1f deg off-axis, %zu faces, worst centroid error %.3f px\n",
-              preset.c_str(), markers.size(), theta_seen * 180.0 / std::numbers::pi, renderer.faces().size(), worst);
+  EXPECT_LT(f.worst_px, 0.5) << preset << " worst at " << worst_theta * 180.0 / std::numbers::pi << " deg";
+  std::printf("[ figures  ] %-22s %d markers (%d beyond 90 deg) up to %.1f deg off-axis, %zu faces, worst "
+              "centroid error %.3f px\n",
+              preset.c_str(), f.markers, f.beyond_90, f.max_theta_rad * 180.0 / std::numbers::pi,
+              renderer.faces().size(), f.worst_px);
+  return f;
 }
 
-void check_markers(const std::string& preset, int cam_index) { check_markers_of(preset, preset_camera(preset, cam_index)); }
+MarkerFigures check_markers(const std::string& preset, int cam_index) {
+  return check_markers_of(preset, preset_camera(preset, cam_index));
+}
+
+// The fisheye families must have rendered and measured markers past 90° off-axis: at least
+// `min_markers` of them, on rings out to beyond `min_deg`. Both are what 16 azimuths per 0.2 rad
+// ring give inside that lens's image (the layout is deterministic), so a face the renderer drops
+// or rays the model refuses lose markers there.
+void expect_beyond_ninety(const MarkerFigures& f, int min_markers, double min_deg) {
+  EXPECT_GE(f.beyond_90, min_markers);
+  EXPECT_GT(f.max_theta_rad * 180.0 / std::numbers::pi, min_deg);
+}
 
 TEST(CameraRenderer, MarkersLandOnThePinholeRadtanProjection) { check_markers("euroc_stereo", 0); }
-TEST(CameraRenderer, MarkersLandOnTheKannalaBrandtProjectionBeyondNinetyDegrees) { check_markers("tumvi_stereo", 0); }
-TEST(CameraRenderer, MarkersLandOnTheMeiRadtanProjectionBeyondNinetyDegrees) { check_markers("quad_fisheye_omni", 0); }
-TEST(CameraRenderer, MarkersLandOnTheDoubleSphereProjectionBeyondNinetyDegrees) { check_markers("seeker_omni4", 0); }
+TEST(CameraRenderer, MarkersLandOnTheKannalaBrandtProjectionBeyondNinetyDegrees) {
+  // Rings at 91.7° and 103.1°, inside the image diagonals only.
+  expect_beyond_ninety(check_markers("tumvi_stereo", 0), 8, 100.0);
+}
+TEST(CameraRenderer, MarkersLandOnTheMeiRadtanProjectionBeyondNinetyDegrees) {
+  // Rings at 91.7°, 103.1° and 114.6°.
+  expect_beyond_ninety(check_markers("quad_fisheye_omni", 0), 20, 110.0);
+}
+TEST(CameraRenderer, MarkersLandOnTheDoubleSphereProjectionBeyondNinetyDegrees) {
+  // Rings at 91.7°, 103.1° and 114.6°.
+  expect_beyond_ninety(check_markers("seeker_omni4", 0), 24, 110.0);
+}
 TEST(CameraRenderer, MarkersLandOnThePinholeProjection) { check_markers("hetero_mix", 0); }
 
 TEST(CameraRenderer, MarkersLandOnTheEucmProjectionBeyondNinetyDegrees) {
-  // TUM-VI cam0's EUCM refit (Basalt), 512×512.
-  EXPECT_NO_FATAL_FAILURE(check_markers_of("tumvi_eucm", Camera::from_kalibr("eucm", std::vector<double>{0.6291060881178562, 1.0418067381860868,
+  // TUM-VI cam0's EUCM refit (Basalt), 512×512; rings at 91.7° and 103.1° on the diagonals.
+  expect_beyond_ninety(check_markers_of("tumvi_eucm", Camera::from_kalibr("eucm", std::vector<double>{0.6291060881178562, 1.0418067381860868,
                                                                   191.14799836282189, 191.13150963902818,
                                                                   254.9585771534443, 256.88154645599448},
-                                                     "none", std::vector<double>{}, 512, 512)));
+                                                     "none", std::vector<double>{}, 512, 512)), 8, 100.0);
 }
 TEST(CameraRenderer, MarkersLandOnTheFovProjectionBeyondNinetyDegrees) {
-  // Basalt's FOV test lens on a 1024×1024 image.
-  EXPECT_NO_FATAL_FAILURE(check_markers_of("basalt_fov", Camera::from_kalibr("pinhole", std::vector<double>{379.045, 379.008, 505.512, 509.969},
-                                                     "fov", std::vector<double>{0.9259487501905697}, 1024, 1024)));
+  // Basalt's FOV test lens on a 1024×1024 image: it sees past 90° (to ~99.8°) only in the image
+  // corners, where the 91.7° ring's four diagonal markers land.
+  expect_beyond_ninety(check_markers_of("basalt_fov", Camera::from_kalibr("pinhole", std::vector<double>{379.045, 379.008, 505.512, 509.969},
+                                                     "fov", std::vector<double>{0.9259487501905697}, 1024, 1024)), 4, 90.0);
 }
 
 TEST(CameraRenderer, FisheyeRendersFiveFacesAndAPinholeOne) {
