@@ -63,7 +63,6 @@ double true_depth(const Run& r, const TriangulatedFeature& t) {
 
 void check_against_truth(const Run& r, const char* name, bool expect_raw) {
   int ok = 0, within3 = 0, rectified = 0, raw = 0;
-  double worst_rel = 0.0;
   for (const TriangulatedFeature& t : r.tri) {
     for (int i = 0; i < t.num_matches; ++i) {
       rectified += r.matches[t.first_match + i].rectified;
@@ -75,7 +74,6 @@ void check_against_truth(const Run& r, const char* name, bool expect_raw) {
     // Inverse depth is the calibrated quantity (see the triangulation tests): 1/d error vs its σ.
     const double err = std::abs(t.result.inverse_depth - 1.0 / d);
     within3 += err <= 3.0 * t.result.inverse_depth_sigma;
-    worst_rel = std::max(worst_rel, std::abs(t.result.depth_m - d) / d);
   }
   ASSERT_GT(ok, 30) << name;
   // Matching on a resampled synthetic texture is a sub-pixel process with ~0.1–0.3 px errors; with
@@ -85,9 +83,9 @@ void check_against_truth(const Run& r, const char* name, bool expect_raw) {
   if (expect_raw) {
     EXPECT_GT(raw, 0) << name;
   }
-  std::printf("[ figures  ] %-14s %zu features, %d triangulated, %.1f %% inside 3σ(1/d), worst |Δd|/d %.3f, "
+  std::printf("[ figures  ] %-14s %zu features, %d triangulated, %.1f %% inside 3σ(1/d), "
               "%d rectified + %d raw matches\n",
-              name, r.features.features.size(), ok, 100.0 * within3 / ok, worst_rel, rectified, raw);
+              name, r.features.features.size(), ok, 100.0 * within3 / ok, rectified, raw);
 }
 
 TEST(CrossCameraMatcher, FisheyeRingDepthsAgreeWithTheSphereThroughCylindricalRectification) {
