@@ -8,6 +8,7 @@
 #include "spherebench/vio/panorama/pano_stitcher.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "support/panorama_truth.h"
 #include "support/sphere_scene.h"
 #include "support/test_paths.h"
 #include "spherebench/vio/triangulation/cross_camera_matcher.h"
@@ -36,7 +37,7 @@ std::unique_ptr<Run> run(const std::string& preset) {
   spec.height_px = 512;
   r->uspm = std::make_unique<Uspm>(r->rig, spec);
   for (int k = 0; k < r->uspm->num_cameras(); ++k) {
-    r->images.push_back(test::render_sphere(r->rig.cameras[k].camera, r->uspm->T_pano_cam(k), kRadius,
+    r->images.push_back(test::render_sphere(r->rig.cameras[k].camera, test::composed_T_pano_cam(r->rig, k), kRadius,
                                             test::corner_texture, CV_8UC1));
   }
   PanoramaStitcher stitcher(r->rig, *r->uspm, CV_8UC1);
@@ -54,7 +55,7 @@ std::unique_ptr<Run> run(const std::string& preset) {
 double true_depth(const Run& r, const TriangulatedFeature& t) {
   Vec3 b;
   EXPECT_TRUE(r.rig.cameras[t.ref_cam].camera.unproject(t.ref_uv_px, &b));
-  const Transform& T = r.uspm->T_pano_cam(t.ref_cam);
+  const Transform T = test::composed_T_pano_cam(r.rig, t.ref_cam);
   const Vec3 o = T.translation(), d = T.linear() * b;
   const double B = 2.0 * o.dot(d), C = o.squaredNorm() - kRadius * kRadius;
   return 0.5 * (-B + std::sqrt(B * B - 4.0 * C));
@@ -62,7 +63,6 @@ double true_depth(const Run& r, const TriangulatedFeature& t) {
 
 void check_against_truth(const Run& r, const char* name, bool expect_raw) {
   int ok = 0, within3 = 0, rectified = 0, raw = 0;
-  double worst_rel = 0.0;
   for (const TriangulatedFeature& t : r.tri) {
     for (int i = 0; i < t.num_matches; ++i) {
       rectified += r.matches[t.first_match + i].rectified;
@@ -74,7 +74,6 @@ void check_against_truth(const Run& r, const char* name, bool expect_raw) {
     // Inverse depth is the calibrated quantity (see the triangulation tests): 1/d error vs its σ.
     const double err = std::abs(t.result.inverse_depth - 1.0 / d);
     within3 += err <= 3.0 * t.result.inverse_depth_sigma;
-    worst_rel = std::max(worst_rel, std::abs(t.result.depth_m - d) / d);
   }
   ASSERT_GT(ok, 30) << name;
   // Matching on a resampled synthetic texture is a sub-pixel process with ~0.1–0.3 px errors; with
@@ -84,9 +83,9 @@ void check_against_truth(const Run& r, const char* name, bool expect_raw) {
   if (expect_raw) {
     EXPECT_GT(raw, 0) << name;
   }
-  std::printf("[ figures  ] %-14s %zu features, %d triangulated, %.1f %% inside 3σ(1/d), worst |Δd|/d %.3f, "
+  std::printf("[ figures  ] %-14s %zu features, %d triangulated, %.1f %% inside 3σ(1/d), "
               "%d rectified + %d raw matches\n",
-              name, r.features.features.size(), ok, 100.0 * within3 / ok, worst_rel, rectified, raw);
+              name, r.features.features.size(), ok, 100.0 * within3 / ok, rectified, raw);
 }
 
 TEST(CrossCameraMatcher, FisheyeRingDepthsAgreeWithTheSphereThroughCylindricalRectification) {
