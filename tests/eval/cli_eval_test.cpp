@@ -356,21 +356,26 @@ std::vector<std::string> lines_with(const std::string& text, const std::string& 
   return out;
 }
 
-const std::string kFr2Args = " --align se3 --max-dt 0.01";
-
-std::string fr2_args(const fs::path& out) {
-  return "--gt " + (eval_data() / "fr2_desk_groundtruth_excerpt.txt").string() + " --est " +
-         (eval_data() / "fr2_desk_estimate.txt").string() + kFr2Args + " -o " + out.string();
+// evo_ape's association (0.01 s) and `-a` alignment (SE(3) Umeyama).
+std::vector<std::string> fr2_args(const fs::path& out) {
+  return {"--gt", (eval_data() / "fr2_desk_groundtruth_excerpt.txt").string(), "--est",
+          (eval_data() / "fr2_desk_estimate.txt").string(), "--align", "se3", "--max-dt", "0.01", "-o", out.string()};
 }
 
-std::string euroc_float_args(const fs::path& out) {
-  return "--gt " + (test::shared_dir() / "data" / "euroc_v101_micro").string() + " --est " +
-         (eval_data() / "euroc_v101_float_seconds_estimate.txt").string() + kFr2Args + " -o " + out.string();
+std::vector<std::string> euroc_float_args(const fs::path& out) {
+  return {"--gt", (test::shared_dir() / "data" / "euroc_v101_micro").string(), "--est",
+          (eval_data() / "euroc_v101_float_seconds_estimate.txt").string(), "--align", "se3", "--max-dt", "0.01",
+          "-o", out.string()};
+}
+
+std::vector<std::string> strict(std::vector<std::string> args) {
+  args.push_back("--strict");
+  return args;
 }
 
 TEST(CliEvalRepeatedStamps, TumRgbdGroundTruthRepeatGivesEvosAte) {
   const fs::path out = test::temp_path("out");
-  const RunResult r = run_eval(fr2_args(out));
+  const test::ProgramRun r = run_eval(fr2_args(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string());
   EXPECT_EQ(y["poses"]["gt"].as<int>(), 237);  // 238 rows, the repeat skipped
@@ -383,7 +388,7 @@ TEST(CliEvalRepeatedStamps, TumRgbdGroundTruthRepeatGivesEvosAte) {
 TEST(CliEvalRepeatedStamps, FloatSecondsEurocEstimateRepeatGivesEvosAte) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
   const fs::path out = test::temp_path("out");
-  const RunResult r = run_eval(euroc_float_args(out));
+  const test::ProgramRun r = run_eval(euroc_float_args(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const YAML::Node y = YAML::LoadFile((out / "eval.yaml").string());
   EXPECT_EQ(y["poses"]["gt"].as<int>(), 2895);
@@ -395,7 +400,7 @@ TEST(CliEvalRepeatedStamps, FloatSecondsEurocEstimateRepeatGivesEvosAte) {
 
 TEST(CliEvalRepeatedStamps, OneWarningPerFileWithTheCountAndTheFirstLine) {
   const fs::path out = test::temp_path("out");
-  const RunResult r = run_eval(fr2_args(out));
+  const test::ProgramRun r = run_eval(fr2_args(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto warnings = lines_with(r.err, "warning:");
   ASSERT_EQ(warnings.size(), 1u) << r.err;
@@ -403,7 +408,7 @@ TEST(CliEvalRepeatedStamps, OneWarningPerFileWithTheCountAndTheFirstLine) {
                              ": 1 row with a repeated timestamp skipped (the first at line 105 repeats line 104; the "
                              "first row of each timestamp is kept) (--strict refuses such files)");
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const RunResult e = run_eval(euroc_float_args(test::temp_path("out_euroc")));
+  const test::ProgramRun e = run_eval(euroc_float_args(test::temp_path("out_euroc")));
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const auto euroc_warnings = lines_with(e.err, "warning:");
   ASSERT_EQ(euroc_warnings.size(), 1u) << e.err;
@@ -434,7 +439,7 @@ TEST(CliEvalRepeatedStamps, EvalYamlRecordsTheSkippedRowsPerInput) {
 TEST(CliEvalRepeatedStamps, StrictRefusesARepeatNamingFileAndLines) {
   const fs::path out = test::temp_path("out");
   fs::remove_all(out);  // a leftover of an earlier run would hide a written eval.yaml
-  const RunResult r = run_eval(fr2_args(out) + " --strict");
+  const test::ProgramRun r = run_eval(strict(fr2_args(out)));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("spherebench eval: error: " + (eval_data() / "fr2_desk_groundtruth_excerpt.txt").string() +
                        ": line 105: timestamp 1311868229576000000 ns repeats timestamp 1311868229576000000 ns at "
@@ -443,7 +448,7 @@ TEST(CliEvalRepeatedStamps, StrictRefusesARepeatNamingFileAndLines) {
       << r.err;
   EXPECT_FALSE(fs::exists(out / "eval.yaml"));
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
-  const RunResult e = run_eval(euroc_float_args(test::temp_path("out_euroc")) + " --strict");
+  const test::ProgramRun e = run_eval(strict(euroc_float_args(test::temp_path("out_euroc"))));
   EXPECT_EQ(e.exit_code, 2);
   EXPECT_NE(e.err.find("euroc_v101_float_seconds_estimate.txt: line 503: timestamp 1403715298262143000 ns repeats"),
             std::string::npos)

@@ -220,7 +220,12 @@ Eskf::FrameSystem Eskf::linearize_and_gate(const std::vector<int>& selected, Fra
       ray.T_ref_cam.linear() = c.R_world_body * T_bc.linear();
       ray.T_ref_cam.translation() = c.p_world + c.R_world_body * T_bc.translation();
       ray.bearing_cam = o.bearing.z_cam;
-      ray.bearing_cov = o.bearing.cov_z;
+      // Isotropic at the observation's mean angular σ, not its full J Σ Jᵀ: weighting the
+      // linearisation point in the update's own metric fits it to the same noise the update then
+      // sees, and the 20-seed NEES test measures the filter over-confident that way (15-dof time
+      // average 16.9 against an upper bound of 16.4; 15.7 with this weighting).
+      ray.bearing_cov = o.bearing.sigma_rad * o.bearing.sigma_rad *
+                        (Mat3::Identity() - o.bearing.z_cam * o.bearing.z_cam.transpose());
     }
     const auto known = map_.find(id);
     const Vec3* guess = options_.policy == ObservationPolicy::window && known != map_.end() ? &known->second.p_world
