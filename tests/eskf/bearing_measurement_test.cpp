@@ -106,7 +106,7 @@ void check_jacobians(ResidualForm form) {
   std::printf("[ figures ] %s: %d bearings, up to %.1f deg off-axis, worst relative Jacobian error %.2e\n",
               form == ResidualForm::bearing_3d ? "bearing_3d" : "tangent_2d", checked, widest_deg, worst);
   EXPECT_GT(widest_deg, 100.0);  // the seeker and quad fisheyes reach beyond 90°
-  EXPECT_LT(worst, 1e-6);        // issue 5 §9: relative 1e-6
+  EXPECT_LT(worst, 1e-6);        // relative 1e-6: central differences at this step resolve ~1e-8
 }
 
 TEST(BearingMeasurement, JacobiansMatchNumericalDifferentiationIn3d) {

@@ -45,7 +45,7 @@ TEST(ImuPropagator, NoiseFreeImuReproducesTheTruthOverTenSeconds) {
   const PropagationError e = noise_free_error(200.0, 10.0);
   std::printf("[ figures ] 10 s at 200 Hz, noise-free: position error %.3e m, attitude error %.3e rad\n", e.pos_m,
               e.angle_rad);
-  EXPECT_LT(e.pos_m, 1e-3);       // issue 5 §9
+  EXPECT_LT(e.pos_m, 1e-3);       // the contract: sub-millimetre over 10 s
   EXPECT_LT(e.angle_rad, 1e-4);
 }
 
@@ -126,7 +126,7 @@ TEST(ImuPropagator, SampleCovarianceOfNoisyRunsMatchesThePropagatedCovariance) {
               "(15 expected)\n",
               kRuns, worst, nees);
   // A variance estimated from 5000 samples has a relative σ of √(2/5000) = 2 %, so the 10 % of
-  // issue 5 §9 is 5σ for each of the 15 diagonal entries. The mean 15-dof NEES over 5000 runs has
+  // tolerance below is 5σ for each of the 15 diagonal entries. The mean 15-dof NEES over 5000 runs has
   // σ = √(30/5000) = 0.077: ±0.4 is 5σ.
   EXPECT_LT(worst, 0.10);
   EXPECT_NEAR(nees, 15.0, 0.4);

@@ -118,7 +118,7 @@ TEST(SchurUpdate, EqualsTheJointStateEkfWithTheLandmarksMarginalised) {
   std::printf("[ figures ] %zu landmarks: dx %.2e, P %.2e, landmark correction %.2e, landmark covariance %.2e "
               "(relative differences)\n",
               pr.systems.size(), rel(s.dx, j.dx), rel(s.P, j.P), worst_l, worst_lc);
-  // Issue 5 §9: to 1e-9. Both are exact for the linearised model; what is left is rounding in
+  // To 1e-9. Both are exact for the linearised model; what is left is rounding in
   // systems of condition ~1e6–1e8.
   EXPECT_LT(rel(s.dx, j.dx), 1e-9);
   EXPECT_LT(rel(s.P, j.P), 1e-9);
