@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <type_traits>
 
 #include "camera/test_cameras.h"
 #include "support/numeric_jacobian.h"
@@ -40,6 +41,25 @@ void for_each_grid_ray(const Camera& c, Fn fn, double margin = kDomainMargin) {
   }
 }
 
+// Tolerances per model family, set at ~100x the worst figure measured over the family's cameras
+// (figures printed by the tests below). Closed-form lifts of mild lenses (pinhole, FOV) round to a
+// few ulps; radtan's Newton inverse and EUCM's lift to ~1e-15; the lifts that become steep near
+// their domain edge (KB4 near the peak of δ(θ), Mei with ξ > 1, double sphere) lose ~1e-13.
+template <typename Model>
+constexpr bool kSteepLift = std::is_same_v<Model, KannalaBrandt4> || std::is_same_v<Model, Mei> ||
+                            std::is_same_v<Model, MeiRadtan> || std::is_same_v<Model, DoubleSphere>;
+template <typename Model>
+constexpr bool kExactLift = std::is_same_v<Model, Pinhole> || std::is_same_v<Model, PinholeFov>;
+
+// |Δbearing| of unproject(project(p)): measured ≤ 8.4e-16 (pinhole, FOV), ≤ 3.5e-15 (radtan,
+// EUCM), ≤ 2.7e-13 rad (KB4, Mei, double sphere).
+template <typename Model>
+constexpr double kRoundTripTolRad = kExactLift<Model> ? 5e-14 : kSteepLift<Model> ? 1e-11 : 2e-13;
+// Relative d(bearing)/d(uv) against Ridders: measured ≤ 1.0e-10 on the mild lifts, ≤ 8.0e-9
+// where the lift is steep (Ridders' own error grows there).
+template <typename Model>
+constexpr double kUnprojectJacobianRelTol = kSteepLift<Model> ? 3e-7 : 1e-8;
+
 template <typename Model>
 class CameraProperties : public ::testing::Test {
  protected:
@@ -60,9 +80,9 @@ TYPED_TEST(CameraProperties, GridReachesBeyondNinetyDegreesWhereTheModelAllows) 
 }
 
 TYPED_TEST(CameraProperties, UnprojectInvertsProjectOverTheWholeFieldOfView) {
-  // 1e-9 rad: the contract. Iterative inverses converge to 1e-13 rad and closed forms are
-  // exact up to rounding, so the observed error is ~1e-15; 1e-9 leaves room only for real bugs.
-  constexpr double kTol = 1e-9;
+  // Iterative inverses converge to 1e-13 rad and are polished to rounding; closed forms are exact
+  // up to rounding. Bounds per family: kRoundTripTolRad.
+  constexpr double kTol = kRoundTripTolRad<TypeParam>;
   for (const NamedCamera& nc : this->cameras_) {
     int tested = 0;
     double worst = 0.0;
@@ -74,7 +94,7 @@ TYPED_TEST(CameraProperties, UnprojectInvertsProjectOverTheWholeFieldOfView) {
       ASSERT_TRUE(nc.camera.unproject(uv, &back)) << nc.name << " uv " << uv.transpose();
       worst = std::max(worst, (back - b).norm());
       EXPECT_NEAR((back - b).norm(), 0.0, kTol) << nc.name << " theta " << theta;
-      EXPECT_NEAR(back.norm(), 1.0, 1e-12) << nc.name;
+      EXPECT_NEAR(back.norm(), 1.0, 2e-14) << nc.name;  // a normalised vector: measured ≤ 5.6e-16
       ++tested;
     });
     EXPECT_GT(tested, 4000) << nc.name;
@@ -84,9 +104,10 @@ TYPED_TEST(CameraProperties, UnprojectInvertsProjectOverTheWholeFieldOfView) {
 }
 
 TYPED_TEST(CameraProperties, ProjectJacobianMatchesCentralDifferences) {
-  // Relative 1e-6: with h = 1e-6 m on points 2.5 m away, the central-difference error is
-  // ~1e-9 relative (truncation h²·f''' and round-off ε·|uv|/h), far below the tolerance.
-  constexpr double kRelTol = 1e-6, kStep = 1e-6;
+  // With h = 1e-6 m on points 2.5 m away, the central-difference error is ~1e-9 relative
+  // (truncation h²·f''' and round-off ε·|uv|/h): measured ≤ 1.5e-9 over all models; 5e-8 leaves
+  // ~35x (~100x for the pinhole's 4.7e-10).
+  constexpr double kRelTol = 5e-8, kStep = 1e-6;
   for (const NamedCamera& nc : this->cameras_) {
     double worst = 0.0;
     for_each_grid_ray(nc.camera, [&](const Vec3& b, double theta) {
@@ -110,8 +131,8 @@ TYPED_TEST(CameraProperties, UnprojectJacobianMatchesCentralDifferences) {
   // Ridders' extrapolation from a 1e-2 px step: its error estimate is ~1e-10 relative in the
   // interior. Where the image of the domain is bounded, d(bearing)/d(uv) diverges like
   // 1/√(distance) at its edge, so this grid stops kJacobianMargin short of the domain limit
-  // (still well beyond 90° off-axis). 1e-6 relative is the contract.
-  constexpr double kRelTol = 1e-6, kStep = 1e-2, kJacobianMargin = 2e-3;
+  // (still well beyond 90° off-axis). Bounds per family: kUnprojectJacobianRelTol.
+  constexpr double kRelTol = kUnprojectJacobianRelTol<TypeParam>, kStep = 1e-2, kJacobianMargin = 2e-3;
   for (const NamedCamera& nc : this->cameras_) {
     double worst = 0.0;
     for_each_grid_ray(nc.camera, [&](const Vec3& b, double theta) {
@@ -137,7 +158,8 @@ TYPED_TEST(CameraProperties, ProjectionIsInvariantToDepth) {
       Vec2 uv1, uv2;
       ASSERT_TRUE(nc.camera.project(0.3 * b, &uv1));
       ASSERT_TRUE(nc.camera.project(40.0 * b, &uv2));
-      EXPECT_LT((uv1 - uv2).norm(), 1e-9) << nc.name;  // same ray, same pixel, to rounding
+      // Same ray, same pixel, to rounding of pixels up to ~1e4 px (measured ≤ 5.1e-13 px).
+      EXPECT_LT((uv1 - uv2).norm(), 5e-11) << nc.name;
     });
   }
 }
@@ -155,7 +177,8 @@ TYPED_TEST(CameraProperties, ValidityAgreesWithTheRoundTripAtTheDomainBoundary) 
       Vec3 back;
       if (std::isfinite(uv.norm()) && uv.norm() < 1e12) {
         ASSERT_TRUE(nc.camera.unproject(uv, &back)) << nc.name;
-        EXPECT_LT((back - ray(limit - kInside, psi)).norm(), 1e-9) << nc.name;
+        // Rounding amplified by the steep lift at the edge: measured ≤ 1.6e-13 rad.
+        EXPECT_LT((back - ray(limit - kInside, psi)).norm(), 1e-11) << nc.name;
       }
       EXPECT_FALSE(nc.camera.project(ray(limit + kOutside, psi), &uv)) << nc.name;
     }

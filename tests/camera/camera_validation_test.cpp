@@ -102,7 +102,8 @@ TEST(CameraFailureReporting, RadtanRefusesPointsBeyondTheFoldOfAStrongDistortion
   // k1 = −1: r(1 − r²) turns at r = 1/√3, so the distortion is not injective beyond it.
   const Camera c = Camera::from_kalibr("pinhole", V{300, 300, 320, 240}, "radtan", V{-1.0, 0, 0, 0}, 640, 480);
   const double r_fold = 1.0 / std::sqrt(3.0);
-  EXPECT_NEAR(c.fov().model_max_angle_rad, std::atan(r_fold), 1e-12);  // closed form, rounding only
+  // Closed form on both sides, rounding only (measured 1.1e-16 rad).
+  EXPECT_NEAR(c.fov().model_max_angle_rad, std::atan(r_fold), 2e-15);
   Vec2 uv;
   EXPECT_TRUE(c.project(Vec3(0.9 * r_fold, 0.0, 1.0), &uv));
   EXPECT_FALSE(c.project(Vec3(1.1 * r_fold, 0.0, 1.0), &uv));
@@ -121,7 +122,7 @@ TEST(CameraFailureReporting, MeiAboveOneRefusesPixelsOutsideTheLiftDisc) {
   // z approaches −1/ξ like √(1 − r²/r_max²) ≈ 1.4e-4 here: inside 1e-3 of the z = −d/ξ boundary.
   EXPECT_NEAR(b.z(), -1.0 / xi, 1e-3);
   EXPECT_FALSE(c.unproject(Vec2(640 + 500 * 1.001 * r_max, 360), &b));
-  EXPECT_NEAR(c.fov().model_max_angle_rad, std::acos(-1.0 / xi), 1e-12);
+  EXPECT_NEAR(c.fov().model_max_angle_rad, std::acos(-1.0 / xi), 1e-15);  // closed form (measured 0)
 }
 
 TEST(CameraFieldOfView, PinholeMatchesTheClosedForm) {

@@ -1,8 +1,8 @@
 // Our models against OpenCV 4.6 on real parameter sets: radtan vs cv::projectPoints, KB4 vs
 // cv::fisheye::projectPoints (z > 0 only: OpenCV's KB4 uses atan(r/z)), Mei ± radtan vs
 // cv::omnidir::projectPoints. Both sides evaluate the same closed-form expressions in double, so
-// they agree to rounding (~1e-13 px); 1e-9 px is the contract and leaves room only for a real
-// difference in the formulas.
+// they agree to rounding: measured ≤ 1.3e-13 px (radtan), 2.5e-13 px (KB4), 4.7e-13 px (Mei);
+// 2e-11 px leaves 40–150x.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,7 +15,7 @@
 namespace sb {
 namespace {
 
-constexpr double kTolPx = 1e-9;
+constexpr double kTolPx = 2e-11;
 
 // Points on rays up to `max_theta` off-axis, at depths 0.5–20 m, that project into the image.
 std::vector<cv::Point3d> points_in_view(const Camera& camera, double max_theta) {
@@ -127,9 +127,9 @@ TEST(OpenCvCrossCheck, RadtanUnprojectionMatchesUndistortPointsWithTightCriteria
       Vec3 b;
       ASSERT_TRUE(nc.camera.unproject(Vec2(px[i].x, px[i].y), &b));
       const Vec3 b_cv = Vec3(plane[i].x, plane[i].y, 1.0).normalized();
-      // OpenCV's fixed-point iteration stalls at ~1e-12 near the corners of strongly distorted
-      // images; our Newton converges to 1e-15. 1e-10 rad bounds OpenCV's own residual.
-      EXPECT_LT((b - b_cv).norm(), 1e-10) << nc.name << " px " << px[i];
+      // With 200 iterations and a 1e-16 criterion OpenCV's fixed-point iteration converges as far
+      // as our Newton does: measured ≤ 3.3e-16 rad; 2e-14 rad leaves 60x.
+      EXPECT_LT((b - b_cv).norm(), 2e-14) << nc.name << " px " << px[i];
     }
   }
 }

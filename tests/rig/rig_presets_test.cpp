@@ -434,8 +434,9 @@ TEST(QuadFisheyeOmniPreset, OpticalAxesAreHorizontalAtDesignYaws) {
   for (std::size_t k = 0; k < 4; ++k) {
     const Vec3 want(std::cos(yaw_deg[k] * kDeg), std::sin(yaw_deg[k] * kDeg), 0.0);
     const Vec3 axis = optical_axis_in_imu(rig.cameras[k]);
-    // A designed rotation with entries ±sqrt(1/2) and 0: only the rounding of cos/sin remains.
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-12) << "cam" << k << " axis(" << i << ")";
+    // A designed rotation with entries ±sqrt(1/2) and 0: only the rounding of cos/sin remains
+    // (measured ≤ 1.1e-16; 1e-14 leaves ~90x).
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-14) << "cam" << k << " axis(" << i << ")";
   }
 }
 
@@ -480,8 +481,9 @@ TEST(QuadFisheyeOmniPreset, ModelDomainIsTheMeiLimitAcosMinusOneOverXi) {
     const OmniSource& src = omni_source()[k];
     const double k1 = src.radtan[0], k2 = src.radtan[1];
     ASSERT_LT(9.0 * k1 * k1 - 20.0 * k2, 0.0) << "cam" << k << ": radtan folds";
-    // 1e-9 rad: the bisection resolution of compute_field_of_view.
-    EXPECT_NEAR(rig.cameras[k].camera.fov().model_max_angle_rad, std::acos(-1.0 / src.intrinsics[0]), 1e-9)
+    // The domain limit is the closed form acos(−1/ξ) on both sides (no fold: the radtan profile
+    // never turns), so rounding only (measured 0; 1e-15 rad is a few ulps of ~2 rad).
+    EXPECT_NEAR(rig.cameras[k].camera.fov().model_max_angle_rad, std::acos(-1.0 / src.intrinsics[0]), 1e-15)
         << "cam" << k;
   }
 }
@@ -517,8 +519,9 @@ TEST(SeekerOmni4Preset, OpticalAxesAreHorizontalAtDesignYaws) {
   for (std::size_t k = 0; k < 4; ++k) {
     const Vec3 want(std::cos(yaw_deg[k] * kDeg), std::sin(yaw_deg[k] * kDeg), 0.0);
     const Vec3 axis = optical_axis_in_imu(rig.cameras[k]);
-    // Designed rotations with entries 0 and ±1: only the rounding of cos/sin of the yaw remains.
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-12) << "cam" << k << " axis(" << i << ")";
+    // Designed rotations with entries 0 and ±1: only the rounding of cos/sin of the yaw remains
+    // (measured ≤ 1.2e-16; 1e-14 leaves ~80x).
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-14) << "cam" << k << " axis(" << i << ")";
   }
 }
 
@@ -528,8 +531,9 @@ TEST(SeekerOmni4Preset, NeighbourCentresAre5cmApart) {
   for (std::size_t k = 0; k < 4; ++k) {
     const std::size_t j = (k + 1) % 4;
     const double d = (centre_in_imu(rig.cameras[j]) - centre_in_imu(rig.cameras[k])).norm();
-    // Designed value 0.05 m: centres 0.025·sqrt(2) along perpendicular axes, rounding only.
-    EXPECT_NEAR(d, 0.05, 1e-12) << "cam" << k << "-cam" << j;
+    // Designed value 0.05 m: centres 0.025·sqrt(2) along perpendicular axes, rounding only
+    // (measured ≤ 6.9e-18 m, one ulp; 5e-16 m leaves ~70x).
+    EXPECT_NEAR(d, 0.05, 5e-16) << "cam" << k << "-cam" << j;
   }
 }
 
