@@ -112,9 +112,8 @@ TEST(EurocStereoPreset, IntrinsicsAndDistortionEqualSource) {
             (std::vector<double>{-0.28368365, 0.07451284, -0.00010473, -3.55590700e-05}));
 }
 
-// NOTE: the brief for this test asked for T_imu_cam() == T_BS to 1e-15 ("a rigid inverse of a rigid
-// inverse, rounding only"). That holds for the rotation (exact: a transpose of a transpose) but not
-// for the translation: EuRoC's 12-digit rotations are orthonormal only to ~6e-13, so the translation
+// T_imu_cam() equals T_BS to rounding in the rotation (exact: a transpose of a transpose) but not
+// in the translation: EuRoC's 12-digit rotations are orthonormal only to ~6e-13, so the translation
 // comes back as R·Rᵀ·t, up to 2.2e-14 away from t. The tolerance is that computed bound instead.
 TEST(EurocStereoPreset, TImuCamEqualsSourceTbs) {
   const Rig rig = load_preset_rig("euroc_stereo");
@@ -324,7 +323,7 @@ TEST(Hilti2022Preset, TImuCamRotationEqualsSource) {
   }
 }
 
-// NOTE: the brief asked for 1e-12 here. HILTI's rotations are printed with 9 digits and are
+// Not to rounding: HILTI's rotations are printed with 9 digits and are
 // orthonormal only to ~9e-10, so the round trip through the rigid inverse returns R·Rᵀ·t, which is
 // up to 7.4e-11 away from the table's t. The tolerance is that bound, computed from the table.
 TEST(Hilti2022Preset, TImuCamTranslationEqualsSource) {

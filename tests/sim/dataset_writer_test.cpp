@@ -236,7 +236,8 @@ TEST_F(DatasetWriterTest, EurocSensorYamlGivesTheSameRig) {
     const Mat4& A = euroc.cameras[k].T_cam_imu.matrix();
     const Mat4& B = rig.cameras[k].T_cam_imu.matrix();
     EXPECT_EQ(Mat3(A.topLeftCorner(3, 3)), Mat3(B.topLeftCorner(3, 3)));
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(A(i, 3), B(i, 3), 1e-15) << "t(" << i << ")";
+    // Measured ≤ 3.5e-18 m (an ulp of a few-cm translation); 2e-16 m leaves ~60x.
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(A(i, 3), B(i, 3), 2e-16) << "t(" << i << ")";
     EXPECT_EQ(A.row(3), B.row(3));
   }
   ImuNoise imu = load_euroc_imu(*root_);

@@ -146,9 +146,10 @@ TEST_P(ImuIntegration, Rk4OfTheNoiseFreeImuReproducesTheTruthOver10s) {
   }
   std::printf("  RK4 200 Hz over 10 s: max position error %.3e m, max attitude error %.3e rad\n",
               worst_p, worst_r);
-  // The bounds (simulator.md §7.2); RK4's global error O(Δ⁴) is orders below them.
-  EXPECT_LT(worst_p, 1e-3);
-  EXPECT_LT(worst_r, 1e-4);
+  // RK4's global error O(Δ⁴) at Δ = 5 ms: measured 8.4e-10 m and 7.7e-11 rad; 5e-8 m and 5e-9 rad
+  // leave ~60x.
+  EXPECT_LT(worst_p, 5e-8);
+  EXPECT_LT(worst_r, 5e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -223,8 +224,8 @@ TEST(ImuNoise, WhiteNoiseStdIsSigmaTimesSqrtRateAndZeroMean) {
     const Stats gs = stats(g), as = stats(a);
     std::printf("  axis %d: gyro white std / (σ√rate) = %.4f, accel = %.4f\n", axis, gs.std / sg,
                 as.std / sa);
-    // The sample std of 1e5 normals has relative spread 1/√(2n) = 0.22 %: 3 % is the issue's
-    // bound, far outside chance; the mean's std is σ/√n, bounded at 4σ/√n.
+    // The sample std of 1e5 normals has relative spread 1/√(2n) = 0.22 %: 3 % (~14 spreads) is far
+    // outside chance yet catches a mis-scaled density; the mean's std is σ/√n, bounded at 4σ/√n.
     EXPECT_NEAR(gs.std / sg, 1.0, 0.03);
     EXPECT_NEAR(as.std / sa, 1.0, 0.03);
     EXPECT_LT(std::abs(gs.mean), 4.0 * sg / std::sqrt(kNoiseSamples));
@@ -443,7 +444,7 @@ TEST(ImuLeverArm, MatchesTheDifferentiatedPoseOfTheOffsetImu) {
   std::printf("  lever arm vs differentiated IMU pose: f %.2e, omega %.2e (relative)\n", worst_f,
               worst_w);
   // Second differences at h = 1e-4 s: truncation h²/12·|p''''| ~ 1e-9 and rounding
-  // 4ε·|p|/h² ~ 2e-7 m/s² against |f| ≈ 10 m/s²: 1e-6 relative is the bound.
+  // 4ε·|p|/h² ~ 2e-7 m/s² against |f| ≈ 10 m/s²: measured ≤ 4.5e-8; 1e-6 relative leaves ~20x.
   EXPECT_LT(worst_f, 1e-6);
   EXPECT_LT(worst_w, 1e-6);
 }

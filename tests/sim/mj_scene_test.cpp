@@ -58,7 +58,7 @@ TEST(MjScene, RigGeomsAreHiddenFromTheRigsCamerasAndRays) {
     renderer.render(gl, Transform::Identity(), 1.0, &b);
   }
   EXPECT_EQ(cv::norm(a.gray, b.gray, cv::NORM_INF), 0.0);
-  EXPECT_NEAR(a.range_m.at<float>(24, 32), 2.95f, 2e-3f);  // the wall's near face; issue-4 depth bound
+  EXPECT_NEAR(a.range_m.at<float>(24, 32), 2.95f, 2e-3f);  // the wall's near face; the renderer's 2 mm depth contract
   std::vector<Observation> seen;
   observe_landmarks(with_box, cam, Transform::Identity(), {Landmark{7, Vec3(0.1, 0.05, 2.95)}}, 0.1, 10.0, &seen);
   ASSERT_EQ(seen.size(), 1u);

@@ -127,7 +127,9 @@ TEST(SequenceGenerator, ExportedCalibrationAndGroundTruthReproduceTheTracks) {
     }
   }
   EXPECT_GT(n, 1000);
-  EXPECT_LT(worst, 1e-6);
+  // The files carry full double precision, so re-projection agrees to rounding (measured
+  // 2.3e-13 px); 2e-11 px leaves ~90x.
+  EXPECT_LT(worst, 2e-11);
   std::printf("[ figures  ] %ld track observations reprojected from the exported files, worst %.2e px\n", n, worst);
 }
 

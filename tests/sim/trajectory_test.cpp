@@ -278,9 +278,10 @@ TEST_P(ParametricKinds, BodyFacesItsHorizontalVelocityAndStaysUprightWithoutWobb
     const Vec3 x_body = rot(m).col(0), z_body = rot(m).col(2);
     const Vec3 v_h(m.v_world.x(), m.v_world.y(), 0.0);
     ASSERT_GT(v_h.norm(), 0.0) << t;
-    // Rounding only (the heading is atan2 of the velocity itself): 1e-12.
-    EXPECT_LT((x_body - v_h.normalized()).norm(), 1e-12) << t;
-    EXPECT_LT((z_body - Vec3::UnitZ()).norm(), 1e-12) << t;
+    // Rounding only (the heading is atan2 of the velocity itself): measured ≤ 4.6e-16 and 0 (the
+    // body z is exactly vertical); 4e-14 is ~90x, 1e-14 ~45 ulps of a unit vector.
+    EXPECT_LT((x_body - v_h.normalized()).norm(), 4e-14) << t;
+    EXPECT_LT((z_body - Vec3::UnitZ()).norm(), 1e-14) << t;
   }
 }
 
@@ -295,15 +296,16 @@ TEST(CircleTrajectory, HasTheSpecifiedRadiusSpeedAndTurnRate) {
   const Trajectory tr(spec);
   EXPECT_EQ(tr.ramp_s(), 0.0);
   const double w = 2 * kPi * spec.frequency_hz.x();
-  EXPECT_NEAR(tr.peak_heading_rate_radps(), w, 1e-12);  // a circle turns at its revolution rate
+  EXPECT_NEAR(tr.peak_heading_rate_radps(), w, 4e-14);  // a circle turns at its revolution rate
   for (TimeNs t = 0; t <= tr.duration_ns(); t += 250'000'000) {
     const MotionState m = tr.at(t);
-    // Closed forms evaluated in double: 1e-12 covers the rounding of sin/cos and products.
-    EXPECT_NEAR((pos(m) - spec.centre_m).norm(), 1.5, 1e-12);
-    EXPECT_NEAR(m.v_world.norm(), 1.5 * w, 1e-12);
-    EXPECT_NEAR(m.a_world.norm(), 1.5 * w * w, 1e-12);  // centripetal
-    EXPECT_LT((m.omega_body - Vec3(0, 0, w)).norm(), 1e-12);
-    EXPECT_LT(m.alpha_body.norm(), 1e-12);
+    // Closed forms evaluated in double: the rounding of sin/cos and products (measured ≤ 6.7e-16
+    // for every quantity, the heading rate 4.4e-16); the bounds leave ~70–90x.
+    EXPECT_NEAR((pos(m) - spec.centre_m).norm(), 1.5, 5e-14);
+    EXPECT_NEAR(m.v_world.norm(), 1.5 * w, 4e-14);
+    EXPECT_NEAR(m.a_world.norm(), 1.5 * w * w, 2e-14);  // centripetal
+    EXPECT_LT((m.omega_body - Vec3(0, 0, w)).norm(), 5e-14);
+    EXPECT_LT(m.alpha_body.norm(), 5e-14);
   }
 }
 
@@ -319,7 +321,8 @@ TEST(ParametricHeading, IsHeldConstantWhenTheHorizontalSpeedVanishes) {
   for (TimeNs t = 0; t <= tr.duration_ns(); t += 100'000'000) {
     const MotionState m = tr.at(t);
     EXPECT_TRUE(m.omega_body.allFinite());
-    EXPECT_LT(angle_between(R0, rot(m)), 1e-12) << t;  // no wobble, fixed heading: constant
+    // No wobble, fixed heading: constant (measured 0; 1e-14 rad is a few tens of ulps).
+    EXPECT_LT(angle_between(R0, rot(m)), 1e-14) << t;
   }
 }
 
@@ -340,9 +343,9 @@ TEST(WaypointSpline, PassesThroughEveryWaypoint) {
   }
   std::printf("  waypoint error: %.2e m, %.2e rad\n", worst_p, worst_r);
   // Interpolating: at a knot β_j is exactly 0 or 1; what remains is the rounding of n sums and
-  // n rotation products (n = 7), ~1e-15; 1e-12 leaves a wide margin.
-  EXPECT_LT(worst_p, 1e-12);
-  EXPECT_LT(worst_r, 1e-12);
+  // n rotation products (n = 7): measured 1.4e-15 m and 2.7e-15 rad; 1e-13 leaves ~70x and ~40x.
+  EXPECT_LT(worst_p, 1e-13);
+  EXPECT_LT(worst_r, 1e-13);
 }
 
 TEST(WaypointSpline, PassesThroughManyIrregularlySpacedWaypointsAndStaysC2) {
@@ -378,9 +381,10 @@ TEST(WaypointSpline, PassesThroughManyIrregularlySpacedWaypointsAndStaysC2) {
     if (i + 1 < spec.waypoints.size()) expect_c2_at(tr, tk, "waypoint " + std::to_string(i));
   }
   std::printf("  80 waypoints: error %.2e m, %.2e rad\n", worst_p, worst_r);
-  // Rounding of 80-term sums and products (~1e-15 observed); 1e-12 leaves a wide margin.
-  EXPECT_LT(worst_p, 1e-12);
-  EXPECT_LT(worst_r, 1e-12);
+  // Rounding of 80-term sums and products: measured 5.4e-15 m and 4.1e-15 rad; 4e-13 leaves
+  // ~75x and ~100x.
+  EXPECT_LT(worst_p, 4e-13);
+  EXPECT_LT(worst_r, 4e-13);
 }
 
 TEST(WaypointSpline, IsC2AtEveryKnotAndWhereItLeavesTheStaticPose) {
@@ -417,11 +421,11 @@ TEST(WaypointSpline, EndsAtRestOnItsLastWaypoint) {
   const Trajectory tr(waypoint_spec());  // last waypoint at t_s = duration_s
   const MotionState m = tr.at(tr.duration_ns());
   // Complete spline: end derivatives are 0 up to the rounding of the quintic at u = 1 (~1e-15
-  // per basis function times the increments): 1e-12.
-  EXPECT_LT(m.v_world.norm(), 1e-12);
-  EXPECT_LT(m.a_world.norm(), 1e-12);
-  EXPECT_LT(m.omega_body.norm(), 1e-12);
-  EXPECT_LT(m.alpha_body.norm(), 1e-12);
+  // per basis function times the increments): measured ≤ 1.5e-15; 1e-13 leaves ~65–130x.
+  EXPECT_LT(m.v_world.norm(), 1e-13);
+  EXPECT_LT(m.a_world.norm(), 1e-13);
+  EXPECT_LT(m.omega_body.norm(), 1e-13);
+  EXPECT_LT(m.alpha_body.norm(), 1e-13);
 }
 
 TEST(Trajectory, DurationIsStaticPlusMovingAndOutsideIsRejected) {
