@@ -293,12 +293,13 @@ TEST(InverseDepthRangeTwoIntervals, ArcWiderThanPiGivesTwoIntervalsAtTheArcEdges
   ASSERT_EQ(set.size(), 2u);
   EXPECT_EQ(set[0].min, kRhoMin);
   EXPECT_EQ(set[1].max, kRhoMax);
-  // The inner ends are where the azimuth from camera j meets the arc edges ±150°; 1e-12 rad is
-  // rounding of the closed-form root (the azimuth moves ~0.1 rad per 1/m here).
+  // The inner ends are where the azimuth from camera j meets the arc edges ±150°: rounding of the
+  // closed-form root (the azimuth moves ~0.1 rad per 1/m here), measured ≤ 4.4e-16 rad (one ulp
+  // of 2.6 rad); 2e-14 rad leaves ~45x.
   EXPECT_NEAR(azimuth(direction_from_camj(t.bearing, t.p_k, t.p_j, set[0].max)), 150.0 * kDeg,
-              1e-12);
+              2e-14);
   EXPECT_NEAR(azimuth(direction_from_camj(t.bearing, t.p_k, t.p_j, set[1].min)), -150.0 * kDeg,
-              1e-12);
+              2e-14);
   // The gap between them is outside; the pieces inside, by direct classification.
   EXPECT_FALSE(brute_force_inside(t.bearing, t.p_k, t.p_j, t.arc, 0.5 * (set[0].max + set[1].min)));
   EXPECT_TRUE(brute_force_inside(t.bearing, t.p_k, t.p_j, t.arc, 0.5 * (set[0].min + set[0].max)));
@@ -359,16 +360,17 @@ TEST(InverseDepthRangeDegenerate, RayThroughCameraJFlipsAzimuthAtCameraJ) {
   // point is seen along +bearing, after it along −bearing (a jump of π in azimuth).
   const Vec3 bearing = direction_pano(170.0 * kDeg, -0.3), p_j(0.02, 0.0, -0.04);
   const Vec3 p_k = p_j - 0.2 * bearing;
-  // 1e-12: the split ρ = −(w0·dw)/|dw|² is exact up to rounding of a few operations.
+  // The split ρ = −(w0·dw)/|dw|² is exact up to rounding of a few operations (measured 0):
+  // 4e-14 is ~45 ulps of 5.
   const auto front =
       inverse_depth_ranges_in_arc(bearing, p_k, p_j, {170.0 * kDeg, 30.0 * kDeg}, 0, 10);
   ASSERT_EQ(front.size(), 1u);
   EXPECT_EQ(front[0].min, 0.0);
-  EXPECT_NEAR(front[0].max, 5.0, 1e-12);
+  EXPECT_NEAR(front[0].max, 5.0, 4e-14);
   const auto back =
       inverse_depth_ranges_in_arc(bearing, p_k, p_j, {-10.0 * kDeg, 30.0 * kDeg}, 0, 10);
   ASSERT_EQ(back.size(), 1u);
-  EXPECT_NEAR(back[0].min, 5.0, 1e-12);
+  EXPECT_NEAR(back[0].min, 5.0, 4e-14);
   EXPECT_EQ(back[0].max, 10.0);
   // An arc holding both directions (centre 80°, half-width 100°: 170° and −10° both within 90°)
   // gives the whole domain; the single point at camera j's centre is not reported on its own.
