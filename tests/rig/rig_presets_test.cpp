@@ -112,9 +112,8 @@ TEST(EurocStereoPreset, IntrinsicsAndDistortionEqualSource) {
             (std::vector<double>{-0.28368365, 0.07451284, -0.00010473, -3.55590700e-05}));
 }
 
-// NOTE: the brief for this test asked for T_imu_cam() == T_BS to 1e-15 ("a rigid inverse of a rigid
-// inverse, rounding only"). That holds for the rotation (exact: a transpose of a transpose) but not
-// for the translation: EuRoC's 12-digit rotations are orthonormal only to ~6e-13, so the translation
+// T_imu_cam() equals T_BS to rounding in the rotation (exact: a transpose of a transpose) but not
+// in the translation: EuRoC's 12-digit rotations are orthonormal only to ~6e-13, so the translation
 // comes back as R·Rᵀ·t, up to 2.2e-14 away from t. The tolerance is that computed bound instead.
 TEST(EurocStereoPreset, TImuCamEqualsSourceTbs) {
   const Rig rig = load_preset_rig("euroc_stereo");
@@ -324,7 +323,7 @@ TEST(Hilti2022Preset, TImuCamRotationEqualsSource) {
   }
 }
 
-// NOTE: the brief asked for 1e-12 here. HILTI's rotations are printed with 9 digits and are
+// Not to rounding: HILTI's rotations are printed with 9 digits and are
 // orthonormal only to ~9e-10, so the round trip through the rigid inverse returns R·Rᵀ·t, which is
 // up to 7.4e-11 away from the table's t. The tolerance is that bound, computed from the table.
 TEST(Hilti2022Preset, TImuCamTranslationEqualsSource) {
@@ -434,8 +433,9 @@ TEST(QuadFisheyeOmniPreset, OpticalAxesAreHorizontalAtDesignYaws) {
   for (std::size_t k = 0; k < 4; ++k) {
     const Vec3 want(std::cos(yaw_deg[k] * kDeg), std::sin(yaw_deg[k] * kDeg), 0.0);
     const Vec3 axis = optical_axis_in_imu(rig.cameras[k]);
-    // A designed rotation with entries ±sqrt(1/2) and 0: only the rounding of cos/sin remains.
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-12) << "cam" << k << " axis(" << i << ")";
+    // A designed rotation with entries ±sqrt(1/2) and 0: only the rounding of cos/sin remains
+    // (measured ≤ 1.1e-16; 1e-14 leaves ~90x).
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-14) << "cam" << k << " axis(" << i << ")";
   }
 }
 
@@ -480,8 +480,9 @@ TEST(QuadFisheyeOmniPreset, ModelDomainIsTheMeiLimitAcosMinusOneOverXi) {
     const OmniSource& src = omni_source()[k];
     const double k1 = src.radtan[0], k2 = src.radtan[1];
     ASSERT_LT(9.0 * k1 * k1 - 20.0 * k2, 0.0) << "cam" << k << ": radtan folds";
-    // 1e-9 rad: the bisection resolution of compute_field_of_view.
-    EXPECT_NEAR(rig.cameras[k].camera.fov().model_max_angle_rad, std::acos(-1.0 / src.intrinsics[0]), 1e-9)
+    // The domain limit is the closed form acos(−1/ξ) on both sides (no fold: the radtan profile
+    // never turns), so rounding only (measured 0; 1e-15 rad is a few ulps of ~2 rad).
+    EXPECT_NEAR(rig.cameras[k].camera.fov().model_max_angle_rad, std::acos(-1.0 / src.intrinsics[0]), 1e-15)
         << "cam" << k;
   }
 }
@@ -517,8 +518,9 @@ TEST(SeekerOmni4Preset, OpticalAxesAreHorizontalAtDesignYaws) {
   for (std::size_t k = 0; k < 4; ++k) {
     const Vec3 want(std::cos(yaw_deg[k] * kDeg), std::sin(yaw_deg[k] * kDeg), 0.0);
     const Vec3 axis = optical_axis_in_imu(rig.cameras[k]);
-    // Designed rotations with entries 0 and ±1: only the rounding of cos/sin of the yaw remains.
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-12) << "cam" << k << " axis(" << i << ")";
+    // Designed rotations with entries 0 and ±1: only the rounding of cos/sin of the yaw remains
+    // (measured ≤ 1.2e-16; 1e-14 leaves ~80x).
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(axis(i), want(i), 1e-14) << "cam" << k << " axis(" << i << ")";
   }
 }
 
@@ -528,8 +530,9 @@ TEST(SeekerOmni4Preset, NeighbourCentresAre5cmApart) {
   for (std::size_t k = 0; k < 4; ++k) {
     const std::size_t j = (k + 1) % 4;
     const double d = (centre_in_imu(rig.cameras[j]) - centre_in_imu(rig.cameras[k])).norm();
-    // Designed value 0.05 m: centres 0.025·sqrt(2) along perpendicular axes, rounding only.
-    EXPECT_NEAR(d, 0.05, 1e-12) << "cam" << k << "-cam" << j;
+    // Designed value 0.05 m: centres 0.025·sqrt(2) along perpendicular axes, rounding only
+    // (measured ≤ 6.9e-18 m, one ulp; 5e-16 m leaves ~70x).
+    EXPECT_NEAR(d, 0.05, 5e-16) << "cam" << k << "-cam" << j;
   }
 }
 
