@@ -111,7 +111,7 @@ TEST(CameraEquivalence, EucmWithUnitBetaIsMeiWithXiAlphaOverOneMinusAlpha) {
     const double theta_max = std::acos(-w) - kMarginRad;
     ASSERT_GT(theta_max, 0.5 * std::numbers::pi);
     const std::string what = "eucm(a=" + std::to_string(alpha) + ", b=1) vs mei";
-    expect_equivalent(side(eucm), side(mei), theta_max, what);
+    EXPECT_NO_FATAL_FAILURE(expect_equivalent(side(eucm), side(mei), theta_max, what));
   }
 }
 
@@ -123,7 +123,7 @@ TEST(CameraEquivalence, DoubleSphereWithZeroXiIsEucmWithUnitBeta) {
     const double theta_max = std::acos(-w) - kMarginRad;
     ASSERT_GT(theta_max, 0.5 * std::numbers::pi);
     const std::string what = "ds(xi=0, a=" + std::to_string(alpha) + ") vs eucm(b=1)";
-    expect_equivalent(side(ds), side(eucm), theta_max, what);
+    EXPECT_NO_FATAL_FAILURE(expect_equivalent(side(ds), side(eucm), theta_max, what));
   }
 }
 
@@ -132,14 +132,14 @@ TEST(CameraEquivalence, RadtanWithZeroCoefficientsIsThePinhole) {
   const Camera radtan = make("pinhole", {458.654, 457.296, 367.215, 248.375}, "radtan", {0, 0, 0, 0});
   const Camera pinhole = make("pinhole", {458.654, 457.296, 367.215, 248.375});
   const double theta_max = 0.5 * std::numbers::pi - 2.0 * kMarginRad;
-  expect_equivalent(side(radtan), side(pinhole), theta_max, "pinhole-radtan(0) vs pinhole");
+  EXPECT_NO_FATAL_FAILURE(expect_equivalent(side(radtan), side(pinhole), theta_max, "pinhole-radtan(0) vs pinhole"));
 }
 
 TEST(CameraEquivalence, MeiWithZeroXiIsThePinhole) {
   const Camera mei = make("omni", {0.0, 400, 401, 640, 512});
   const Camera pinhole = make("pinhole", {400, 401, 640, 512});
   const double theta_max = 0.5 * std::numbers::pi - 2.0 * kMarginRad;
-  expect_equivalent(side(mei), side(pinhole), theta_max, "mei(xi=0) vs pinhole");
+  EXPECT_NO_FATAL_FAILURE(expect_equivalent(side(mei), side(pinhole), theta_max, "mei(xi=0) vs pinhole"));
 }
 
 TEST(CameraEquivalence, KannalaBrandtWithZeroCoefficientsIsTheEquidistantModel) {
@@ -171,7 +171,7 @@ TEST(CameraEquivalence, KannalaBrandtWithZeroCoefficientsIsTheEquidistantModel) 
       }};
   // To 179°; the outer pixel ring (1.2x) lies beyond θ = π and must be refused by both.
   const double theta_max = std::numbers::pi - 1.0 * std::numbers::pi / 180.0;
-  expect_equivalent(side(kb4), equidistant, theta_max, "kb4(0) vs equidistant");
+  EXPECT_NO_FATAL_FAILURE(expect_equivalent(side(kb4), equidistant, theta_max, "kb4(0) vs equidistant"));
 }
 
 }  // namespace

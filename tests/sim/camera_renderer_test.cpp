@@ -130,33 +130,33 @@ void expect_beyond_ninety(const MarkerFigures& f, int min_markers, double min_de
   EXPECT_GT(f.max_theta_rad * 180.0 / std::numbers::pi, min_deg);
 }
 
-TEST(CameraRenderer, MarkersLandOnThePinholeRadtanProjection) { check_markers("euroc_stereo", 0); }
+TEST(CameraRenderer, MarkersLandOnThePinholeRadtanProjection) { EXPECT_NO_FATAL_FAILURE(check_markers("euroc_stereo", 0)); }
 TEST(CameraRenderer, MarkersLandOnTheKannalaBrandtProjectionBeyondNinetyDegrees) {
   // Rings at 91.7° and 103.1°, inside the image diagonals only.
-  expect_beyond_ninety(check_markers("tumvi_stereo", 0), 8, 100.0);
+  EXPECT_NO_FATAL_FAILURE(expect_beyond_ninety(check_markers("tumvi_stereo", 0), 8, 100.0));
 }
 TEST(CameraRenderer, MarkersLandOnTheMeiRadtanProjectionBeyondNinetyDegrees) {
   // Rings at 91.7°, 103.1° and 114.6°.
-  expect_beyond_ninety(check_markers("quad_fisheye_omni", 0), 20, 110.0);
+  EXPECT_NO_FATAL_FAILURE(expect_beyond_ninety(check_markers("quad_fisheye_omni", 0), 20, 110.0));
 }
 TEST(CameraRenderer, MarkersLandOnTheDoubleSphereProjectionBeyondNinetyDegrees) {
   // Rings at 91.7°, 103.1° and 114.6°.
-  expect_beyond_ninety(check_markers("seeker_omni4", 0), 24, 110.0);
+  EXPECT_NO_FATAL_FAILURE(expect_beyond_ninety(check_markers("seeker_omni4", 0), 24, 110.0));
 }
-TEST(CameraRenderer, MarkersLandOnThePinholeProjection) { check_markers("hetero_mix", 0); }
+TEST(CameraRenderer, MarkersLandOnThePinholeProjection) { EXPECT_NO_FATAL_FAILURE(check_markers("hetero_mix", 0)); }
 
 TEST(CameraRenderer, MarkersLandOnTheEucmProjectionBeyondNinetyDegrees) {
   // TUM-VI cam0's EUCM refit (Basalt), 512×512; rings at 91.7° and 103.1° on the diagonals.
-  expect_beyond_ninety(check_markers_of("tumvi_eucm", Camera::from_kalibr("eucm", std::vector<double>{0.6291060881178562, 1.0418067381860868,
+  EXPECT_NO_FATAL_FAILURE(expect_beyond_ninety(check_markers_of("tumvi_eucm", Camera::from_kalibr("eucm", std::vector<double>{0.6291060881178562, 1.0418067381860868,
                                                                   191.14799836282189, 191.13150963902818,
                                                                   254.9585771534443, 256.88154645599448},
-                                                     "none", std::vector<double>{}, 512, 512)), 8, 100.0);
+                                                     "none", std::vector<double>{}, 512, 512)), 8, 100.0));
 }
 TEST(CameraRenderer, MarkersLandOnTheFovProjectionBeyondNinetyDegrees) {
   // Basalt's FOV test lens on a 1024×1024 image: it sees past 90° (to ~99.8°) only in the image
   // corners, where the 91.7° ring's four diagonal markers land.
-  expect_beyond_ninety(check_markers_of("basalt_fov", Camera::from_kalibr("pinhole", std::vector<double>{379.045, 379.008, 505.512, 509.969},
-                                                     "fov", std::vector<double>{0.9259487501905697}, 1024, 1024)), 4, 90.0);
+  EXPECT_NO_FATAL_FAILURE(expect_beyond_ninety(check_markers_of("basalt_fov", Camera::from_kalibr("pinhole", std::vector<double>{379.045, 379.008, 505.512, 509.969},
+                                                     "fov", std::vector<double>{0.9259487501905697}, 1024, 1024)), 4, 90.0));
 }
 
 TEST(CameraRenderer, FisheyeRendersFiveFacesAndAPinholeOne) {
