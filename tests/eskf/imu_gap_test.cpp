@@ -23,11 +23,7 @@ struct GapRun {
 // removed, propagated from truth at 0 to 2 s with P0 = 0, in one call or split at `split_ns`.
 GapRun propagate_over_gap(TimeNs gap_begin_ns, TimeNs gap_end_ns, const PropagatorOptions& options,
                           TimeNs split_ns = 0) {
-  test::TruthVioConfig c;
-  c.duration_s = 2.1;
-  c.imu_noise = false;
-  c.landmarks = 0;
-  const test::TruthVio d = test::make_truth_vio(c);
+  const test::TruthVio d = test::make_noise_free_imu_run(2.1);
   ImuBuffer buffer;
   for (const ImuSample& s : d.imu) {
     if (s.t_ns > gap_begin_ns && s.t_ns < gap_end_ns) continue;

@@ -170,11 +170,7 @@ TEST(ImuPropagator, GapsAreSubSteppedAndCounted) {
   // 60 ms without samples (11 dropped at 200 Hz) in a 2 s run: the propagator sub-steps the gap.
   std::vector<TimeNs> drop;
   for (int k = 200; k <= 210; ++k) drop.push_back(static_cast<TimeNs>(k) * 5'000'000);
-  test::TruthVioConfig c;
-  c.duration_s = 2.1;
-  c.imu_noise = false;
-  c.landmarks = 0;
-  const test::TruthVio d = test::make_truth_vio(c);
+  const test::TruthVio d = test::make_noise_free_imu_run(2.1);
   ImuBuffer buffer;
   for (const ImuSample& s : d.imu) {
     if (std::find(drop.begin(), drop.end(), s.t_ns) == drop.end()) buffer.add(s);

@@ -156,6 +156,15 @@ inline TruthVio make_truth_vio(const TruthVioConfig& c) {
   return out;
 }
 
+// The test trajectory with a noise-free IMU and no landmarks, for propagation tests.
+inline TruthVio make_noise_free_imu_run(double duration_s) {
+  TruthVioConfig c;
+  c.duration_s = duration_s;
+  c.imu_noise = false;
+  c.landmarks = 0;
+  return make_truth_vio(c);
+}
+
 // Feeds the IMU up to two samples past t_ns (the cubic interpolation looks two samples ahead).
 inline void feed_imu_until(const TruthVio& data, TimeNs t_ns, std::size_t* next, eskf::Eskf* filter) {
   const TimeNs lookahead = 2 * data.synth->period_ns();
