@@ -138,3 +138,10 @@ add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
   -DSB_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS io TIMEOUT 300)
+
+# The tree configures without the simulator (SPHEREBENCH_BUILD_SIM=OFF) and defines no target
+# that needs MuJoCo/OSMesa.
+add_test(NAME nosim_configure COMMAND ${CMAKE_COMMAND}
+  -DSB_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DSB_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/nosim_configure
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_checks/nosim_configure.cmake)
+set_tests_properties(nosim_configure PROPERTIES LABELS io TIMEOUT 120)

@@ -60,7 +60,7 @@ class CliVio : public ::testing::Test {
 TEST_F(CliVio, HelpDescribesTheOutputs) {
   const test::ProgramRun r = vio({"--help"});
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* s : {"--truth-features", "--pixel-sigma", "--seed", "trajectory.tum", "nees.csv", "vio.yaml"}) {
+  for (const char* s : {"--truth-features", "--pixel-sigma", "--seed", "--strict", "trajectory.tum", "nees.csv", "vio.yaml"}) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
   }
 }
@@ -111,6 +111,71 @@ TEST_F(CliVio, StaticInitialisationFromTheRestingStartWorks) {
   // Gravity from 1 s at rest, yaw and position fixed by the first pose; the unknown accelerometer
   // bias tilts the start by ~b/g: a few centimetres over 3 s at most.
   EXPECT_LT(y["ate_rmse_m"].as<double>(), 0.05);
+}
+
+// Writes `imu0/data.csv` of a copy of the sequence with three faults that real logs have: no rows
+// in the open interval (1.85 s, 1.95 s), a 100 ms gap spanning the camera stamp at 1.9 s; the row
+// at 2.5 s with NaN readings; the row at 2.8 s logged twice, the second time with other values.
+fs::path sequence_with_imu_faults(const fs::path& sequence, const fs::path& copy) {
+  fs::remove_all(copy);
+  fs::create_directories(copy);
+  fs::copy(sequence, copy, fs::copy_options::recursive);
+  const fs::path imu = copy / "mav0" / "imu0" / "data.csv";
+  std::istringstream in(test::read_text(imu));
+  std::ostringstream out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') {
+      out << line << "\n";
+      continue;
+    }
+    const long long t_ns = std::stoll(line.substr(0, line.find(',')));
+    if (t_ns > 1'850'000'000 && t_ns < 1'950'000'000) continue;
+    if (t_ns == 2'500'000'000) {
+      out << t_ns << ",nan,nan,nan,nan,nan,nan\n";
+      continue;
+    }
+    out << line << "\n";
+    if (t_ns == 2'800'000'000) out << t_ns << ",1,1,1,1,1,1\n";
+  }
+  test::write_text(imu, out.str());
+  return copy;
+}
+
+TEST_F(CliVio, ImuGapNanRowAndRepeatedStampInTheFilesAreSkippedCountedAndReported) {
+  const fs::path seq = sequence_with_imu_faults(sequence(), test::temp_path("seq_with_imu_faults"));
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = vio({seq.string(), "--truth-features", "--quiet", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // One warning line per fault, each naming what was skipped or bridged.
+  EXPECT_NE(r.err.find("imu0/data.csv: 1 row with a repeated timestamp skipped"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 row with a non-finite reading skipped"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: no IMU samples for 0.1 s (t_ns 1850000000 to 1950000000)"), std::string::npos)
+      << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  // Every frame is processed: the one at 1.9 s once the sample at 1.95 s has arrived.
+  EXPECT_EQ(y["frames"].as<int>(), 65);
+  EXPECT_EQ(y["stats"]["imu_repeated_stamps_skipped"].as<int>(), 1);
+  EXPECT_EQ(y["stats"]["imu_nonfinite_rows_skipped"].as<int>(), 1);
+  // The NaN row leaves a 10 ms interval, within eskf.max_imu_gap_s (50 ms): only the 100 ms one is
+  // an event.
+  ASSERT_EQ(y["imu_gaps"]["count"].as<int>(), 1);
+  EXPECT_EQ(y["imu_gaps"]["events"][0]["t_begin_ns"].as<long long>(), 1'850'000'000);
+  EXPECT_EQ(y["imu_gaps"]["events"][0]["t_end_ns"].as<long long>(), 1'950'000'000);
+  const double ate = y["ate_rmse_m"].as<double>();
+  std::printf("[ figures ] with a 100 ms IMU gap, a NaN row and a repeated stamp: ATE %.4f m, mean NEES position %.2f\n",
+              ate, y["mean_nees"]["position"].as<double>());
+  // 100 ms without inertial data is bridged by ~1000 landmark updates per frame: the same
+  // millimetre-level bound as the clean run; a dropped frame or a reset would break it.
+  EXPECT_LT(ate, 0.01);
+}
+
+TEST_F(CliVio, StrictRefusesARepeatedImuStamp) {
+  const fs::path seq = sequence_with_imu_faults(sequence(), test::temp_path("seq_with_imu_faults"));
+  const test::ProgramRun r =
+      vio({seq.string(), "--truth-features", "--quiet", "--strict", "-o", test::temp_path("out").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("imu0/data.csv"), std::string::npos) << r.err;
 }
 
 TEST_F(CliVio, WithoutTruthFeaturesItSaysTheFrontEndIsLaterWork) {

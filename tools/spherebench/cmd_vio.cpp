@@ -54,7 +54,7 @@ Command add_vio_command(CLI::App& parent, Streams io) {
       parent, "vio", "run the estimator on a sequence (--truth-features: the simulator's truth tracks)",
       {.arguments = "SEQUENCE_DIR --truth-features -o OUTDIR [--pixel-sigma PX] [--seed N]\n"
                     "[--init truth|static] [--rig FILE] [--config FILE] [--set eskf.key=value]...\n"
-                    "[--quiet]",
+                    "[--strict] [--quiet]",
        .about = kAbout,
        .footer = kOutputs});
   cmd->add_option("SEQUENCE_DIR", run_options.sequence_dir,
@@ -87,6 +87,10 @@ Command add_vio_command(CLI::App& parent, Streams io) {
                   "repeat for more")
       ->type_name("K=V")
       ->allow_extra_args(false);
+  cmd->add_flag_callback(
+      "--strict", [options] { options->run.repeats = RepeatedStamps::refuse; },
+      "refuse an IMU or ground-truth file with a repeated timestamp (default:\n"
+      "keep the first row of each timestamp, count and report the others)");
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   auto run = [=] {
     if (!options->truth_features) {

@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
-TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::path& rig_file) {
+TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::path& rig_file,
+                                                 RepeatedStamps repeats) {
   TruthFeatureSequence s;
   s.dir = dir;
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": no such sequence folder");
@@ -32,10 +33,10 @@ TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::
   }
   s.rig = load_kalibr_camchain(camchain);
   s.imu_noise = fs::is_regular_file(dir / "imu.yaml") ? load_kalibr_imu(dir / "imu.yaml") : load_euroc_imu(dir);
-  ReadRows<ImuSample> imu = read_imu_csv(mav0 / "imu0" / "data.csv");
+  ReadRows<ImuSample> imu = read_imu_csv(mav0 / "imu0" / "data.csv", repeats);
   s.imu = std::move(imu.rows);
   s.imu_report = std::move(imu.report);
-  ReadRows<GroundTruthState> gt = read_ground_truth_csv(mav0 / "state_groundtruth_estimate0" / "data.csv");
+  ReadRows<GroundTruthState> gt = read_ground_truth_csv(mav0 / "state_groundtruth_estimate0" / "data.csv", repeats);
   s.ground_truth = std::move(gt.rows);
   s.ground_truth_report = std::move(gt.report);
   std::map<TimeNs, TruthFeatureFrame> frames;
@@ -166,7 +167,6 @@ VioRunResult run_truth_features(const TruthFeatureSequence& seq, const std::vect
     if (progress) progress(i + 1, frames.size());
   }
   out.stats = filter.stats();
-  out.stats.propagation.duplicates_skipped += seq.imu_report.repeated_stamps_skipped;
   return out;
 }
 

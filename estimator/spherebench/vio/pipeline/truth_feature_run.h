@@ -49,9 +49,11 @@ struct TruthFeatureSequence {
   long observations = 0;
 };
 
-// `rig_file` empty: DIR/camchain-imucam.yaml. InputErrors name the missing or bad file.
+// `rig_file` empty: DIR/camchain-imucam.yaml. InputErrors name the missing or bad file; a repeated
+// IMU or ground-truth timestamp is skipped and counted, or an error under RepeatedStamps::refuse.
 TruthFeatureSequence load_truth_feature_sequence(const std::filesystem::path& dir,
-                                                 const std::filesystem::path& rig_file = {});
+                                                 const std::filesystem::path& rig_file = {},
+                                                 RepeatedStamps repeats = RepeatedStamps::skip);
 
 // The frames with pixel noise added (see above); `dropped` counts pixels pushed out of the image.
 std::vector<TruthFeatureFrame> add_pixel_noise(const TruthFeatureSequence& seq, double sigma_px,

@@ -156,7 +156,7 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     << "\n  observations_used: " << st.observations_used << "\n  landmarks_rejected_chi2: "
     << st.landmarks_rejected_chi2 << "\n  observations_rejected: " << st.observations_rejected
     << "\n  pixels_not_lifted: " << st.pixels_not_lifted << "\n  imu_steps: " << st.propagation.steps
-    << "\n  imu_duplicates_skipped: " << st.propagation.duplicates_skipped
+    << "\n  imu_repeated_stamps_skipped: " << inputs.imu_read.repeated_stamps_skipped + st.propagation.duplicates_skipped
     << "\n  imu_nonfinite_rows_skipped: " << inputs.imu_read.nonfinite_rows_skipped + st.propagation.non_finite_skipped
     << "\n  ground_truth_repeated_stamps_skipped: " << inputs.ground_truth_read.repeated_stamps_skipped
     << "\n  imu_gaps_substepped: " << st.propagation.gaps_substepped << "\n"

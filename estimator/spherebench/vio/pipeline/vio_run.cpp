@@ -58,7 +58,7 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   TruthVioResult result;
   result.config = resolve_config(options);
 
-  const TruthFeatureSequence seq = load_truth_feature_sequence(options.sequence_dir, options.rig_file);
+  const TruthFeatureSequence seq = load_truth_feature_sequence(options.sequence_dir, options.rig_file, options.repeats);
   VioRunInputs inputs;
   inputs.sequence = options.sequence_dir.string();
   inputs.pixel_sigma_px = options.pixel_sigma_px.value_or(kDefaultPixelSigmaPx);

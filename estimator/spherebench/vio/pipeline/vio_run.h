@@ -34,6 +34,9 @@ struct TruthVioOptions {
   std::optional<double> pixel_sigma_px;
   std::uint64_t seed = 1;  // of the pixel noise
   InitMode init = InitMode::truth;
+  // skip: a repeated IMU or ground-truth timestamp is skipped, counted and warned about (the first
+  // row kept); refuse: it is an error naming the file and line.
+  RepeatedStamps repeats = RepeatedStamps::skip;
 };
 
 struct TruthVioResult {
