@@ -45,7 +45,10 @@ sb_add_library(vio
   spherebench/vio/eskf/joint_update.cpp
   spherebench/vio/eskf/schur_update.cpp
   spherebench/vio/eskf/static_init.cpp
+  spherebench/vio/frontend/image_pyramid.cpp
   spherebench/vio/frontend/pano_features.cpp
+  spherebench/vio/frontend/patch_align.cpp
+  spherebench/vio/frontend/patch_warp.cpp
   spherebench/vio/panorama/inverse_depth_range.cpp
   spherebench/vio/panorama/pano_stitcher.cpp
   spherebench/vio/panorama/uspm.cpp

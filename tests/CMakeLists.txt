@@ -53,6 +53,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)
   sb_add_test(camera_renderer_test LABEL sim
     SOURCES sim/camera_renderer_test.cpp LIBS sb::sim)
+  sb_add_test(alignment_truth_test LABEL sim
+    SOURCES frontend/alignment_truth_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(scenario_test LABEL io
     SOURCES sim/scenario_test.cpp LIBS sb::sim)
   sb_add_test(dataset_writer_test LABEL io
@@ -80,6 +82,8 @@ sb_add_test(triangulation_test LABEL unit
   SOURCES triangulation/triangulation_test.cpp LIBS sb::vio)
 sb_add_test(pano_features_test LABEL unit
   SOURCES frontend/pano_features_test.cpp LIBS sb::vio)
+sb_add_test(patch_align_test LABEL unit
+  SOURCES frontend/patch_align_test.cpp LIBS sb::vio)
 sb_add_test(euroc_images_test LABEL io
   SOURCES io/euroc_images_test.cpp LIBS sb::core)
 sb_add_test(estimator_config_test LABEL io
