@@ -45,6 +45,7 @@ sb_add_library(vio
   spherebench/vio/eskf/joint_update.cpp
   spherebench/vio/eskf/schur_update.cpp
   spherebench/vio/eskf/static_init.cpp
+  spherebench/vio/frontend/depth_filter.cpp
   spherebench/vio/frontend/image_pyramid.cpp
   spherebench/vio/frontend/pano_features.cpp
   spherebench/vio/frontend/patch_align.cpp

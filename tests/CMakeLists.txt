@@ -84,6 +84,8 @@ sb_add_test(pano_features_test LABEL unit
   SOURCES frontend/pano_features_test.cpp LIBS sb::vio)
 sb_add_test(patch_align_test LABEL unit
   SOURCES frontend/patch_align_test.cpp LIBS sb::vio)
+sb_add_test(depth_filter_test LABEL unit
+  SOURCES frontend/depth_filter_test.cpp LIBS sb::vio)
 sb_add_test(euroc_images_test LABEL io
   SOURCES io/euroc_images_test.cpp LIBS sb::core)
 sb_add_test(estimator_config_test LABEL io
