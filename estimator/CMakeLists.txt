@@ -11,10 +11,12 @@ sb_add_library(core
   spherebench/core/io/data_dirs.cpp
   spherebench/core/io/euroc_csv.cpp
   spherebench/core/io/euroc_images.cpp
+  spherebench/core/io/pfm.cpp
   spherebench/core/io/number_text.cpp
   spherebench/core/io/read_report.cpp
   spherebench/core/io/text_table.cpp
   spherebench/core/io/yaml_reader.cpp
+  spherebench/core/rig/dataset_rig.cpp
   spherebench/core/rig/euroc_io.cpp
   spherebench/core/rig/kalibr_io.cpp
   spherebench/core/rig/camera_queries.cpp
@@ -46,8 +48,10 @@ sb_add_library(vio
   spherebench/vio/eskf/schur_update.cpp
   spherebench/vio/eskf/static_init.cpp
   spherebench/vio/frontend/depth_filter.cpp
+  spherebench/vio/frontend/hofa_tracker.cpp
   spherebench/vio/frontend/image_pyramid.cpp
   spherebench/vio/frontend/pano_features.cpp
+  spherebench/vio/frontend/pano_geometry.cpp
   spherebench/vio/frontend/patch_align.cpp
   spherebench/vio/frontend/patch_warp.cpp
   spherebench/vio/panorama/inverse_depth_range.cpp
@@ -55,6 +59,7 @@ sb_add_library(vio
   spherebench/vio/panorama/uspm.cpp
   spherebench/vio/pipeline/pano_outputs.cpp
   spherebench/vio/pipeline/pano_run.cpp
+  spherebench/vio/pipeline/track_run.cpp
   spherebench/vio/pipeline/truth_feature_run.cpp
   spherebench/vio/pipeline/vio_outputs.cpp
   spherebench/vio/pipeline/vio_run.cpp

@@ -40,3 +40,25 @@ eskf:                  # the filter (spherebench/vio/eskf/eskf.h)
   imu_gap_gyro_noise: 0.3          # rad/s/sqrt(Hz), >= 0: extra gyro noise density over a gap (unseen rotation)
   imu_gap_accel_noise: 0.3         # m/s^2/sqrt(Hz), >= 0: extra accelerometer noise density over a gap
   gravity_mps2: 9.81               # m/s^2, > 0: gravity is (0, 0, -gravity_mps2) in the world
+
+frontend:              # the HOFA tracker on the panorama (spherebench/vio/frontend/hofa_tracker.h); detector: features
+  pyramid_levels: 4                # integer [1, 8]: panorama pyramid levels (2x2 means)
+  cell_px: 64                      # px, integer >= 8: one tracked point per cell of the panorama
+  max_features: 300                # integer >= 1: points alive at most
+  max_failures: 10                 # integer >= 0: a point failing more frames is dropped (SVO: 10)
+  max_elevation_deg: 70            # deg, (0, 90]: points beyond this latitude are not tracked (pole stretch)
+  keyframe_min_tracked: 120        # integer >= 0: a keyframe when fewer points are observed
+  keyframe_min_angle_deg: 5        # deg, > 0: ... or when their median viewing angle changed more than this since the last keyframe
+  min_depth_m: 0.3                 # m, > 0: depth interval of a seed without a cross-camera triangulation
+  max_depth_m: 50                  # m, > min_depth_m
+  epipolar_step_px: 0.7            # px, > 0: seed search step along the epipolar curve (SVO: 0.7)
+  epipolar_max_steps: 150          # integer >= 1: longer curves are sampled with this many steps
+  max_mean_sq_diff: 400            # grey^2, > 0: best ZMSSD per pixel accepted along the curve
+  pixel_error: 1                   # panorama px, > 0: angular error of a seed measurement (its tau)
+  clahe: false                     # true | false: CLAHE on each camera image before stitching
+  align_max_iterations: 10         # integer [1, 100]: patch alignment iterations per level (SVO: 10)
+  align_converged_step_px: 0.03    # px, > 0: converged when a step is below this (SVO: 0.03)
+  align_max_shift_px: 16           # px, > 0: farther from the prediction is rejected (SVO: 16)
+  align_estimate_gain: true        # true | false: photometric gain estimated (offset always)
+  align_coarse_levels: 1           # integer [0, 7]: pyramid levels above the search level aligned first
+  seed_convergence_fraction: 0.005 # (0, 1): a seed converges at sigma < fraction x its interval width (SVO: 1/200)

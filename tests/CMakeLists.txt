@@ -55,6 +55,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/camera_renderer_test.cpp LIBS sb::sim)
   sb_add_test(alignment_truth_test LABEL sim
     SOURCES frontend/alignment_truth_test.cpp LIBS sb::sim sb::vio)
+  sb_add_test(hofa_tracking_truth_test LABEL sim
+    SOURCES frontend/hofa_tracking_truth_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(scenario_test LABEL io
     SOURCES sim/scenario_test.cpp LIBS sb::sim)
   sb_add_test(dataset_writer_test LABEL io
@@ -137,6 +139,9 @@ sb_add_test(eval_plot_test LABEL unit
 sb_add_test(cli_eval_test LABEL cli
   SOURCES eval/cli_eval_test.cpp LIBS sb::eval)
 add_dependencies(cli_eval_test spherebench)
+sb_add_test(cli_track_test LABEL cli
+  SOURCES tools/cli_track_test.cpp LIBS sb::core)
+add_dependencies(cli_track_test spherebench)
 
 # A downstream project builds and runs against a staged `cmake --install` of this tree.
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}

@@ -4,6 +4,7 @@ add_executable(spherebench
   spherebench/cmd_camera.cpp
   spherebench/cmd_pano.cpp
   spherebench/cmd_eval.cpp
+  spherebench/cmd_track.cpp
   spherebench/cmd_vio.cpp
   spherebench/help_format.cpp
   spherebench/option_values.cpp

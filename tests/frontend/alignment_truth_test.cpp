@@ -150,7 +150,7 @@ class AlignmentTruth : public ::testing::TestWithParam<Case> {
       for (double offset = 0.5; offset <= 3.0; offset += 0.5, ++k) {
         const double a = 2.39996323 * k;
         const Vec2 guess = c.uv_cur + offset * Vec2(std::cos(a), std::sin(a));
-        const AlignResult r = align_pyramid(cur_.pyramid, ref_.pyramid, c.uv_ref, *A, guess, false, {});
+        const AlignResult r = align_pyramid(cur_.pyramid, false, {ref_.pyramid}, c.uv_ref, *A, guess, {});
         if (offset <= 2.0) {
           ++f.tried_le2;
           f.converged_le2 += r.ok() ? 1 : 0;

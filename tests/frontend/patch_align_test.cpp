@@ -105,7 +105,7 @@ AlignResult align_shifted(const Vec2& uv_ref, const Vec2& d, const Vec2& start_o
   std::vector<cv::Mat> ref, cur;
   build_pyramid(render(160, 120, Vec2::Zero()), 3, &ref);
   build_pyramid(render(160, 120, d, gain, offset), 3, &cur);
-  return align_pyramid(cur, ref, uv_ref, Mat2::Identity(), uv_ref + d + start_offset, false, options);
+  return align_pyramid(cur, false, {ref}, uv_ref, Mat2::Identity(), uv_ref + d + start_offset, options);
 }
 
 TEST(PatchAlign, RecoversASubPixelShiftFromUpTo3PixelsAway) {
@@ -167,17 +167,17 @@ TEST(PatchAlign, ColumnsWrapOnAPanorama) {
   build_pyramid(periodic(Vec2::Zero()), 2, &ref);
   build_pyramid(periodic(Vec2(4.0, 0.3)), 2, &cur);
   const Vec2 uv_ref(125.5, 30.0);
-  const AlignResult res = align_pyramid(cur, ref, uv_ref, Mat2::Identity(), Vec2(0.5, 31.0), true, {});
+  const AlignResult res = align_pyramid(cur, true, {ref, {}, true}, uv_ref, Mat2::Identity(), Vec2(0.5, 31.0), {});
   ASSERT_TRUE(res.ok()) << to_string(res.status);
   EXPECT_LT((res.uv_px - Vec2(1.5, 30.3)).norm(), 0.03);
   // Without the wrap the same patch leaves the image.
-  EXPECT_FALSE(align_pyramid(cur, ref, uv_ref, Mat2::Identity(), Vec2(0.5, 31.0), false, {}).ok());
+  EXPECT_FALSE(align_pyramid(cur, false, {ref}, uv_ref, Mat2::Identity(), Vec2(0.5, 31.0), {}).ok());
 }
 
 TEST(PatchAlign, AFlatPatchIsDegenerate) {
   std::vector<cv::Mat> flat;
   build_pyramid(cv::Mat(64, 64, CV_8UC1, cv::Scalar(90)), 2, &flat);
-  const AlignResult res = align_pyramid(flat, flat, Vec2(32, 32), Mat2::Identity(), Vec2(33, 32), false, {});
+  const AlignResult res = align_pyramid(flat, false, {flat}, Vec2(32, 32), Mat2::Identity(), Vec2(33, 32), {});
   EXPECT_EQ(res.status, AlignStatus::degenerate);
 }
 

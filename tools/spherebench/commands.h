@@ -25,6 +25,7 @@ struct Command {
 Command add_camera_command(CLI::App& parent, Streams io);
 Command add_sim_command(CLI::App& parent, Streams io);
 Command add_pano_command(CLI::App& parent, Streams io);
+Command add_track_command(CLI::App& parent, Streams io);
 Command add_vio_command(CLI::App& parent, Streams io);
 Command add_eval_command(CLI::App& parent, Streams io);
 

@@ -64,6 +64,7 @@ int run(int argc, char** argv, Streams io) {
   commands.push_back(add_missing_sim_command(app));
 #endif
   commands.push_back(add_pano_command(app, io));
+  commands.push_back(add_track_command(app, io));
   commands.push_back(add_vio_command(app, io));
   commands.push_back(add_eval_command(app, io));
 

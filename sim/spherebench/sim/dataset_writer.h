@@ -41,19 +41,13 @@
 #include <opencv2/core/mat.hpp>
 
 #include "spherebench/core/common/types.h"
+#include "spherebench/core/io/pfm.h"  // write_pfm, read_pfm (depth maps)
 #include "spherebench/sim/png_encoder.h"
 #include "spherebench/core/rig/rig.h"
 #include "spherebench/motion/motion_types.h"
 
 namespace sb::sim {
 
-// Portable Float Map, one channel: the ASCII header "Pf\n<width> <height>\n-1\n" (negative scale:
-// little-endian) followed by width × height float32 values, rows bottom to top (the PFM
-// convention). `image` must be CV_32FC1; values (NaN included) are stored bit for bit.
-void write_pfm(const std::filesystem::path& file, const cv::Mat& image);
-// Reads a one-channel PFM ("Pf", either byte order) into a CV_32FC1 Mat, top row first. InputError
-// naming the file for a missing file, a bad header, a colour ("PF") map or a wrong data size.
-cv::Mat read_pfm(const std::filesystem::path& file);
 
 class DatasetWriter {
  public:

@@ -32,6 +32,14 @@ struct TrackObservation {
   Vec2 uv_px = Vec2::Zero();
 };
 
+// One pixel observation of landmark `id` in camera `cam` at one frame: what a front-end (or the
+// simulator's truth tracks) hands the filter.
+struct PixelObservation {
+  int cam = 0;
+  int id = 0;
+  Vec2 uv_px = Vec2::Zero();
+};
+
 struct Landmark {
   int id = 0;
   Vec3 p_world = Vec3::Zero();

@@ -145,13 +145,72 @@ void parse_eskf(const YamlNode& node, EskfConfig& c) {
   }
 }
 
+bool boolean(const YamlNode& n) {
+  const std::string v = n.as_string();
+  if (v == "true") return true;
+  if (v == "false") return false;
+  n.fail("expected true or false, got " + shown(n));
+  return false;
+}
+
+void parse_frontend(const YamlNode& node, FrontendConfig& c) {
+  if (!open_section(node, {"pyramid_levels", "cell_px", "max_features", "max_failures", "max_elevation_deg",
+                           "keyframe_min_tracked", "keyframe_min_angle_deg", "min_depth_m",
+                           "max_depth_m", "epipolar_step_px", "epipolar_max_steps", "max_mean_sq_diff",
+                           "pixel_error", "clahe", "align_max_iterations", "align_converged_step_px",
+                           "align_max_shift_px", "align_estimate_gain", "align_coarse_levels",
+                           "seed_convergence_fraction"})) {
+    return;
+  }
+  if (node.has("pyramid_levels")) c.pyramid_levels = int_in(node.child("pyramid_levels"), 1, 8);
+  if (node.has("cell_px")) c.cell_px = int_at_least(node.child("cell_px"), 8);
+  if (node.has("max_features")) c.max_features = int_at_least(node.child("max_features"), 1);
+  if (node.has("max_failures")) c.max_failures = int_at_least(node.child("max_failures"), 0);
+  if (node.has("max_elevation_deg")) {
+    const YamlNode n = node.child("max_elevation_deg");
+    const double v = n.as_double();
+    if (!(v > 0.0 && v <= 90.0)) n.fail("expected an angle in (0, 90] degrees, got " + shown(n));
+    c.max_elevation_deg = v;
+  }
+  if (node.has("keyframe_min_tracked")) c.keyframe_min_tracked = int_at_least(node.child("keyframe_min_tracked"), 0);
+  if (node.has("keyframe_min_angle_deg")) {
+    c.keyframe_min_angle_deg = positive(node.child("keyframe_min_angle_deg"), "an angle in degrees");
+  }
+  if (node.has("min_depth_m")) c.min_depth_m = positive(node.child("min_depth_m"), "a depth");
+  if (node.has("max_depth_m")) c.max_depth_m = positive(node.child("max_depth_m"), "a depth");
+  if (c.max_depth_m <= c.min_depth_m) {
+    node.fail("expected max_depth_m > min_depth_m, got " + fmt(c.max_depth_m) + " <= " + fmt(c.min_depth_m));
+  }
+  if (node.has("epipolar_step_px")) c.epipolar_step_px = positive(node.child("epipolar_step_px"), "a step");
+  if (node.has("epipolar_max_steps")) c.epipolar_max_steps = int_at_least(node.child("epipolar_max_steps"), 1);
+  if (node.has("max_mean_sq_diff")) {
+    c.max_mean_sq_diff = positive(node.child("max_mean_sq_diff"), "a mean squared difference (gray^2)");
+  }
+  if (node.has("pixel_error")) c.pixel_error = positive(node.child("pixel_error"), "a pixel error");
+  if (node.has("clahe")) c.clahe = boolean(node.child("clahe"));
+  if (node.has("align_max_iterations")) c.align.max_iterations = int_in(node.child("align_max_iterations"), 1, 100);
+  if (node.has("align_converged_step_px")) {
+    c.align.converged_step_px = positive(node.child("align_converged_step_px"), "a step");
+  }
+  if (node.has("align_max_shift_px")) c.align.max_shift_px = positive(node.child("align_max_shift_px"), "a shift");
+  if (node.has("align_estimate_gain")) c.align.estimate_gain = boolean(node.child("align_estimate_gain"));
+  if (node.has("align_coarse_levels")) c.align.coarse_levels = int_in(node.child("align_coarse_levels"), 0, 7);
+  if (node.has("seed_convergence_fraction")) {
+    const YamlNode n = node.child("seed_convergence_fraction");
+    const double v = n.as_double();
+    if (!(v > 0.0 && v < 1.0)) n.fail("expected a fraction in (0, 1), got " + shown(n));
+    c.depth_filter.convergence_fraction = v;
+  }
+}
+
 // Applies every key present in `root` over `c`.
 void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (!root.raw().IsDefined() || root.raw().IsNull()) return;  // empty document: all defaults
-  if (!open_section(root, {"panorama", "features", "eskf"})) return;
+  if (!open_section(root, {"panorama", "features", "eskf", "frontend"})) return;
   if (root.has("panorama")) parse_panorama(root.child("panorama"), c.panorama);
   if (root.has("features")) parse_features(root.child("features"), c.features);
   if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
+  if (root.has("frontend")) parse_frontend(root.child("frontend"), c.frontend);
 }
 
 }  // namespace
@@ -176,7 +235,13 @@ bool operator==(const PanoramaConfig& a, const PanoramaConfig& b) {
 }
 
 bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
-  return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf;
+  return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf && a.frontend == b.frontend;
+}
+
+frontend::HofaOptions EstimatorConfig::hofa_options() const {
+  frontend::HofaOptions o = frontend;
+  o.detector = features;
+  return o;
 }
 
 EstimatorConfig parse_estimator_config(const std::string& text, const std::string& source) {
@@ -233,6 +298,28 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  imu_gap_gyro_noise: " << fmt(e.propagation.gap_gyro_noise_radps_per_rthz) << "\n"
      << "  imu_gap_accel_noise: " << fmt(e.propagation.gap_accel_noise_mps2_per_rthz) << "\n"
      << "  gravity_mps2: " << fmt(-e.propagation.gravity_world.z()) << "\n";
+  const FrontendConfig& h = config.frontend;
+  os << "frontend:\n"
+     << "  pyramid_levels: " << h.pyramid_levels << "\n"
+     << "  cell_px: " << h.cell_px << "\n"
+     << "  max_features: " << h.max_features << "\n"
+     << "  max_failures: " << h.max_failures << "\n"
+     << "  max_elevation_deg: " << fmt(h.max_elevation_deg) << "\n"
+     << "  keyframe_min_tracked: " << h.keyframe_min_tracked << "\n"
+     << "  keyframe_min_angle_deg: " << fmt(h.keyframe_min_angle_deg) << "\n"
+     << "  min_depth_m: " << fmt(h.min_depth_m) << "\n"
+     << "  max_depth_m: " << fmt(h.max_depth_m) << "\n"
+     << "  epipolar_step_px: " << fmt(h.epipolar_step_px) << "\n"
+     << "  epipolar_max_steps: " << h.epipolar_max_steps << "\n"
+     << "  max_mean_sq_diff: " << fmt(h.max_mean_sq_diff) << "\n"
+     << "  pixel_error: " << fmt(h.pixel_error) << "\n"
+     << "  clahe: " << (h.clahe ? "true" : "false") << "\n"
+     << "  align_max_iterations: " << h.align.max_iterations << "\n"
+     << "  align_converged_step_px: " << fmt(h.align.converged_step_px) << "\n"
+     << "  align_max_shift_px: " << fmt(h.align.max_shift_px) << "\n"
+     << "  align_estimate_gain: " << (h.align.estimate_gain ? "true" : "false") << "\n"
+     << "  align_coarse_levels: " << h.align.coarse_levels << "\n"
+     << "  seed_convergence_fraction: " << fmt(h.depth_filter.convergence_fraction) << "\n";
   return os.str();
 }
 

@@ -7,6 +7,11 @@
 //              min_parallax_deg, min_depth_m, max_depth_m, triangulation_outlier_sigma,
 //              max_landmarks_per_update, max_imu_step_s, max_imu_gap_s, imu_gap_gyro_noise,
 //              imu_gap_accel_noise, gravity_mps2
+//   frontend:  pyramid_levels, cell_px, max_features, max_failures, max_elevation_deg,
+//              keyframe_min_tracked, keyframe_min_angle_deg, min_depth_m,
+//              max_depth_m, epipolar_step_px, epipolar_max_steps, max_mean_sq_diff, pixel_error,
+//              clahe, align_max_iterations, align_converged_step_px, align_max_shift_px,
+//              align_estimate_gain, align_coarse_levels, seed_convergence_fraction
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
@@ -28,6 +33,7 @@
 
 #include "spherebench/core/common/types.h"
 #include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/vio/frontend/frontend.h"
 #include "spherebench/vio/frontend/pano_features.h"
 #include "spherebench/vio/panorama/uspm.h"
 
@@ -53,10 +59,18 @@ using FeatureConfig = FeatureOptions;
 // The eskf section is the filter's own options struct (eskf/eskf.h).
 using EskfConfig = eskf::EskfOptions;
 
+// The frontend section is the HOFA tracker's options (frontend/frontend.h); its detector options
+// are the features section, filled in by hofa_options().
+using FrontendConfig = frontend::HofaOptions;
+
 struct EstimatorConfig {
   PanoramaConfig panorama;
   FeatureConfig features;
   EskfConfig eskf;
+  FrontendConfig frontend;
+
+  // The tracker's options: the frontend section with the features section as its detector.
+  frontend::HofaOptions hofa_options() const;
 };
 
 // Value equality (== on doubles; T_body_pano: both unset, or both set with equal matrices).

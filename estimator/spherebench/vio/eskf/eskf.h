@@ -26,6 +26,7 @@
 #include <map>
 #include <vector>
 
+#include "spherebench/core/common/measurements.h"
 #include "spherebench/vio/eskf/bearing_measurement.h"
 #include "spherebench/vio/eskf/imu_propagator.h"
 #include "spherebench/vio/eskf/schur_update.h"
@@ -56,11 +57,7 @@ struct EskfOptions {
 bool operator==(const EskfOptions& a, const EskfOptions& b);
 
 // One feature observation: camera `cam` sees landmark `id` at pixel uv.
-struct PixelObservation {
-  int cam = 0;
-  int id = 0;
-  Vec2 uv_px = Vec2::Zero();
-};
+using PixelObservation = sb::PixelObservation;  // common/measurements.h
 
 struct ObservationRef {
   TimeNs t_ns = 0;

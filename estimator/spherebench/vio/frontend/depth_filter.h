@@ -31,6 +31,8 @@ struct Seed {
 struct DepthFilterOptions {
   double init_a = 10.0, init_b = 10.0;   // SVO's Beta prior
   double convergence_fraction = 1.0 / 200.0;  // converged when σ < fraction × interval width (SVO)
+
+  friend bool operator==(const DepthFilterOptions&, const DepthFilterOptions&) = default;
 };
 
 // A seed spread over the interval: μ at its centre, σ = width/6 (the interval is ±3σ), SVO's

@@ -114,9 +114,8 @@ AlignStatus align_2d(const cv::Mat& image, const BorderPatch& ref, bool wrap_u, 
   return AlignStatus::not_converged;
 }
 
-AlignResult align_pyramid(const std::vector<cv::Mat>& cur_pyramid, const std::vector<cv::Mat>& ref_pyramid,
-                          const Vec2& uv_ref, const Mat2& A_cur_ref, const Vec2& uv_guess, bool wrap_u,
-                          const AlignOptions& options) {
+AlignResult align_pyramid(const std::vector<cv::Mat>& cur_pyramid, bool wrap_u, const ReferenceView& ref,
+                          const Vec2& uv_ref, const Mat2& A_cur_ref, const Vec2& uv_guess, const AlignOptions& options) {
   AlignResult r;
   r.uv_px = uv_guess;
   const int top_level = static_cast<int>(cur_pyramid.size()) - 1;
@@ -126,8 +125,7 @@ AlignResult align_pyramid(const std::vector<cv::Mat>& cur_pyramid, const std::ve
   double gain = 1.0, offset = 0.0;
   BorderPatch patch;
   for (int level = first; level >= r.level; --level) {
-    const int ref_level = std::min(level, static_cast<int>(ref_pyramid.size()) - 1);
-    if (!warp_patch(ref_pyramid[ref_level], ref_level, uv_ref, A_cur_ref, level, wrap_u, &patch)) {
+    if (!warp_reference(ref, uv_ref, A_cur_ref, level, &patch)) {
       if (level > r.level) continue;  // a coarse level may not fit: start finer
       r.status = AlignStatus::no_patch;
       return r;

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "spherebench/vio/frontend/patch.h"
+#include "spherebench/vio/frontend/patch_warp.h"
 
 namespace sb::frontend {
 
@@ -25,6 +26,8 @@ struct AlignOptions {
   double max_shift_px = 16.0;       // level-0 px from the guess, else rejected (SVO: 2 × patch)
   bool estimate_gain = true;        // α free; false: α = 1, only the offset β
   int coarse_levels = 1;            // levels above the search level aligned first
+
+  friend bool operator==(const AlignOptions&, const AlignOptions&) = default;
 };
 
 enum class AlignStatus {
@@ -51,11 +54,10 @@ struct AlignResult {
 AlignStatus align_2d(const cv::Mat& image, const BorderPatch& ref, bool wrap_u, const AlignOptions& options,
                      Vec2* uv, double* gain, double* offset, int* iterations);
 
-// Coarse to fine. `ref_pyramid`: the reference view (its level l is sampled for level l of the
-// current view); uv_ref its level-0 pixel; A_cur_ref the warp (patch_warp.h); uv_guess the level-0
-// prediction in the current view.
-AlignResult align_pyramid(const std::vector<cv::Mat>& cur_pyramid, const std::vector<cv::Mat>& ref_pyramid,
-                          const Vec2& uv_ref, const Mat2& A_cur_ref, const Vec2& uv_guess, bool wrap_u,
-                          const AlignOptions& options);
+// Coarse to fine. `ref`: the reference view (its level l is sampled for level l of the current
+// view); uv_ref its level-0 pixel; A_cur_ref the warp (patch_warp.h); uv_guess the level-0
+// prediction in the current view, whose columns wrap with wrap_u.
+AlignResult align_pyramid(const std::vector<cv::Mat>& cur_pyramid, bool wrap_u, const ReferenceView& ref,
+                          const Vec2& uv_ref, const Mat2& A_cur_ref, const Vec2& uv_guess, const AlignOptions& options);
 
 }  // namespace sb::frontend

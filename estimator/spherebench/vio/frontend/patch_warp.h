@@ -8,6 +8,8 @@
 #pragma once
 
 #include <optional>
+#include <span>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -39,5 +41,22 @@ int search_level(const Mat2& A_cur_ref, int max_level);
 // level 0 of the reference. False (patch untouched) if A is singular or a sample leaves the image.
 bool warp_patch(const cv::Mat& ref_image, int ref_level, const Vec2& uv_ref, const Mat2& A_cur_ref, int level,
                 bool wrap_u, BorderPatch* out);
+
+// Where reference patches are sampled: level l of `pyramid`, whose pixel (0, 0) is pixel
+// origins[l] of the reference view's level l — a crop around the feature kept after its keyframe
+// is gone — or the whole reference pyramid when `origins` is empty. Columns wrap with wrap_u.
+struct ReferenceView {
+  const std::vector<cv::Mat>& pyramid;
+  std::span<const Vec2> origins = {};
+  bool wrap_u = false;
+};
+
+// warp_patch from the reference view's level min(level, top), uv_ref at the view's level 0.
+bool warp_reference(const ReferenceView& ref, const Vec2& uv_ref, const Mat2& A_cur_ref, int level, BorderPatch* out);
+
+// Crops of every level of `pyramid` around uv (level 0), radius_px at each level (columns modulo
+// the width with wrap_u, rows clamped), with their origins: a ReferenceView of the feature alone.
+void crop_reference(const std::vector<cv::Mat>& pyramid, const Vec2& uv, int radius_px, bool wrap_u,
+                    std::vector<cv::Mat>* crops, std::vector<Vec2>* origins);
 
 }  // namespace sb::frontend

@@ -9,9 +9,7 @@
 #include "spherebench/core/common/error.h"
 #include "spherebench/core/io/data_dirs.h"
 #include "spherebench/core/io/euroc_images.h"
-#include "spherebench/core/rig/euroc_io.h"
-#include "spherebench/core/rig/kalibr_io.h"
-#include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/vio/panorama/pano_stitcher.h"
 #include "spherebench/vio/panorama/uspm.h"
 
@@ -23,21 +21,6 @@ using Clock = std::chrono::steady_clock;
 
 double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-struct LoadedRig {
-  Rig rig;
-  fs::path source;  // the camchain file, or DATASET/mav0 for the EuRoC sensor files
-};
-
-LoadedRig load_rig(const PanoRunOptions& options) {
-  const fs::path camchain = options.dataset_dir / "camchain-imucam.yaml";
-  if (!options.rig.empty()) {
-    const fs::path file = resolve_rig_argument(find_data_dirs().rigs, options.rig);
-    return {load_kalibr_camchain(file), file};
-  }
-  if (fs::is_regular_file(camchain)) return {load_kalibr_camchain(camchain), camchain};
-  return {load_euroc_rig(options.dataset_dir), options.dataset_dir / "mav0"};
 }
 
 std::size_t select_frame(const EurocFrames& frames, const PanoRunOptions& options, std::size_t cameras) {
@@ -89,7 +72,7 @@ PanoFrame process_frame(const Rig& rig, const EstimatorConfig& config, const std
   return f;
 }
 
-PanoFrameSummary summarize(const PanoRunOptions& options, const LoadedRig& loaded, std::size_t frame, TimeNs t_ns,
+PanoFrameSummary summarize(const PanoRunOptions& options, const DatasetRig& loaded, std::size_t frame, TimeNs t_ns,
                            const PanoFrame& f) {
   PanoFrameSummary s;
   s.dataset = options.dataset_dir.string();
@@ -127,7 +110,7 @@ void write_outputs(const fs::path& out, const PanoFrame& f, const PanoFrameSumma
 PanoFrameSummary run_pano(const PanoRunOptions& options, const PanoWarning& warn, std::ostream& summary) {
   const auto t_start = Clock::now();
   const EstimatorConfig config = resolve_estimator_config(options.config_file, options.overrides);
-  const LoadedRig loaded = load_rig(options);
+  const DatasetRig loaded = load_dataset_rig(options.dataset_dir, options.rig);
   EurocFrames frames(options.dataset_dir, loaded.rig);
   std::size_t warned = 0;
   auto report_new_warnings = [&] {

@@ -1,0 +1,104 @@
+// The image front-end's one interface: a synchronised multi-camera frame and a body pose in, the
+// pixel observations of tracked landmarks out, in the form the filter takes (cam, id, uv in that
+// physical camera), with what was created and dropped and why. The pose is the filter's IMU
+// prediction, or the ground truth in test mode (`spherebench track --poses truth`).
+//
+// Implementations: HOFA (hofa_tracker.h: semi-direct tracking on the USPM panorama with a depth
+// filter, the paper's §III-B) and, as the comparator, KLT per physical camera. Both are
+// deterministic: the same frames give the same output, for any thread count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "spherebench/core/common/measurements.h"
+#include "spherebench/core/rig/rig.h"
+#include "spherebench/vio/frontend/depth_filter.h"
+#include "spherebench/vio/frontend/pano_features.h"
+#include "spherebench/vio/frontend/patch_align.h"
+#include "spherebench/vio/panorama/uspm.h"
+
+namespace sb::frontend {
+
+// Why a tracked point was not observed in a frame (or a seed measurement failed).
+enum class Rejection : int {
+  not_visible,    // its predicted pixel is outside every camera
+  pole,           // beyond max_elevation_deg on the panorama, where it is stretched
+  seam,           // its patch spans two source cameras (reference or current)
+  no_patch,       // the reference patch could not be warped
+  left_image,     // alignment left the image
+  not_converged,  // alignment did not converge
+  moved_too_far,  // alignment converged too far from the prediction
+  degenerate,     // no texture to align on
+  epipolar_no_match,  // seed update: no patch along the epipolar curve was similar enough
+  triangulation,      // seed update: the aligned match did not triangulate
+  count
+};
+inline constexpr int kRejectionCount = static_cast<int>(Rejection::count);
+std::string_view to_string(Rejection r);
+
+struct FrontendCounters {
+  long frames = 0, keyframes = 0;
+  long observations = 0;       // points observed, summed over frames
+  long seeds_created = 0, seeds_from_triangulation = 0, seeds_from_interval = 0;
+  long seeds_converged = 0;    // became landmarks
+  long seed_updates = 0, seed_update_failures = 0;
+  long seed_updates_skipped = 0;  // no baseline to the reference view yet (pure rotation, at rest)
+  long dropped_failures = 0, dropped_diverged = 0;
+  long frames_without_images = 0;  // every camera image missing or empty
+  std::array<long, kRejectionCount> rejected{};
+};
+
+// Seconds spent per stage in the last frame.
+struct StageSeconds {
+  double panorama = 0.0, pyramid = 0.0, seeds = 0.0, tracking = 0.0, detection = 0.0;
+};
+
+struct FrontendOutput {
+  std::vector<PixelObservation> observations;  // this frame, ascending id
+  std::vector<int> created, dropped;           // ids, ascending
+  int tracked = 0;                             // points observed this frame
+  int landmarks = 0, seeds = 0;                // alive after this frame
+  bool keyframe = false;
+  StageSeconds seconds;
+};
+
+struct HofaOptions {
+  int pyramid_levels = 4;
+  int cell_px = 64;                // one tracked point per cell of the panorama (pano px)
+  int max_features = 300;          // alive points kept at most
+  int max_failures = 10;           // a point is dropped after more failed frames (SVO: 10)
+  double max_elevation_deg = 70.0; // points beyond this latitude are not tracked (pole stretch)
+  int keyframe_min_tracked = 120;  // a new keyframe when fewer points are observed …
+  double keyframe_min_angle_deg = 5.0;  // … or their median viewing-angle change since the last keyframe exceeds this
+  double min_depth_m = 0.3, max_depth_m = 50.0;  // interval of a seed without a triangulation
+  // Seed updates: epipolar samples every `epipolar_step_px` along the curve (at most
+  // `epipolar_max_steps`, then spread evenly), best ZMSSD per pixel below `max_mean_sq_diff`.
+  double epipolar_step_px = 0.7;
+  int epipolar_max_steps = 150;
+  double max_mean_sq_diff = 400.0;  // gray² per pixel (20 gray RMS)
+  double pixel_error = 1.0;         // px of the panorama, τ of a seed measurement
+  bool clahe = false;               // contrast-limited histogram equalisation of each camera image
+  AlignOptions align;
+  DepthFilterOptions depth_filter;
+  FeatureOptions detector;          // FAST on the panorama (the `features` section)
+
+  friend bool operator==(const HofaOptions&, const HofaOptions&) = default;
+};
+
+class Frontend {
+ public:
+  virtual ~Frontend() = default;
+  // `images`: one 8-bit gray image per rig camera (an empty Mat: that camera is missing in this
+  // frame). T_world_body: the body pose at the frame time.
+  virtual void process(TimeNs t_ns, const std::vector<cv::Mat>& images, const Transform& T_world_body,
+                       FrontendOutput* out) = 0;
+  virtual const FrontendCounters& counters() const = 0;
+};
+
+}  // namespace sb::frontend

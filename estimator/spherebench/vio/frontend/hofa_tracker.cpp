@@ -1,0 +1,499 @@
+#include "spherebench/vio/frontend/hofa_tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <opencv2/imgproc.hpp>
+
+#include "spherebench/vio/frontend/image_pyramid.h"
+#include "spherebench/vio/frontend/patch_warp.h"
+#include "spherebench/vio/triangulation/triangulate.h"
+
+namespace sb::frontend {
+
+std::string_view to_string(Rejection r) {
+  switch (r) {
+    case Rejection::not_visible: return "not_visible";
+    case Rejection::pole: return "pole";
+    case Rejection::seam: return "seam";
+    case Rejection::no_patch: return "no_patch";
+    case Rejection::left_image: return "left_image";
+    case Rejection::not_converged: return "not_converged";
+    case Rejection::moved_too_far: return "moved_too_far";
+    case Rejection::degenerate: return "degenerate";
+    case Rejection::epipolar_no_match: return "epipolar_no_match";
+    case Rejection::triangulation: return "triangulation";
+    case Rejection::count: break;
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Rejection rejection_of(AlignStatus s) {
+  switch (s) {
+    case AlignStatus::left_image: return Rejection::left_image;
+    case AlignStatus::moved_too_far: return Rejection::moved_too_far;
+    case AlignStatus::no_patch: return Rejection::no_patch;
+    case AlignStatus::degenerate: return Rejection::degenerate;
+    default: return Rejection::not_converged;
+  }
+}
+
+// Mean-removed SSD between the 8×8 interior of a warped reference patch and the current image
+// around uv (level 0, bilinear).
+double zmssd(const BorderPatch& ref, const cv::Mat& image, const Vec2& uv, bool wrap_u) {
+  Patch cur;
+  double mean_ref = 0.0, mean_cur = 0.0;
+  for (int i = 0; i < kPatchSize; ++i) {
+    for (int j = 0; j < kPatchSize; ++j) {
+      cur[i * kPatchSize + j] = sample_bilinear(image, uv.x() + (j - kPatchHalf), uv.y() + (i - kPatchHalf), wrap_u);
+      mean_cur += cur[i * kPatchSize + j];
+      mean_ref += ref[(i + 1) * kBorderPatchSize + j + 1];
+    }
+  }
+  mean_ref /= kPatchArea;
+  mean_cur /= kPatchArea;
+  double ssd = 0.0;
+  for (int i = 0; i < kPatchSize; ++i) {
+    for (int j = 0; j < kPatchSize; ++j) {
+      const double d = (cur[i * kPatchSize + j] - mean_cur) - (ref[(i + 1) * kBorderPatchSize + j + 1] - mean_ref);
+      ssd += d * d;
+    }
+  }
+  return ssd;
+}
+
+}  // namespace
+
+HofaTracker::HofaTracker(const Rig& rig, const PanoramaSpec& panorama, const HofaOptions& options)
+    : rig_(rig),
+      options_(options),
+      uspm_(rig, panorama),
+      stitcher_(rig, uspm_, CV_8UC1),
+      matcher_(rig, uspm_, [&] {
+        MatcherOptions m;
+        m.min_depth_m = options.min_depth_m;
+        m.max_depth_m = options.max_depth_m;
+        return m;
+      }()) {
+  geometry_ = std::make_unique<PanoGeometry>(rig_, uspm_, stitcher_.source_camera());
+  grid_cols_ = (stitcher_.width_px() + options_.cell_px - 1) / options_.cell_px;
+  grid_rows_ = (stitcher_.height_px() + options_.cell_px - 1) / options_.cell_px;
+  cell_taken_.assign(static_cast<std::size_t>(grid_cols_) * grid_rows_, 0);
+}
+
+namespace {
+// Radius of the reference crops kept per point, per level: the 10×10 border patch warped by up to
+// 2.5× of scale change fits.
+constexpr int kCropRadiusPx = 12;
+}  // namespace
+
+Vec3 HofaTracker::point_world(const Point& p) const {
+  return p.T_world_pano_ref * geometry_->point(p.ray_ref, 1.0 / p.seed.mu);
+}
+
+bool HofaTracker::map_ref_to_cur(const Transform& T_world_pano_ref, double range_m, const Transform& T_pano_world,
+                                 const Vec2& uv_ref, Vec2* uv_cur) const {
+  PanoRay ray;
+  if (!geometry_->lift(uv_ref, &ray)) return false;
+  PanoProjection proj;
+  if (!geometry_->project(T_pano_world * (T_world_pano_ref * geometry_->point(ray, range_m)), &proj)) return false;
+  Vec2 uv = proj.uv_pano;
+  // Keep the warp continuous across the wrap: the unwrapped u nearest the reference.
+  if (geometry_->wraps()) {
+    const double w = stitcher_.width_px();
+    uv.x() -= w * std::round((uv.x() - uv_ref.x()) / w);
+  }
+  *uv_cur = uv;
+  return true;
+}
+
+bool HofaTracker::spans_one_camera(const Vec2& uv, int cam) const {
+  const double h = kBorderPatchHalf + 1.0;
+  for (const Vec2& d : {Vec2(-h, -h), Vec2(h, -h), Vec2(-h, h), Vec2(h, h)}) {
+    if (geometry_->source_at(uv + d) != cam) return false;
+  }
+  return true;
+}
+
+bool HofaTracker::near_pole(const Vec2& uv) const {
+  const Vec3 n = uspm_.direction_from_pixel(geometry_->wrap(uv));
+  return std::abs(std::asin(std::clamp(n.y(), -1.0, 1.0))) > options_.max_elevation_deg * std::numbers::pi / 180.0;
+}
+
+void HofaTracker::reject(Point* p, Rejection why, bool counts_as_failure) {
+  ++counters_.rejected[static_cast<int>(why)];
+  if (counts_as_failure) ++p->failures;
+}
+
+bool HofaTracker::measure_seed(const Point& p, const Transform& T_world_pano, double* z, double* tau,
+                               Rejection* why) const {
+  const Transform T_pano_world = T_world_pano.inverse();
+  const Seed& s = p.seed;
+  const double rho_lo = std::max({s.rho_min, s.mu - 2.0 * s.sigma(), 1e-3});
+  const double rho_hi = std::min(s.rho_max, s.mu + 2.0 * s.sigma());
+  const Transform T_world_camref = p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam);
+  const ReferenceView ref{p.ref_crops, p.ref_origins, false};
+  auto pixel_at = [&](double rho, Vec2* uv) {
+    PanoProjection proj;
+    if (!geometry_->project(T_pano_world * (T_world_camref * (p.ray_ref.bearing_cam / rho)), &proj)) return false;
+    *uv = proj.uv_pano;
+    return true;
+  };
+  // The reference patch warped for the current view at the seed's mean range.
+  const auto map = [&](const Vec2& uv, Vec2* out) {
+    return map_ref_to_cur(p.T_world_pano_ref, 1.0 / s.mu, T_pano_world, uv, out);
+  };
+  const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
+  BorderPatch patch;
+  if (!A || !warp_reference(ref, p.uv_ref, *A, 0, &patch)) {
+    *why = Rejection::no_patch;
+    return false;
+  }
+  // Curve length from a coarse pass, then samples evenly in ρ about epipolar_step_px apart.
+  Vec2 a, b;
+  double length = 0.0;
+  bool have_prev = false;
+  for (int i = 0; i <= 16; ++i) {
+    const double rho = rho_lo + (rho_hi - rho_lo) * i / 16.0;
+    if (!pixel_at(rho, &b)) continue;
+    if (have_prev) {
+      Vec2 d = b - a;
+      if (geometry_->wraps()) d.x() -= stitcher_.width_px() * std::round(d.x() / stitcher_.width_px());
+      length += d.norm();
+    }
+    a = b;
+    have_prev = true;
+  }
+  const int steps = std::clamp(static_cast<int>(std::ceil(length / options_.epipolar_step_px)), 1,
+                               options_.epipolar_max_steps);
+  double best = std::numeric_limits<double>::infinity();
+  Vec2 best_uv = Vec2::Zero();
+  for (int i = 0; i <= steps; ++i) {
+    const double rho = rho_lo + (rho_hi - rho_lo) * i / steps;
+    Vec2 uv;
+    if (!pixel_at(rho, &uv) || !patch_inside(pyramid_[0], uv, kPatchSize, geometry_->wraps())) continue;
+    const double score = zmssd(patch, pyramid_[0], uv, geometry_->wraps());
+    if (score < best) {
+      best = score;
+      best_uv = uv;
+    }
+  }
+  if (!(best / kPatchArea < options_.max_mean_sq_diff)) {
+    *why = Rejection::epipolar_no_match;
+    return false;
+  }
+  const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), ref, p.uv_ref, *A, best_uv, options_.align);
+  if (!r.ok()) {
+    *why = rejection_of(r.status);
+    return false;
+  }
+  PanoRay ray_cur;
+  if (!geometry_->lift(r.uv_px, &ray_cur)) {
+    *why = Rejection::not_visible;
+    return false;
+  }
+  const Transform T_world_camcur = T_world_pano * uspm_.T_pano_cam(ray_cur.cam);
+  const double sigma_rad = options_.pixel_error * geometry_->pixel_angle_rad();
+  const std::array<TriangulationObservation, 2> obs = {
+      TriangulationObservation::with_angular_sigma(T_world_camref, p.ray_ref.bearing_cam, sigma_rad),
+      TriangulationObservation::with_angular_sigma(T_world_camcur, ray_cur.bearing_cam, sigma_rad)};
+  TriangulationOptions topt;
+  topt.min_parallax_rad = 1e-5;
+  topt.min_depth_m = 0.5 * options_.min_depth_m;
+  topt.max_depth_m = 2.0 * options_.max_depth_m;
+  topt.chi2_gate_probability = 1.0;
+  const TriangulationResult t = triangulate(obs, topt);
+  if (t.status == TriangulationStatus::kInsufficientParallax) {
+    *tau = std::numeric_limits<double>::infinity();  // no depth information in this frame
+    return true;
+  }
+  if (!t.ok()) {
+    *why = Rejection::triangulation;
+    return false;
+  }
+  *z = t.inverse_depth;
+  const Vec3 t_ref_cur = T_world_camref.inverse() * T_world_camcur.translation();
+  *tau = inverse_range_tau(p.ray_ref.bearing_cam, t_ref_cur, 1.0 / s.mu, sigma_rad);
+  return true;
+}
+
+void HofaTracker::update_seeds(const Transform& T_world_pano) {
+  for (Point& p : points_) {
+    if (p.landmark) continue;
+    // Pure rotation (or rest) since the reference carries no depth: skip, neither update nor failure.
+    const Vec3 c_ref = (p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
+    const Vec3 c_cur = (T_world_pano * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
+    if ((c_cur - c_ref).norm() < 0.01 / p.seed.mu) {
+      ++counters_.seed_updates_skipped;
+      continue;
+    }
+    double z = 0.0, tau = 0.0;
+    Rejection why = Rejection::not_visible;
+    if (!measure_seed(p, T_world_pano, &z, &tau, &why)) {
+      ++counters_.rejected[static_cast<int>(why)];
+      ++counters_.seed_update_failures;
+      record_failure(&p.seed);
+      continue;
+    }
+    if (!std::isfinite(tau) || !(tau > 0.0)) {  // no parallax yet: nothing learnt
+      ++counters_.seed_updates_skipped;
+      continue;
+    }
+    update_seed(z, tau, &p.seed);
+    ++counters_.seed_updates;
+  }
+}
+
+void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
+  const Transform T_pano_world = T_world_pano.inverse();
+  std::fill(cell_taken_.begin(), cell_taken_.end(), 0);
+  // Landmarks, then seeds by increasing σ/width (converged first), ties by id.
+  std::vector<int> order(points_.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  auto certainty = [&](const Point& p) { return p.landmark ? -1.0 : p.seed.sigma() / p.seed.rho_range(); };
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const double ca = certainty(points_[a]), cb = certainty(points_[b]);
+    return ca != cb ? ca < cb : points_[a].id < points_[b].id;
+  });
+  for (const int i : order) {
+    Point& p = points_[i];
+    p.observed = false;
+    PanoProjection proj;
+    if (!geometry_->project(T_pano_world * point_world(p), &proj)) {
+      reject(&p, Rejection::not_visible, true);
+      continue;
+    }
+    if (!camera_present_[proj.cam]) {
+      reject(&p, Rejection::not_visible, false);  // hidden by a missing image, not a failure
+      continue;
+    }
+    if (near_pole(proj.uv_pano)) {
+      reject(&p, Rejection::pole, true);
+      continue;
+    }
+    const int cu = std::clamp(static_cast<int>((proj.uv_pano.x() + 0.5) / options_.cell_px), 0, grid_cols_ - 1);
+    const int cv = std::clamp(static_cast<int>((proj.uv_pano.y() + 0.5) / options_.cell_px), 0, grid_rows_ - 1);
+    char& taken = cell_taken_[static_cast<std::size_t>(cv) * grid_cols_ + cu];
+    if (taken) continue;  // one point per cell; the others wait for a later frame
+    // Against the first (keyframe) view: never the previous frame, so alignment errors do not add up.
+    if (!spans_one_camera(proj.uv_pano, proj.cam) || !spans_one_camera(p.uv_ref, p.ray_ref.cam)) {
+      reject(&p, Rejection::seam, true);
+      continue;
+    }
+    const auto map = [&](const Vec2& uv, Vec2* o) {
+      return map_ref_to_cur(p.T_world_pano_ref, 1.0 / p.seed.mu, T_pano_world, uv, o);
+    };
+    const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
+    if (!A) {
+      reject(&p, Rejection::no_patch, true);
+      continue;
+    }
+    const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), {p.ref_crops, p.ref_origins, false}, p.uv_ref,
+                                        *A, proj.uv_pano, options_.align);
+    if (!r.ok()) {
+      reject(&p, rejection_of(r.status), true);
+      continue;
+    }
+    PanoRay ray;
+    if (!geometry_->lift(r.uv_px, &ray) || !camera_present_[ray.cam]) {
+      reject(&p, Rejection::not_visible, true);
+      continue;
+    }
+    Vec2 uv_cam;
+    if (!rig_.cameras[ray.cam].camera.project(ray.bearing_cam, &uv_cam)) {
+      reject(&p, Rejection::not_visible, true);
+      continue;
+    }
+    taken = 1;
+    p.failures = 0;
+    p.observed = true;
+    p.uv_pano = r.uv_px;
+    p.observed_cam = ray.cam;
+    p.uv_cam = uv_cam;
+    out->observations.push_back({ray.cam, p.id, uv_cam});
+    ++out->tracked;
+  }
+  counters_.observations += out->tracked;
+}
+
+bool HofaTracker::need_keyframe(const Transform& T_world_pano, int tracked) const {
+  if (!last_keyframe_ || tracked < options_.keyframe_min_tracked) return true;
+  // Median change of the observed points' viewing angles since the last keyframe.
+  std::vector<double> angles;
+  for (const Point& p : points_) {
+    if (!p.observed) continue;
+    const Vec3 x = point_world(p);
+    const Vec3 c_ref = (*last_keyframe_ * uspm_.T_pano_cam(p.observed_cam)).translation();
+    const Vec3 c_cur = (T_world_pano * uspm_.T_pano_cam(p.observed_cam)).translation();
+    const Vec3 a = (x - c_ref).normalized(), b = (x - c_cur).normalized();
+    angles.push_back(std::atan2(a.cross(b).norm(), a.dot(b)));
+  }
+  if (angles.empty()) return true;
+  std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
+  return angles[angles.size() / 2] > options_.keyframe_min_angle_deg * std::numbers::pi / 180.0;
+}
+
+void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transform& T_world_pano,
+                               FrontendOutput* out) {
+  last_keyframe_ = T_world_pano;
+  ++counters_.keyframes;
+  out->keyframe = true;
+
+  // New points: FAST corners in cells no observed point holds, one per cell, off the poles and
+  // seams, up to max_features alive.
+  detect_pano_features(pano_, stitcher_.mask(), stitcher_.source_camera(), uspm_, rig_, options_.detector, &detected_);
+  int alive = static_cast<int>(points_.size());
+  PanoFeatureSet chosen;
+  for (const PanoFeature& f : detected_.features) {
+    if (alive >= options_.max_features) break;
+    if (!camera_present_[f.source_cam] || near_pole(f.uv_pano) || !spans_one_camera(f.uv_pano, f.source_cam)) continue;
+    const int cu = std::clamp(static_cast<int>((f.uv_pano.x() + 0.5) / options_.cell_px), 0, grid_cols_ - 1);
+    const int cv = std::clamp(static_cast<int>((f.uv_pano.y() + 0.5) / options_.cell_px), 0, grid_rows_ - 1);
+    char& taken = cell_taken_[static_cast<std::size_t>(cv) * grid_cols_ + cu];
+    if (taken) continue;
+    taken = 1;
+    PanoFeature g = f;
+    g.first_view = static_cast<int>(chosen.views.size());
+    for (int v = 0; v < f.num_views; ++v) chosen.views.push_back(detected_.views[f.first_view + v]);
+    chosen.features.push_back(g);
+    ++alive;
+  }
+  // Depth from the other cameras where they see the point.
+  std::vector<double> rho(chosen.features.size(), 0.0), sigma(chosen.features.size(), 0.0);
+  if (!chosen.features.empty() && rig_.cameras.size() > 1) {
+    std::vector<cv::Mat> present(images.size());
+    for (std::size_t k = 0; k < images.size(); ++k) {
+      present[k] = camera_present_[k] ? images[k]
+                                      : cv::Mat::zeros(rig_.cameras[k].camera.height_px(),
+                                                       rig_.cameras[k].camera.width_px(), CV_8UC1);
+    }
+    matcher_.set_images(present);
+    matcher_.match(chosen, &triangulated_, &matches_);
+    for (const TriangulatedFeature& t : triangulated_) {
+      if (!t.result.ok()) continue;
+      rho[t.feature] = t.result.inverse_depth;
+      // A wrong cross-camera match can pass the matcher's gates: σ is kept at least 10 % of ρ so
+      // that the seed's epipolar search still checks it.
+      sigma[t.feature] = std::max(t.result.inverse_depth_sigma, 0.1 * t.result.inverse_depth);
+    }
+  }
+  const InverseDepthInterval interval{1.0 / options_.max_depth_m, 1.0 / options_.min_depth_m};
+  for (std::size_t i = 0; i < chosen.features.size(); ++i) {
+    const PanoFeature& f = chosen.features[i];
+    Point p;
+    p.id = next_point_id_++;
+    p.T_world_pano_ref = T_world_pano;
+    p.uv_ref = f.uv_pano;
+    if (!geometry_->lift(f.uv_pano, &p.ray_ref)) continue;
+    crop_reference(pyramid_, f.uv_pano, kCropRadiusPx, geometry_->wraps(), &p.ref_crops, &p.ref_origins);
+    if (rho[i] > 0.0) {
+      p.seed = seed_from_triangulation(rho[i], sigma[i], interval, options_.depth_filter);
+      p.from_triangulation = true;
+      ++counters_.seeds_from_triangulation;
+    } else {
+      p.seed = seed_from_interval(interval, options_.depth_filter);
+      ++counters_.seeds_from_interval;
+    }
+    ++counters_.seeds_created;
+    p.observed = true;
+    p.uv_pano = f.uv_pano;
+    p.observed_cam = p.ray_ref.cam;
+    Vec2 uv_cam;
+    if (rig_.cameras[p.ray_ref.cam].camera.project(p.ray_ref.bearing_cam, &uv_cam)) {
+      p.uv_cam = uv_cam;
+      out->observations.push_back({p.ray_ref.cam, p.id, uv_cam});
+    }
+    out->created.push_back(p.id);
+    points_.push_back(std::move(p));
+  }
+}
+
+void HofaTracker::process(TimeNs /*t_ns*/, const std::vector<cv::Mat>& images, const Transform& T_world_body,
+                          FrontendOutput* out) {
+  *out = FrontendOutput{};
+  ++counters_.frames;
+  const Transform T_world_pano = T_world_body * uspm_.T_body_pano();
+  // 1. Panorama and pyramid.
+  auto t0 = Clock::now();
+  camera_present_.assign(rig_.cameras.size(), false);
+  bool any = false;
+  for (std::size_t k = 0; k < rig_.cameras.size(); ++k) {
+    cv::Mat slot = stitcher_.camera_slot(static_cast<int>(k));
+    const bool ok = k < images.size() && !images[k].empty() && images[k].size() == slot.size() &&
+                    images[k].type() == CV_8UC1;
+    camera_present_[k] = ok;
+    any = any || ok;
+    if (!ok) {
+      slot.setTo(0);
+    } else if (options_.clahe) {
+      cv::createCLAHE(2.0, cv::Size(8, 8))->apply(images[k], slot);
+    } else {
+      images[k].copyTo(slot);
+    }
+  }
+  if (!any) {
+    ++counters_.frames_without_images;
+    return;
+  }
+  stitcher_.stitch(pano_);
+  out->seconds.panorama = seconds_since(t0);
+  t0 = Clock::now();
+  build_pyramid(pano_, options_.pyramid_levels, &pyramid_);
+  out->seconds.pyramid = seconds_since(t0);
+  // 2. Seeds, 3. tracking.
+  t0 = Clock::now();
+  update_seeds(T_world_pano);
+  out->seconds.seeds = seconds_since(t0);
+  t0 = Clock::now();
+  track(T_world_pano, out);
+  out->seconds.tracking = seconds_since(t0);
+  // 4. Keyframe and new points.
+  t0 = Clock::now();
+  if (need_keyframe(T_world_pano, out->tracked)) add_keyframe(images, T_world_pano, out);
+  out->seconds.detection = seconds_since(t0);
+  // 5. Convergence, divergence, failures.
+  std::vector<Point> kept;
+  kept.reserve(points_.size());
+  for (Point& p : points_) {
+    bool drop = false;
+    if (p.failures > options_.max_failures) {
+      ++counters_.dropped_failures;
+      drop = true;
+    } else if (!p.landmark && is_diverged(p.seed)) {
+      ++counters_.dropped_diverged;
+      drop = true;
+    }
+    if (drop) {
+      out->dropped.push_back(p.id);
+      continue;
+    }
+    if (!p.landmark && is_converged(p.seed, options_.depth_filter)) {
+      p.landmark = true;
+      ++counters_.seeds_converged;
+    }
+    kept.push_back(std::move(p));
+  }
+  points_.swap(kept);
+  for (const Point& p : points_) (p.landmark ? out->landmarks : out->seeds) += 1;
+  std::sort(out->observations.begin(), out->observations.end(),
+            [](const PixelObservation& a, const PixelObservation& b) { return a.id < b.id; });
+}
+
+std::vector<HofaTracker::PointView> HofaTracker::points() const {
+  std::vector<PointView> v;
+  for (const Point& p : points_) {
+    v.push_back({p.id, p.landmark, p.from_triangulation, p.T_world_pano_ref, p.uv_ref, p.ray_ref, p.seed, p.uv_pano,
+                 p.observed});
+  }
+  return v;
+}
+
+}  // namespace sb::frontend

@@ -1,0 +1,121 @@
+// HOFA: semi-direct feature tracking on the USPM panorama with a depth filter (Sphere-VIO §III-B,
+// after SVO 2.0). Per frame:
+//   1. the rig's images are stitched into the panorama (pano_stitcher.h) and a pyramid built;
+//   2. every seed (a point whose range is not yet known) is measured along its epipolar curve:
+//      inverse ranges μ ± 2σ of its reference ray are projected into the new panorama (so the
+//      samples follow the curve the USPM makes of the ray, never a straight pixel line), the best
+//      ZMSSD of the reference patch is refined by patch alignment and triangulated with the
+//      reference ray; the Vogiatzis update takes it with τ from a 1 px angular error;
+//   3. every point is predicted into the panorama from the given pose and its current range, one
+//      point per grid cell (landmarks first, then seeds by decreasing certainty, ties by id),
+//      and aligned against its reference keyframe's patch (never the previous frame, so tracks
+//      do not drift), warped by the affine map of the prediction;
+//   4. a keyframe is taken when few points were observed or their median viewing angle changed by
+//      more than keyframe_min_angle_deg since the last keyframe; on a keyframe, FAST corners in
+//      free cells become seeds, each keeping crops of the keyframe's pyramid around it as its
+//      reference patch source (so a point outlives its keyframe), each
+//      from the cross-camera triangulation when it succeeds (cross_camera_matcher.h), else over
+//      [1/max_depth, 1/min_depth];
+//   5. converged seeds become landmarks; diverged ones and points failing more than max_failures
+//      frames are dropped.
+// A seed whose baseline to its reference view is below 1 % of its range is not measured (pure
+// rotation carries no depth), nor counted as failed.
+// Hazards: columns wrap (sampling modulo the width), latitudes beyond max_elevation_deg are not
+// tracked, a patch spanning two source cameras is rejected (they differ in exposure and centre),
+// a missing camera image hides its points without counting a failure. Single-threaded and
+// deterministic: all orders are total (by id, by cell).
+#pragma once
+
+#include <optional>
+#include <memory>
+#include <vector>
+
+#include "spherebench/vio/frontend/frontend.h"
+#include "spherebench/vio/frontend/pano_geometry.h"
+#include "spherebench/vio/panorama/pano_stitcher.h"
+#include "spherebench/vio/triangulation/cross_camera_matcher.h"
+
+namespace sb::frontend {
+
+class HofaTracker final : public Frontend {
+ public:
+  HofaTracker(const Rig& rig, const PanoramaSpec& panorama, const HofaOptions& options);
+
+  void process(TimeNs t_ns, const std::vector<cv::Mat>& images, const Transform& T_world_body,
+               FrontendOutput* out) override;
+  const FrontendCounters& counters() const override { return counters_; }
+
+  // The last panorama (8-bit) and the tracker's geometry, for overlays and truth checks.
+  const cv::Mat& panorama() const { return pano_; }
+  const PanoGeometry& geometry() const { return *geometry_; }
+  const Uspm& uspm() const { return uspm_; }
+
+  // A point's reference: its keyframe pose, pixel and ray; its current range estimate.
+  struct PointView {
+    int id = 0;
+    bool landmark = false;
+    bool from_triangulation = false;  // the seed started from a cross-camera triangulation
+    Transform T_world_pano_ref;
+    Vec2 uv_ref = Vec2::Zero();
+    PanoRay ray_ref;
+    Seed seed;
+    Vec2 uv_pano = Vec2::Zero();  // where it was observed in the last frame (if it was)
+    bool observed = false;
+  };
+  std::vector<PointView> points() const;
+
+ private:
+  struct Point {
+    int id = 0;
+    Transform T_world_pano_ref;      // the reference keyframe's panorama pose
+    std::vector<cv::Mat> ref_crops;  // its pyramid around uv_ref (patch_warp.h ReferenceView)
+    std::vector<Vec2> ref_origins;
+    Vec2 uv_ref = Vec2::Zero();
+    PanoRay ray_ref;
+    Seed seed;
+    bool landmark = false;
+    bool from_triangulation = false;
+    int failures = 0;
+    bool observed = false;
+    Vec2 uv_pano = Vec2::Zero();
+    int observed_cam = 0;
+    Vec2 uv_cam = Vec2::Zero();
+  };
+
+  Vec3 point_world(const Point& p) const;
+  // Reference pixel → current pixel, the point held at range_m along the pixel's ray in the
+  // reference view at T_world_pano_ref, for the affine warp.
+  bool map_ref_to_cur(const Transform& T_world_pano_ref, double range_m, const Transform& T_pano_world,
+                      const Vec2& uv_ref, Vec2* uv_cur) const;
+  bool spans_one_camera(const Vec2& uv, int cam) const;
+  bool near_pole(const Vec2& uv) const;
+  void update_seeds(const Transform& T_world_pano);
+  // One seed measurement; false with `why` when it failed, true with tau = +inf when it carried
+  // no depth information.
+  bool measure_seed(const Point& p, const Transform& T_world_pano, double* z, double* tau, Rejection* why) const;
+  void track(const Transform& T_world_pano, FrontendOutput* out);
+  bool need_keyframe(const Transform& T_world_pano, int tracked) const;
+  void add_keyframe(const std::vector<cv::Mat>& images, const Transform& T_world_pano, FrontendOutput* out);
+  void reject(Point* p, Rejection why, bool counts_as_failure);
+
+  const Rig& rig_;
+  HofaOptions options_;
+  Uspm uspm_;
+  PanoramaStitcher stitcher_;
+  std::unique_ptr<PanoGeometry> geometry_;
+  CrossCameraMatcher matcher_;
+  cv::Mat pano_;
+  std::vector<cv::Mat> pyramid_;
+  std::vector<bool> camera_present_;
+  std::optional<Transform> last_keyframe_;  // T_world_pano of the last keyframe
+  std::vector<Point> points_;  // ascending id
+  std::vector<char> cell_taken_;
+  int grid_cols_ = 0, grid_rows_ = 0;
+  int next_point_id_ = 0;
+  FrontendCounters counters_;
+  PanoFeatureSet detected_;
+  std::vector<TriangulatedFeature> triangulated_;
+  std::vector<FeatureMatch> matches_;
+};
+
+}  // namespace sb::frontend

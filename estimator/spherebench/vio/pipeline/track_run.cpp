@@ -1,0 +1,365 @@
+#include "spherebench/vio/pipeline/track_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <ostream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/io/euroc_csv.h"
+#include "spherebench/core/io/euroc_images.h"
+#include "spherebench/core/io/number_text.h"
+#include "spherebench/core/io/pfm.h"
+#include "spherebench/core/rig/dataset_rig.h"
+#include "spherebench/core/rig/euroc_io.h"
+#include "spherebench/vio/frontend/hofa_tracker.h"
+#include "spherebench/vio/pipeline/truth_feature_run.h"
+
+namespace sb::vio {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::ofstream open_out(const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw InputError(file.string() + ": cannot open file for writing");
+  return out;
+}
+
+std::string num(double v) { return format_shortest(v); }
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+}
+
+// The rendered range at a sub-pixel position: bilinear in the four neighbours where they agree
+// within 1 % (one smooth surface), else nothing.
+std::optional<double> range_at(const cv::Mat& range_m, const Vec2& uv) {
+  const int u0 = static_cast<int>(std::floor(uv.x())), v0 = static_cast<int>(std::floor(uv.y()));
+  if (u0 < 0 || v0 < 0 || u0 + 1 >= range_m.cols || v0 + 1 >= range_m.rows) return std::nullopt;
+  const double r00 = range_m.at<float>(v0, u0), r01 = range_m.at<float>(v0, u0 + 1);
+  const double r10 = range_m.at<float>(v0 + 1, u0), r11 = range_m.at<float>(v0 + 1, u0 + 1);
+  const double lo = std::min({r00, r01, r10, r11}), hi = std::max({r00, r01, r10, r11});
+  if (!(lo > 0.0) || !std::isfinite(hi) || hi > 1.01 * lo) return std::nullopt;
+  const double a = uv.x() - u0, b = uv.y() - v0;
+  return (1 - b) * ((1 - a) * r00 + a * r01) + b * ((1 - a) * r10 + a * r11);
+}
+
+// Per camera, the depth maps of one frame, read on first use.
+class DepthFrame {
+ public:
+  DepthFrame(const fs::path& mav0, int cameras, TimeNs t_ns) : mav0_(mav0), t_ns_(t_ns), maps_(cameras) {}
+  const cv::Mat* get(int cam) {
+    if (maps_[cam].empty()) {
+      const fs::path f = mav0_ / ("cam" + std::to_string(cam)) / "depth" / (std::to_string(t_ns_) + ".pfm");
+      if (!fs::is_regular_file(f)) return nullptr;
+      maps_[cam] = read_pfm(f);
+    }
+    return &maps_[cam];
+  }
+
+ private:
+  fs::path mav0_;
+  TimeNs t_ns_;
+  std::vector<cv::Mat> maps_;
+};
+
+// Colour of a track of `age` frames: blue (new) to red (≥ 60 frames).
+cv::Scalar age_colour(int age) {
+  const double t = std::min(1.0, age / 60.0);
+  return cv::Scalar(255 * (1 - t), 80, 255 * t);
+}
+
+void write_overlay(const fs::path& file, const std::vector<cv::Mat>& images,
+                   const std::vector<PixelObservation>& obs, const std::map<int, int>& first_frame, std::size_t frame) {
+  int width = 0, height = 0;
+  for (const cv::Mat& m : images) {
+    width += m.cols;
+    height = std::max(height, m.rows);
+  }
+  cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(0, 0, 0));
+  std::vector<int> x0(images.size(), 0);
+  int x = 0;
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    x0[k] = x;
+    if (!images[k].empty()) {
+      cv::Mat roi = canvas(cv::Rect(x, 0, images[k].cols, images[k].rows));
+      cv::cvtColor(images[k], roi, cv::COLOR_GRAY2BGR);
+    }
+    x += images[k].cols;
+  }
+  for (const PixelObservation& o : obs) {
+    const auto it = first_frame.find(o.id);
+    const int age = it == first_frame.end() ? 0 : static_cast<int>(frame) - it->second;
+    cv::circle(canvas, cv::Point2d(o.uv_px.x() + x0[o.cam], o.uv_px.y()), 3, age_colour(age), 1, cv::LINE_AA);
+  }
+  if (!cv::imwrite(file.string(), canvas)) throw InputError(file.string() + ": cannot write the overlay image");
+}
+
+struct TruthPoint {
+  Vec3 p_world;
+  std::size_t frame = 0;
+};
+
+// What points.csv says of one point.
+struct PointRecord {
+  TimeNs created_t_ns = 0, converged_t_ns = 0;
+  int cam = 0;
+  Vec2 uv = Vec2::Zero();
+  bool from_triangulation = false;
+  double rho_init = 0.0, sigma_init = 0.0, rho_min = 0.0, rho_max = 0.0;
+  double rho = 0.0, sigma = 0.0;
+  double true_rho = std::numeric_limits<double>::quiet_NaN();
+};
+
+}  // namespace
+
+TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& progress, std::ostream& summary,
+                         std::ostream& warnings) {
+  const std::string dataset = options.dataset_dir.string();
+  if (!fs::is_directory(options.dataset_dir)) throw InputError(dataset + ": no such dataset folder");
+  const EstimatorConfig config = resolve_estimator_config(options.config_file, options.overrides);
+  const DatasetRig loaded = load_dataset_rig(options.dataset_dir, options.rig);
+  const Rig& rig = loaded.rig;
+  const fs::path mav0 = resolve_mav0(options.dataset_dir);
+  EurocFrames frames(options.dataset_dir, rig, options.repeats);
+  for (const std::string& w : frames.warnings()) warnings << "spherebench track: warning: " << w << "\n";
+  const fs::path gt_file = mav0 / "state_groundtruth_estimate0" / "data.csv";
+  if (!fs::is_regular_file(gt_file)) {
+    throw InputError(gt_file.string() + ": missing (--poses truth reads the dataset's ground truth)");
+  }
+  const ReadRows<GroundTruthState> gt = read_ground_truth_csv(gt_file, options.repeats);
+  for (const std::string& w : read_warnings(gt.report)) warnings << "spherebench track: warning: " << w << "\n";
+  const bool have_depth = fs::is_directory(mav0 / "cam0" / "depth");
+
+  frontend::HofaTracker tracker(rig, config.panorama.to_spec(), config.hofa_options());
+  fs::create_directories(options.output_dir);
+  if (options.overlay_every > 0) fs::create_directories(options.output_dir / "overlays");
+  std::ofstream obs_csv = open_out(options.output_dir / "observations.csv");
+  obs_csv << "# t_ns, cam, id, u [px], v [px]\n";
+  std::ofstream timing_csv = open_out(options.output_dir / "timing.csv");
+  timing_csv << "# t_ns, panorama_ms, pyramid_ms, seeds_ms, tracking_ms, detection_ms, total_ms, observations\n";
+  std::ofstream truth_csv;
+  if (have_depth) {
+    truth_csv = open_out(options.output_dir / "truth_errors.csv");
+    truth_csv << "# t_ns, id, cam, age, error_px\n";
+  }
+
+  const std::size_t total = options.max_frames ? std::min(*options.max_frames, frames.size()) : frames.size();
+  const auto shift_ns = static_cast<TimeNs>(std::llround(rig.cameras[0].timeshift_cam_imu_s * 1e9));
+  std::vector<cv::Mat> images;
+  frontend::FrontendOutput out;
+  std::map<int, int> first_frame, observations_per_point;
+  std::map<int, TruthPoint> truth_points;
+  std::map<int, PointRecord> point_records;
+  TrackRunResult result;
+  TrackTruthFigures truth;
+  std::vector<double> errors, errors_age5, errors_age50;
+  std::vector<std::vector<double>> stage_ms(6);
+  long frames_without_truth = 0;
+  for (std::size_t f = 0; f < total; ++f) {
+    const TimeNs t_cam = frames.t_ns(f), t_imu = t_cam + shift_ns;
+    if (gt.rows.empty() || t_imu < gt.rows.front().t_ns || t_imu > gt.rows.back().t_ns) {
+      ++frames_without_truth;
+      continue;
+    }
+    const eskf::ImuState x = truth_state_at(gt.rows, t_imu, gt_file.string());
+    Transform T_world_body = Transform::Identity();
+    T_world_body.linear() = x.R_world_body;
+    T_world_body.translation() = x.p_world;
+    frames.load(f, images);
+    tracker.process(t_cam, images, T_world_body, &out);
+    ++result.frames;
+
+    const double total_s = out.seconds.panorama + out.seconds.pyramid + out.seconds.seeds + out.seconds.tracking +
+                           out.seconds.detection;
+    const double ms[6] = {1e3 * out.seconds.panorama, 1e3 * out.seconds.pyramid, 1e3 * out.seconds.seeds,
+                          1e3 * out.seconds.tracking, 1e3 * out.seconds.detection, 1e3 * total_s};
+    timing_csv << t_cam;
+    for (int s = 0; s < 6; ++s) {
+      timing_csv << "," << num(ms[s]);
+      stage_ms[s].push_back(ms[s]);
+    }
+    timing_csv << "," << out.observations.size() << "\n";
+    for (const int id : out.created) first_frame[id] = static_cast<int>(f);
+    for (const frontend::HofaTracker::PointView& v : tracker.points()) {
+      const bool is_new = std::binary_search(out.created.begin(), out.created.end(), v.id);
+      PointRecord& rec = point_records[v.id];
+      if (is_new) {
+        rec.created_t_ns = t_cam;
+        rec.cam = v.ray_ref.cam;
+        rec.from_triangulation = v.from_triangulation;
+        rec.rho_init = v.seed.mu;
+        rec.sigma_init = v.seed.sigma();
+        rec.rho_min = v.seed.rho_min;
+        rec.rho_max = v.seed.rho_max;
+      }
+      if (v.landmark && rec.converged_t_ns == 0) {
+        rec.converged_t_ns = t_cam;
+        rec.rho = v.seed.mu;
+        rec.sigma = v.seed.sigma();
+      }
+    }
+
+    DepthFrame depth(mav0, static_cast<int>(rig.cameras.size()), t_cam);
+    for (const PixelObservation& o : out.observations) {
+      obs_csv << t_cam << "," << o.cam << "," << o.id << "," << num(o.uv_px.x()) << "," << num(o.uv_px.y()) << "\n";
+      ++observations_per_point[o.id];
+      if (!have_depth) continue;
+      const Transform T_world_cam = T_world_body * rig.cameras[o.cam].T_body_cam();
+      const int age = static_cast<int>(f) - first_frame[o.id];
+      if (age == 0) {
+        // The first observation: the point at the rendered range of its pixel.
+        Vec3 b;
+        const cv::Mat* range = depth.get(o.cam);
+        const std::optional<double> r =
+            range && rig.cameras[o.cam].camera.unproject(o.uv_px, &b) ? range_at(*range, o.uv_px) : std::nullopt;
+        point_records[o.id].uv = o.uv_px;
+        if (r) {
+          truth_points[o.id] = {T_world_cam * (*r * b), f};
+          point_records[o.id].true_rho = 1.0 / *r;
+          ++truth.points;
+        } else {
+          ++truth.points_without_depth;
+        }
+        continue;
+      }
+      const auto it = truth_points.find(o.id);
+      if (it == truth_points.end()) continue;
+      Vec2 uv_true;
+      if (!rig.cameras[o.cam].camera.project(T_world_cam.inverse() * it->second.p_world, &uv_true)) continue;
+      const double e = (o.uv_px - uv_true).norm();
+      errors.push_back(e);
+      if (age == 5) errors_age5.push_back(e);
+      if (age == 50) errors_age50.push_back(e);
+      truth_csv << t_cam << "," << o.id << "," << o.cam << "," << age << "," << num(e) << "\n";
+    }
+    if (options.overlay_every > 0 && f % static_cast<std::size_t>(options.overlay_every) == 0) {
+      write_overlay(options.output_dir / "overlays" / (std::to_string(t_cam) + ".png"), images, out.observations,
+                    first_frame, f);
+    }
+    if (progress) progress(f + 1, total);
+  }
+  if (frames_without_truth > 0) {
+    warnings << "spherebench track: warning: " << frames_without_truth
+             << " frames outside the ground truth's time span skipped\n";
+  }
+  if (result.frames == 0) throw InputError(dataset + ": no frame with ground truth to track");
+
+  result.counters = tracker.counters();
+  std::vector<double> lifetimes;
+  for (const auto& [id, n] : observations_per_point) lifetimes.push_back(n);
+  if (!lifetimes.empty()) {
+    result.mean_lifetime = std::accumulate(lifetimes.begin(), lifetimes.end(), 0.0) / static_cast<double>(lifetimes.size());
+    result.median_lifetime = quantile(lifetimes, 0.5);
+    result.max_lifetime = static_cast<int>(*std::max_element(lifetimes.begin(), lifetimes.end()));
+  }
+  for (const std::vector<double>& s : stage_ms) result.stage_ms_median.push_back(quantile(s, 0.5));
+  if (have_depth) {
+    truth.observations = static_cast<long>(errors.size());
+    truth.median_px = quantile(errors, 0.5);
+    truth.p95_px = quantile(errors, 0.95);
+    truth.max_px = errors.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                  : *std::max_element(errors.begin(), errors.end());
+    truth.median_age5_px = quantile(errors_age5, 0.5);
+    truth.median_age50_px = quantile(errors_age50, 0.5);
+    truth.observations_age5 = static_cast<long>(errors_age5.size());
+    truth.observations_age50 = static_cast<long>(errors_age50.size());
+    std::vector<double> relative;
+    long within = 0, holds = 0;
+    for (const auto& [id, rec] : point_records) {
+      if (!std::isfinite(rec.true_rho)) continue;
+      ++truth.seeds_initialised;
+      const bool held = rec.from_triangulation ? std::abs(rec.rho_init - rec.true_rho) <= 3.0 * rec.sigma_init
+                                               : rec.rho_min <= rec.true_rho && rec.true_rho <= rec.rho_max;
+      holds += held ? 1 : 0;
+      if (rec.converged_t_ns == 0) continue;
+      ++truth.seeds_converged;
+      within += std::abs(rec.rho - rec.true_rho) < 3.0 * rec.sigma ? 1 : 0;
+      relative.push_back(std::abs(rec.rho - rec.true_rho) / rec.true_rho);
+    }
+    if (truth.seeds_initialised > 0) {
+      truth.initial_range_holds_truth = static_cast<double>(holds) / static_cast<double>(truth.seeds_initialised);
+    }
+    if (truth.seeds_converged > 0) {
+      truth.converged_within_3_sigma = static_cast<double>(within) / static_cast<double>(truth.seeds_converged);
+      truth.converged_median_relative_error = quantile(relative, 0.5);
+    }
+    result.truth = truth;
+  }
+
+  std::ofstream points_csv = open_out(options.output_dir / "points.csv");
+  points_csv << "# id, created_t_ns, cam, u [px], v [px], init, rho_init [1/m], sigma_init [1/m], rho_min [1/m], "
+                "rho_max [1/m], converged_t_ns, rho [1/m], sigma [1/m], true_rho [1/m]\n";
+  for (const auto& [id, rec] : point_records) {
+    points_csv << id << "," << rec.created_t_ns << "," << rec.cam << "," << num(rec.uv.x()) << "," << num(rec.uv.y())
+               << "," << (rec.from_triangulation ? "triangulation" : "interval") << "," << num(rec.rho_init) << ","
+               << num(rec.sigma_init) << "," << num(rec.rho_min) << "," << num(rec.rho_max) << ","
+               << rec.converged_t_ns << "," << num(rec.rho) << "," << num(rec.sigma) << "," << num(rec.true_rho)
+               << "\n";
+  }
+
+  // tracks.yaml
+  const frontend::FrontendCounters& c = result.counters;
+  std::ofstream y = open_out(options.output_dir / "tracks.yaml");
+  y << "# spherebench track --poses truth\n"
+    << "dataset: " << dataset << "\nrig: " << loaded.source.string() << "\nfrontend: hofa\nposes: truth\n"
+    << "frames: " << result.frames << "\nkeyframes: " << c.keyframes << "\nobservations: " << c.observations
+    << "\npoints: " << observations_per_point.size() << "\nlifetime_frames:\n  mean: " << num(result.mean_lifetime)
+    << "\n  median: " << num(result.median_lifetime) << "\n  max: " << result.max_lifetime << "\n"
+    << "seeds:\n  created: " << c.seeds_created << "\n  from_triangulation: " << c.seeds_from_triangulation
+    << "\n  from_interval: " << c.seeds_from_interval << "\n  converged: " << c.seeds_converged
+    << "\n  updates: " << c.seed_updates << "\n  update_failures: " << c.seed_update_failures
+    << "\n  updates_skipped_no_baseline: " << c.seed_updates_skipped << "\n"
+    << "dropped:\n  failures: " << c.dropped_failures << "\n  diverged: " << c.dropped_diverged
+    << "\n"
+    << "rejected:\n";
+  for (int r = 0; r < frontend::kRejectionCount; ++r) {
+    y << "  " << frontend::to_string(static_cast<frontend::Rejection>(r)) << ": " << c.rejected[r] << "\n";
+  }
+  y << "frames_without_images: " << c.frames_without_images << "\nframes_without_ground_truth: "
+    << frames_without_truth << "\nstage_ms_median:\n";
+  const char* stage_names[6] = {"panorama", "pyramid", "seeds", "tracking", "detection", "total"};
+  for (int s = 0; s < 6; ++s) y << "  " << stage_names[s] << ": " << num(result.stage_ms_median[s]) << "\n";
+  if (result.truth) {
+    const TrackTruthFigures& t = *result.truth;
+    y << "truth:   # against the rendered range at each point's first observation (camera px)\n"
+      << "  points: " << t.points << "\n  points_without_depth: " << t.points_without_depth
+      << "\n  observations: " << t.observations << "\n  median_px: " << num(t.median_px)
+      << "\n  p95_px: " << num(t.p95_px) << "\n  max_px: " << num(t.max_px)
+      << "\n  median_age5_px: " << num(t.median_age5_px) << "\n  observations_age5: " << t.observations_age5
+      << "\n  median_age50_px: " << num(t.median_age50_px) << "\n  observations_age50: " << t.observations_age50
+      << "\n  seeds_initialised: " << t.seeds_initialised
+      << "\n  initial_range_holds_truth: " << num(t.initial_range_holds_truth)
+      << "\n  seeds_converged: " << t.seeds_converged
+      << "\n  converged_within_3_sigma: " << num(t.converged_within_3_sigma)
+      << "\n  converged_median_relative_error: " << num(t.converged_median_relative_error) << "\n";
+  }
+  y << "config:\n";
+  std::istringstream cfg(format_estimator_config(config));
+  for (std::string line; std::getline(cfg, line);) y << "  " << line << "\n";
+
+  summary << "track: " << result.frames << " frames, " << c.keyframes << " keyframes, " << c.observations
+          << " observations of " << observations_per_point.size() << " points (median lifetime "
+          << num(result.median_lifetime) << " frames), " << c.seeds_converged << " of " << c.seeds_created
+          << " seeds converged; " << num(result.stage_ms_median[5]) << " ms/frame median\n";
+  if (result.truth) {
+    summary << "track: against truth: median " << num(result.truth->median_px) << " px, p95 "
+            << num(result.truth->p95_px) << " px over " << result.truth->observations << " observations\n";
+  }
+  summary << "track: wrote " << options.output_dir.string()
+          << "/{observations.csv, points.csv, tracks.yaml, timing.csv" << (have_depth ? ", truth_errors.csv" : "")
+          << (options.overlay_every > 0 ? ", overlays/" : "") << "}\n";
+  return result;
+}
+
+}  // namespace sb::vio
