@@ -57,6 +57,10 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES frontend/alignment_truth_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(hofa_tracking_truth_test LABEL sim
     SOURCES frontend/hofa_tracking_truth_test.cpp LIBS sb::sim sb::vio)
+  add_dependencies(hofa_tracking_truth_test spherebench)
+  sb_add_test(hofa_seams_exposure_test LABEL sim
+    SOURCES frontend/hofa_seams_exposure_test.cpp LIBS sb::sim sb::vio)
+  add_dependencies(hofa_seams_exposure_test spherebench)
   sb_add_test(scenario_test LABEL io
     SOURCES sim/scenario_test.cpp LIBS sb::sim)
   sb_add_test(dataset_writer_test LABEL io

@@ -1,9 +1,10 @@
 // A sequence rendered by the real simulator for the tests that read one, generated once and
 // shared by every test process that asks for the same scenario: CTest runs each test in its own
 // process (in parallel with -j), so the first one generates under an exclusive file lock and
-// marks the folder complete; the others wait for the lock and reuse it. The folder name carries a
-// hash of the scenario text and of the test program itself (its size and modification time), so a
-// rebuilt simulator never reuses a stale sequence.
+// marks the folder complete; the others wait for the lock and reuse it, whichever test program
+// they are in. The folder name carries a hash of the scenario text and of the build's spherebench
+// program (path, size, modification time): it links the same simulator library as the tests, so
+// a rebuilt simulator never reuses a stale sequence.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -44,10 +45,10 @@ inline std::string edited_scenario(const std::string& file, const std::vector<st
 inline std::filesystem::path generated_sequence(const std::string& name, const std::string& scenario_text) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path program = SPHEREBENCH_BIN;
   std::ostringstream key;
-  key << scenario_text << "|" << self.string();
-  if (!ec) key << "|" << fs::file_size(self, ec) << "|" << fs::last_write_time(self, ec).time_since_epoch().count();
+  key << scenario_text << "|" << program.string() << "|" << fs::file_size(program, ec) << "|"
+      << fs::last_write_time(program, ec).time_since_epoch().count();
   std::ostringstream tag;
   tag << std::hex << std::hash<std::string>{}(key.str());
   const fs::path base = fs::path(::testing::TempDir()) / ("sb_sequence_" + name + "_" + tag.str());
