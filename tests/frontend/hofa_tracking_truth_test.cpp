@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <opencv2/core/utility.hpp>
 
 #include "spherebench/core/io/euroc_csv.h"
 #include "spherebench/core/io/euroc_images.h"
@@ -82,6 +83,18 @@ TEST(HofaTrackingTruth, TheSameFramesGiveTheSameBytes) {
   track(b);
   for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) {
     EXPECT_EQ(test::read_text(a / f), test::read_text(b / f)) << f;
+  }
+}
+
+TEST(HofaTrackingTruth, OneAndTwoThreadsGiveTheSameBytes) {
+  const fs::path one = test::temp_path("one"), two = test::temp_path("two");
+  cv::setNumThreads(1);
+  track(one);
+  cv::setNumThreads(2);
+  track(two);
+  cv::setNumThreads(-1);
+  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) {
+    EXPECT_EQ(test::read_text(one / f), test::read_text(two / f)) << f;
   }
 }
 

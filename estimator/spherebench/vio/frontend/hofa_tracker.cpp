@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "spherebench/vio/frontend/image_pyramid.h"
@@ -226,36 +227,107 @@ bool HofaTracker::measure_seed(const Point& p, const Transform& T_world_pano, do
 }
 
 void HofaTracker::update_seeds(const Transform& T_world_pano) {
-  for (Point& p : points_) {
-    if (p.landmark) continue;
-    // Pure rotation (or rest) since the reference carries no depth: skip, neither update nor failure.
-    const Vec3 c_ref = (p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
-    const Vec3 c_cur = (T_world_pano * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
-    if ((c_cur - c_ref).norm() < 0.01 / p.seed.mu) {
-      ++counters_.seed_updates_skipped;
-      continue;
-    }
-    double z = 0.0, tau = 0.0;
+  // Measured in parallel, each seed into its own slot; applied in point order, so the result does
+  // not depend on the thread count.
+  struct Attempt {
+    enum class Kind { none, skipped, failed, measured } kind = Kind::none;
     Rejection why = Rejection::not_visible;
-    if (!measure_seed(p, T_world_pano, &z, &tau, &why)) {
-      ++counters_.rejected[static_cast<int>(why)];
-      ++counters_.seed_update_failures;
-      record_failure(&p.seed);
-      continue;
+    double z = 0.0, tau = 0.0;
+  };
+  std::vector<Attempt> attempts(points_.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(points_.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const Point& p = points_[i];
+      Attempt& a = attempts[i];
+      if (p.landmark) continue;
+      // Pure rotation (or rest) since the reference carries no depth: neither update nor failure.
+      const Vec3 c_ref = (p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
+      const Vec3 c_cur = (T_world_pano * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
+      if ((c_cur - c_ref).norm() < 0.01 / p.seed.mu) {
+        a.kind = Attempt::Kind::skipped;
+      } else if (!measure_seed(p, T_world_pano, &a.z, &a.tau, &a.why)) {
+        a.kind = Attempt::Kind::failed;
+      } else if (!std::isfinite(a.tau) || !(a.tau > 0.0)) {
+        a.kind = Attempt::Kind::skipped;  // no parallax yet: nothing learnt
+      } else {
+        a.kind = Attempt::Kind::measured;
+      }
     }
-    if (!std::isfinite(tau) || !(tau > 0.0)) {  // no parallax yet: nothing learnt
-      ++counters_.seed_updates_skipped;
-      continue;
+  });
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const Attempt& a = attempts[i];
+    switch (a.kind) {
+      case Attempt::Kind::none: break;
+      case Attempt::Kind::skipped: ++counters_.seed_updates_skipped; break;
+      case Attempt::Kind::failed:
+        ++counters_.rejected[static_cast<int>(a.why)];
+        ++counters_.seed_update_failures;
+        record_failure(&points_[i].seed);
+        break;
+      case Attempt::Kind::measured:
+        update_seed(a.z, a.tau, &points_[i].seed);
+        ++counters_.seed_updates;
+        break;
     }
-    update_seed(z, tau, &p.seed);
-    ++counters_.seed_updates;
   }
 }
 
-void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
+HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Transform& T_world_pano) const {
   const Transform T_pano_world = T_world_pano.inverse();
+  TrackAttempt a;
+  PanoProjection proj;
+  if (!geometry_->project(T_pano_world * point_world(p), &proj)) return a;  // not visible
+  if (!camera_present_[proj.cam]) {
+    a.counts_as_failure = false;  // hidden by a missing image, not a failure
+    return a;
+  }
+  if (near_pole(proj.uv_pano)) {
+    a.why = Rejection::pole;
+    return a;
+  }
+  const int cu = std::clamp(static_cast<int>((proj.uv_pano.x() + 0.5) / options_.cell_px), 0, grid_cols_ - 1);
+  const int cv = std::clamp(static_cast<int>((proj.uv_pano.y() + 0.5) / options_.cell_px), 0, grid_rows_ - 1);
+  a.cell = cv * grid_cols_ + cu;
+  // Against the first (keyframe) view: never the previous frame, so alignment errors do not add up.
+  if (!spans_one_camera(proj.uv_pano, proj.cam) || !spans_one_camera(p.uv_ref, p.ray_ref.cam)) {
+    a.why = Rejection::seam;
+    return a;
+  }
+  const auto map = [&](const Vec2& uv, Vec2* o) {
+    return map_ref_to_cur(p.T_world_pano_ref, 1.0 / p.seed.mu, T_pano_world, uv, o);
+  };
+  const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
+  if (!A) {
+    a.why = Rejection::no_patch;
+    return a;
+  }
+  const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), {p.ref_crops, p.ref_origins, false}, p.uv_ref, *A,
+                                      proj.uv_pano, options_.align);
+  if (!r.ok()) {
+    a.why = rejection_of(r.status);
+    return a;
+  }
+  PanoRay ray;
+  if (!geometry_->lift(r.uv_px, &ray) || !camera_present_[ray.cam] ||
+      !rig_.cameras[ray.cam].camera.project(ray.bearing_cam, &a.uv_cam)) {
+    a.why = Rejection::not_visible;
+    return a;
+  }
+  a.ok = true;
+  a.uv_pano = r.uv_px;
+  a.cam = ray.cam;
+  return a;
+}
+
+void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
   std::fill(cell_taken_.begin(), cell_taken_.end(), 0);
-  // Landmarks, then seeds by increasing σ/width (converged first), ties by id.
+  // Every point predicted and aligned in parallel into its own slot …
+  std::vector<TrackAttempt> attempts(points_.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(points_.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) attempts[i] = attempt_track(points_[i], T_world_pano);
+  });
+  // … then one point per grid cell in priority order: landmarks, then seeds by increasing
+  // σ/width (converged first), ties by id. A point whose cell is taken waits for a later frame.
   std::vector<int> order(points_.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   auto certainty = [&](const Point& p) { return p.landmark ? -1.0 : p.seed.sigma() / p.seed.rho_range(); };
@@ -265,60 +337,24 @@ void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
   });
   for (const int i : order) {
     Point& p = points_[i];
+    const TrackAttempt& a = attempts[i];
     p.observed = false;
-    PanoProjection proj;
-    if (!geometry_->project(T_pano_world * point_world(p), &proj)) {
-      reject(&p, Rejection::not_visible, true);
+    if (a.cell < 0) {  // rejected before it had a cell
+      reject(&p, a.why, a.counts_as_failure);
       continue;
     }
-    if (!camera_present_[proj.cam]) {
-      reject(&p, Rejection::not_visible, false);  // hidden by a missing image, not a failure
+    if (cell_taken_[a.cell]) continue;
+    if (!a.ok) {
+      reject(&p, a.why, a.counts_as_failure);
       continue;
     }
-    if (near_pole(proj.uv_pano)) {
-      reject(&p, Rejection::pole, true);
-      continue;
-    }
-    const int cu = std::clamp(static_cast<int>((proj.uv_pano.x() + 0.5) / options_.cell_px), 0, grid_cols_ - 1);
-    const int cv = std::clamp(static_cast<int>((proj.uv_pano.y() + 0.5) / options_.cell_px), 0, grid_rows_ - 1);
-    char& taken = cell_taken_[static_cast<std::size_t>(cv) * grid_cols_ + cu];
-    if (taken) continue;  // one point per cell; the others wait for a later frame
-    // Against the first (keyframe) view: never the previous frame, so alignment errors do not add up.
-    if (!spans_one_camera(proj.uv_pano, proj.cam) || !spans_one_camera(p.uv_ref, p.ray_ref.cam)) {
-      reject(&p, Rejection::seam, true);
-      continue;
-    }
-    const auto map = [&](const Vec2& uv, Vec2* o) {
-      return map_ref_to_cur(p.T_world_pano_ref, 1.0 / p.seed.mu, T_pano_world, uv, o);
-    };
-    const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
-    if (!A) {
-      reject(&p, Rejection::no_patch, true);
-      continue;
-    }
-    const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), {p.ref_crops, p.ref_origins, false}, p.uv_ref,
-                                        *A, proj.uv_pano, options_.align);
-    if (!r.ok()) {
-      reject(&p, rejection_of(r.status), true);
-      continue;
-    }
-    PanoRay ray;
-    if (!geometry_->lift(r.uv_px, &ray) || !camera_present_[ray.cam]) {
-      reject(&p, Rejection::not_visible, true);
-      continue;
-    }
-    Vec2 uv_cam;
-    if (!rig_.cameras[ray.cam].camera.project(ray.bearing_cam, &uv_cam)) {
-      reject(&p, Rejection::not_visible, true);
-      continue;
-    }
-    taken = 1;
+    cell_taken_[a.cell] = 1;
     p.failures = 0;
     p.observed = true;
-    p.uv_pano = r.uv_px;
-    p.observed_cam = ray.cam;
-    p.uv_cam = uv_cam;
-    out->observations.push_back({ray.cam, p.id, uv_cam});
+    p.uv_pano = a.uv_pano;
+    p.observed_cam = a.cam;
+    p.uv_cam = a.uv_cam;
+    out->observations.push_back({a.cam, p.id, a.uv_cam});
     ++out->tracked;
   }
   counters_.observations += out->tracked;

@@ -22,8 +22,10 @@
 // rotation carries no depth), nor counted as failed.
 // Hazards: columns wrap (sampling modulo the width), latitudes beyond max_elevation_deg are not
 // tracked, a patch spanning two source cameras is rejected (they differ in exposure and centre),
-// a missing camera image hides its points without counting a failure. Single-threaded and
-// deterministic: all orders are total (by id, by cell).
+// a missing camera image hides its points without counting a failure. Seed measurements and
+// alignments run in parallel on OpenCV's thread pool (cv::setNumThreads), each point into its own
+// slot, and are applied serially in a total order (by id, by cell priority): the output is the
+// same for any thread count.
 #pragma once
 
 #include <optional>
@@ -93,6 +95,17 @@ class HofaTracker final : public Frontend {
   // One seed measurement; false with `why` when it failed, true with tau = +inf when it carried
   // no depth information.
   bool measure_seed(const Point& p, const Transform& T_world_pano, double* z, double* tau, Rejection* why) const;
+  // One point's prediction and alignment in this frame (const: run in parallel, one slot each).
+  struct TrackAttempt {
+    bool ok = false;
+    Rejection why = Rejection::not_visible;
+    bool counts_as_failure = true;
+    int cell = -1;  // grid cell of the prediction; −1 when rejected before the prediction had one
+    Vec2 uv_pano = Vec2::Zero();
+    int cam = 0;
+    Vec2 uv_cam = Vec2::Zero();
+  };
+  TrackAttempt attempt_track(const Point& p, const Transform& T_world_pano) const;
   void track(const Transform& T_world_pano, FrontendOutput* out);
   bool need_keyframe(const Transform& T_world_pano, int tracked) const;
   void add_keyframe(const std::vector<cv::Mat>& images, const Transform& T_world_pano, FrontendOutput* out);
