@@ -12,8 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "spherebench/sim/scenario.h"
-#include "spherebench/sim/sequence_generator.h"
+#include "support/generated_sequence.h"
 #include "support/run_spherebench.h"
 #include "support/temp_files.h"
 
@@ -29,30 +28,12 @@ test::ProgramRun vio(std::vector<std::string> args) {
 }
 
 // The default scenario shortened to 1.2 s at rest + 2 s of motion (65 frames × 4 cameras),
-// generated once for the suite.
+// generated once for all the test processes (support/generated_sequence.h).
 class CliVio : public ::testing::Test {
  protected:
   static fs::path sequence() {
-    static const fs::path dir = [] {
-      const fs::path root = fs::path(SPHEREBENCH_RIGS_DIR).parent_path();
-      std::string text = test::read_text(root / "scenarios" / "seeker_omni4_room.yaml");
-      auto set = [&](const std::string& key, const std::string& value) {
-        const std::size_t at = text.find(key + ":");
-        const std::size_t end = text.find_first_of("#\n", at);
-        text.replace(at, end - at, key + ": " + value + " ");
-      };
-      set("duration_s", "2.0");
-      set("static_start_s", "1.2");
-      const fs::path base = fs::path(::testing::TempDir()) / ("sb_cli_vio_sequence_" + std::to_string(getpid()));
-      fs::remove_all(base);
-      fs::create_directories(base);
-      std::ofstream(base / "scenario.yaml") << text;
-      sim::ScenarioDirs dirs;
-      dirs.rigs_dir = SPHEREBENCH_RIGS_DIR;
-      dirs.models_dir = root / "models";
-      sim::generate_sequence(sim::load_scenario(base / "scenario.yaml", dirs), base / "seq", "test");
-      return base / "seq";
-    }();
+    static const fs::path dir = test::generated_sequence(
+        "cli_vio", test::edited_scenario("seeker_omni4_room.yaml", {{"duration_s", "2.0"}, {"static_start_s", "1.2"}}));
     return dir;
   }
 };

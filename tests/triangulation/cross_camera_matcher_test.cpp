@@ -4,6 +4,13 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <algorithm>
+#include <filesystem>
+#include <numbers>
+
+#include "spherebench/core/io/euroc_images.h"
+#include "spherebench/core/rig/euroc_io.h"
+
 #include "spherebench/vio/frontend/pano_features.h"
 #include "spherebench/vio/panorama/pano_stitcher.h"
 #include "spherebench/core/rig/kalibr_io.h"
@@ -114,6 +121,78 @@ TEST(CrossCameraMatcher, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(a->tri[i].feature, b->tri[i].feature);
     EXPECT_EQ(a->tri[i].result.depth_m, b->tri[i].result.depth_m);  // bitwise
   }
+}
+
+// The real EuRoC V1_01 stereo frame 0 (../shared): the room is smooth surfaces (floor, road mat,
+// padded walls, a checkerboard), so a triangulated point whose depth differs by more than 30 %
+// from the median of its panorama neighbours (≥ 3 within 60 px) is a wrong match. Without the
+// verification (ratio test, forward–backward check) three such points pass the score gate (one at
+// 0.44 m on the floor mat whose neighbours are at 1.8 m); with it, none.
+struct EurocFrame {
+  std::vector<TriangulatedFeature> tri;
+  PanoFeatureSet features;
+};
+
+EurocFrame triangulate_euroc_frame(const MatcherOptions& options) {
+  const std::filesystem::path dataset = test::shared_dir() / "data" / "euroc_v101_micro";
+  const Rig rig = load_euroc_rig(dataset);
+  EurocFrames frames(dataset, rig);
+  std::vector<cv::Mat> images;
+  frames.load(0, images);
+  PanoramaSpec spec;
+  spec.radius_m = 3.0;
+  spec.fov_h_rad = 150.0 / 180.0 * std::numbers::pi;
+  spec.fov_v_rad = 100.0 / 180.0 * std::numbers::pi;
+  spec.width_px = 1200;
+  spec.height_px = 800;
+  const Uspm uspm(rig, spec);
+  PanoramaStitcher stitcher(rig, uspm, CV_8UC1);
+  cv::Mat pano;
+  stitcher.stitch(images, pano);
+  EurocFrame f;
+  detect_pano_features(pano, stitcher.mask(), stitcher.source_camera(), uspm, rig, FeatureOptions{}, &f.features);
+  CrossCameraMatcher matcher(rig, uspm, options);
+  matcher.set_images(images);
+  std::vector<FeatureMatch> matches;
+  matcher.match(f.features, &f.tri, &matches);
+  return f;
+}
+
+int depths_unlike_their_neighbours(const EurocFrame& f, int* triangulated) {
+  std::vector<std::pair<Vec2, double>> pts;
+  for (const TriangulatedFeature& t : f.tri) {
+    if (t.result.ok()) pts.emplace_back(f.features.features[t.feature].uv_pano, t.result.depth_m);
+  }
+  *triangulated = static_cast<int>(pts.size());
+  int unlike = 0;
+  for (const auto& [uv, d] : pts) {
+    std::vector<double> near;
+    for (const auto& [uv2, d2] : pts) {
+      const double dist = (uv2 - uv).norm();
+      if (dist > 0.0 && dist < 60.0) near.push_back(d2);
+    }
+    if (near.size() < 3) continue;
+    std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
+    const double median = near[near.size() / 2];
+    unlike += std::abs(d - median) > 0.3 * median ? 1 : 0;
+  }
+  return unlike;
+}
+
+TEST(CrossCameraMatcherReal, EurocStereoFrameHasNoDepthUnlikeItsNeighbours) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  int verified = 0, unverified = 0;
+  const int unlike = depths_unlike_their_neighbours(triangulate_euroc_frame(MatcherOptions{}), &verified);
+  MatcherOptions off;
+  off.max_score_ratio = 1.0;
+  off.forward_backward_px = 0.0;
+  const int unlike_off = depths_unlike_their_neighbours(triangulate_euroc_frame(off), &unverified);
+  std::printf("[ figures ] EuRoC V1_01 frame 0: verified %d triangulated, %d unlike their neighbours; unverified %d, "
+              "%d unlike\n",
+              verified, unlike, unverified, unlike_off);
+  EXPECT_EQ(unlike, 0);
+  EXPECT_GT(verified, 60);       // measured 75: the check costs a few good matches, not most
+  EXPECT_GT(unlike_off, 0);      // the control: the check is what removes them (measured 3)
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -29,6 +30,17 @@ double zmssd(const cv::Mat& a, const cv::Mat& b) {
 }
 
 // Offset of the minimum of a parabola through (−1, s0), (0, s1), (1, s2), in [−0.5, 0.5].
+// The best score is a unique minimum: below `ratio` × the lowest score more than 2 samples away
+// (true when there is none, or ratio ≥ 1).
+bool unique_minimum(const std::vector<double>& score, std::size_t best, double ratio) {
+  if (ratio >= 1.0) return true;
+  double second = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < score.size(); ++i) {
+    if (i + 2 < best || i > best + 2) second = std::min(second, score[i]);
+  }
+  return !(score[best] >= ratio * second);
+}
+
 double parabola_offset(double s0, double s1, double s2) {
   const double den = s0 - 2.0 * s1 + s2;
   if (!(den > 0.0)) return 0.0;
@@ -140,7 +152,7 @@ void CrossCameraMatcher::set_images(const std::vector<cv::Mat>& images) {
 }
 
 bool CrossCameraMatcher::search_raw(int k, int j, const Vec3& b_pano, const Vec2& uv_k, double rho_lo,
-                                    double rho_hi, FeatureMatch* out) const {
+                                    double rho_hi, bool verify, FeatureMatch* out) const {
   const int R = options_.patch_radius_px;
   const cv::Size psize(2 * R + 1, 2 * R + 1);
   const Camera& cam_j = rig_.cameras[j].camera;
@@ -190,10 +202,22 @@ bool CrossCameraMatcher::search_raw(int k, int j, const Vec3& b_pano, const Vec2
     if (score[i] < score[best]) best = i;
   }
   if (best == 0 || best + 1 == uv_s.size() || !(score[best] < options_.max_mean_sq_diff)) return false;
+  if (verify && !unique_minimum(score, best, options_.max_score_ratio)) return false;
   const double t = parabola_offset(score[best - 1], score[best], score[best + 1]);
   const double rho = t >= 0.0 ? rho_s[best] + t * (rho_s[best + 1] - rho_s[best])
                               : rho_s[best] + t * (rho_s[best] - rho_s[best - 1]);
   if (!uv_at(rho, &out->uv_px)) return false;
+  if (verify && options_.forward_backward_px > 0.0) {
+    // Back from the match along camera k's curve over the whole depth domain.
+    Vec3 b_j;
+    if (!rig_.cameras[j].camera.unproject(out->uv_px, &b_j)) return false;
+    FeatureMatch back;
+    if (!search_raw(j, k, uspm_.T_pano_cam(j).linear() * b_j, out->uv_px, 1.0 / options_.max_depth_m,
+                    1.0 / options_.min_depth_m, false, &back) ||
+        (back.uv_px - uv_k).norm() > options_.forward_backward_px) {
+      return false;
+    }
+  }
   out->cam = j;
   out->mean_sq_diff = score[best];
   out->rectified = false;
@@ -227,7 +251,29 @@ bool CrossCameraMatcher::search_rectified(const RectifiedPair& p, int k, int j, 
     if (score[i] < score[best]) best = i;
   }
   if (best == 0 || best == n - 1 || !(score[best] < options_.max_mean_sq_diff)) return false;
+  if (!unique_minimum(score, static_cast<std::size_t>(best), options_.max_score_ratio)) return false;
   const double col = c0 + best + parabola_offset(score[best - 1], score[best], score[best + 1]);
+  if (options_.forward_backward_px > 0.0) {
+    // Back from the match along the same row of camera k's rectified image, over a window as long
+    // as the forward search on either side of the feature: the best must be the feature.
+    cv::Mat ref_j, strip_k;
+    cv::getRectSubPix(p.image[side_j], psize, cv::Point2f(static_cast<float>(col), static_cast<float>(row)), ref_j,
+                      CV_32F);
+    const int b0 = std::max(R, static_cast<int>(std::floor(px_k.x())) - n), b1 = std::min(p.width - 1 - R, static_cast<int>(std::ceil(px_k.x())) + n);
+    if (b1 - b0 < 2) return false;
+    const int m = b1 - b0 + 1;
+    cv::getRectSubPix(p.image[side_k], cv::Size(m + 2 * R, 2 * R + 1),
+                      cv::Point2f(static_cast<float>(0.5 * (b0 + b1)), static_cast<float>(row)), strip_k, CV_32F);
+    int back = 0;
+    std::vector<double> back_score(static_cast<std::size_t>(m));
+    for (int i = 0; i < m; ++i) {
+      back_score[i] = zmssd(ref_j, strip_k(cv::Rect(i, 0, 2 * R + 1, 2 * R + 1)));
+      if (back_score[i] < back_score[back]) back = i;
+    }
+    double back_col = b0 + back;
+    if (back > 0 && back < m - 1) back_col += parabola_offset(back_score[back - 1], back_score[back], back_score[back + 1]);
+    if (std::abs(back_col - px_k.x()) > options_.forward_backward_px) return false;
+  }
   const Vec3 d_cam = uspm_.T_cam_pano(j).linear() * (p.R_pano_rect * p.direction_of(Vec2(col, row)));
   if (!rig_.cameras[j].camera.project_to_image(d_cam, &out->uv_px)) return false;
   out->cam = j;
@@ -282,7 +328,7 @@ void CrossCameraMatcher::match(const PanoFeatureSet& features, std::vector<Trian
         FeatureMatch m;
         const int pi = rectified_pair_index(k, j);
         const bool found = pi >= 0 ? search_rectified(pairs_[pi], k, j, b_pano, lo, hi, &m)
-                                   : search_raw(k, j, b_pano, ref->uv_px, lo, hi, &m);
+                                   : search_raw(k, j, b_pano, ref->uv_px, lo, hi, true, &m);
         if (!found) continue;
         const auto o = observation_from_pixel(rig_.cameras[j].camera, uspm_.T_pano_cam(j), m.uv_px,
                                               options_.pixel_sigma_px);

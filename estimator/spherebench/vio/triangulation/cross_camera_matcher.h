@@ -5,7 +5,8 @@
 // curve of that ray, over the inverse depths [1/max_depth, 1/min_depth] narrowed by HOFA's range
 // (the inverse depths that keep the point inside j's horizontal field of view), by patch ZMSSD
 // (zero-mean sum of squared differences), refined to sub-pixel by a parabola through the best three
-// samples. Pairs whose optical axes are within parallel_axes_deg search the raw images along the
+// samples, then verified (a unique minimum along the curve, and a forward–backward search that
+// returns to the feature; MatcherOptions). Pairs whose optical axes are within parallel_axes_deg search the raw images along the
 // projected curve (sampled every pixel). Other pairs are first remapped onto a common cylindrical
 // rectification, built once per pair: rectified x along the baseline, rows = angle α about the
 // baseline (every epipolar plane is one row), columns = angle β along it, so the search runs along
@@ -33,6 +34,13 @@ struct MatcherOptions {
   double max_mean_sq_diff = 400.0;    // accept ZMSSD/pixel below this (gray²; 20 gray RMS)
   double parallel_axes_deg = 25.0;    // pairs closer than this search the raw images
   double pixel_sigma_px = 0.5;        // matching noise for the triangulation covariance
+  // Verification of a match (wrong matches on real wide-baseline images pass the score gate):
+  // the best score must be below max_score_ratio × the best one more than 2 samples away along
+  // the curve (a unique minimum: repeated texture fails), and searching back from the match
+  // along the other camera's epipolar curve must land within forward_backward_px of the feature.
+  // 1 and 0 disable them.
+  double max_score_ratio = 0.8;
+  double forward_backward_px = 1.0;
   TriangulationOptions triangulation;
 };
 
@@ -80,7 +88,8 @@ class CrossCameraMatcher {
   int rectified_pair_index(int a, int b) const;
 
  private:
-  bool search_raw(int k, int j, const Vec3& b_pano, const Vec2& uv_k, double rho_lo, double rho_hi,
+  // `verify`: apply the ratio test and the forward–backward check (false for the backward search).
+  bool search_raw(int k, int j, const Vec3& b_pano, const Vec2& uv_k, double rho_lo, double rho_hi, bool verify,
                   FeatureMatch* out) const;
   bool search_rectified(const RectifiedPair& pair, int k, int j, const Vec3& b_pano, double rho_lo,
                         double rho_hi, FeatureMatch* out) const;
