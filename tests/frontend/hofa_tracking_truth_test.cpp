@@ -33,10 +33,11 @@ fs::path sequence() {
   return dir;
 }
 
-vio::TrackRunResult track(const fs::path& out) {
+vio::TrackRunResult track(const fs::path& out, vio::PoseSource poses = vio::PoseSource::truth) {
   vio::TrackRunOptions o;
   o.dataset_dir = sequence();
   o.output_dir = out;
+  o.poses = poses;
   o.overlay_every = 40;
   std::ostringstream summary, warnings;
   return vio::run_track(o, {}, summary, warnings);
@@ -75,6 +76,20 @@ TEST(HofaTrackingTruth, ConvergedSeedsHoldTheRenderedInverseRange) {
   EXPECT_GE(t.converged_within_3_sigma, 0.97);
   EXPECT_LT(t.converged_median_relative_error, 0.02);
   EXPECT_GE(t.initial_range_holds_truth, 0.99);
+}
+
+TEST(HofaTrackingTruth, ImuOnlyPosesTrackAsWellWhileTheirDriftIsSmall) {
+  const vio::TrackRunResult r = track(test::temp_path("out"), vio::PoseSource::imu);
+  ASSERT_TRUE(r.truth.has_value());
+  std::printf("[ figures ] IMU-only poses: drift %.3f m / %.3f deg after 4 s; error median %.3f p95 %.3f px\n",
+              r.imu_final_position_error_m, r.imu_final_orientation_error_deg, r.truth->median_px, r.truth->p95_px);
+  // The simulated IMU's noise and bias walk drift it by centimetres in 4 s (measured 6.5 cm,
+  // 0.04°); beyond 0.2 m the prediction would be broken.
+  EXPECT_LT(r.imu_final_position_error_m, 0.2);
+  EXPECT_GT(r.imu_final_position_error_m, 0.0);  // the IMU, not the truth, drove it
+  // Alignment absorbs the prediction error: the same targets as with truth poses.
+  EXPECT_LT(r.truth->median_px, 0.3);
+  EXPECT_LT(r.truth->p95_px, 1.0);
 }
 
 TEST(HofaTrackingTruth, TheSameFramesGiveTheSameBytes) {

@@ -38,11 +38,11 @@ TEST(CliTrack, MissingDatasetIsNamed) {
   EXPECT_NE(r.err.find("no such dataset folder"), std::string::npos) << r.err;
 }
 
-TEST(CliTrack, OnlyTruthPosesAreAccepted) {
+TEST(CliTrack, UnknownPoseSourceIsAnError) {
   const test::ProgramRun r =
-      track({test::temp_path("nothing").string(), "--poses", "imu", "-o", test::temp_path("o").string()});
+      track({test::temp_path("nothing").string(), "--poses", "filter", "-o", test::temp_path("o").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--poses: expected truth"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--poses: expected truth or imu, got 'filter'"), std::string::npos) << r.err;
 }
 
 TEST(CliTrack, UnknownFrontendKeyIsAnError) {

@@ -1,4 +1,4 @@
-// spherebench track: the image front-end alone over a dataset, with ground-truth poses.
+// spherebench track: the image front-end alone over a dataset, with ground-truth or IMU-only poses.
 #include <memory>
 #include <ostream>
 #include <string>
@@ -15,7 +15,8 @@ namespace {
 constexpr const char* kAbout =
     "Runs the HOFA front-end (semi-direct tracking on the USPM panorama with a depth filter) over\n"
     "an EuRoC/ASL dataset, simulated or real, with the body poses taken from the dataset's ground\n"
-    "truth (--poses truth), so that the front-end is measured apart from the filter. With the\n"
+    "truth (--poses truth), so that the front-end is measured apart from the filter, or from the\n"
+    "IMU alone integrated from the ground truth at the first frame (--poses imu). With the\n"
     "simulator's depth maps (mav0/camK/depth/*.pfm) it also measures every observation against the\n"
     "true projection of its point.\n";
 
@@ -41,15 +42,17 @@ struct TrackCommandOptions {
 Command add_track_command(CLI::App& parent, Streams io) {
   auto options = std::make_shared<TrackCommandOptions>();
   vio::TrackRunOptions& r = options->run;
-  CLI::App* cmd = add_command(parent, "track", "the image front-end alone over a dataset (ground-truth poses)",
-                              {.arguments = "DATASET -o OUTDIR [--poses truth] [--max-frames N]\n"
+  CLI::App* cmd = add_command(parent, "track", "the image front-end alone over a dataset (ground-truth or IMU-only poses)",
+                              {.arguments = "DATASET -o OUTDIR [--poses truth|imu] [--max-frames N]\n"
                                             "[--overlay-every N] [--rig RIG] [--config FILE]\n"
                                             "[--set section.key=value]... [--strict] [--quiet]",
                                .about = kAbout,
                                .footer = kOutputs});
   cmd->add_option("DATASET", r.dataset_dir, "folder holding mav0/ (EuRoC/ASL layout)")->required();
   cmd->add_option("-o,--output", r.output_dir, "output folder (created)")->type_name("OUTDIR")->required();
-  cmd->add_option("--poses", options->poses, "where the body poses come from: truth (the dataset's ground truth)")
+  cmd->add_option("--poses", options->poses,
+                  "where the body poses come from: truth (the dataset's ground truth, default)\n"
+                  "or imu (the measured IMU integrated from the ground truth at the first frame)")
       ->type_name("SOURCE");
   add_parsed_option(
       *cmd, "--max-frames", r.max_frames,
@@ -75,9 +78,10 @@ Command add_track_command(CLI::App& parent, Streams io) {
       "refuse a repeated timestamp in the image lists or the ground truth");
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   auto run = [=] {
-    if (options->poses != "truth") {
-      throw InputError("--poses: expected truth, got '" + options->poses +
-                       "' (IMU-predicted poses come with the full pipeline: spherebench vio)");
+    if (options->poses == "imu") {
+      options->run.poses = vio::PoseSource::imu;
+    } else if (options->poses != "truth") {
+      throw InputError("--poses: expected truth or imu, got '" + options->poses + "'");
     }
     vio::TrackProgress progress;
     if (!options->quiet) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <ostream>
 #include <sstream>
@@ -19,6 +20,8 @@
 #include "spherebench/core/io/pfm.h"
 #include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/euroc_io.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/vio/eskf/imu_propagator.h"
 #include "spherebench/vio/frontend/hofa_tracker.h"
 #include "spherebench/vio/pipeline/truth_feature_run.h"
 
@@ -140,6 +143,21 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   const ReadRows<GroundTruthState> gt = read_ground_truth_csv(gt_file, options.repeats);
   for (const std::string& w : read_warnings(gt.report)) warnings << "spherebench track: warning: " << w << "\n";
   const bool have_depth = fs::is_directory(mav0 / "cam0" / "depth");
+  // IMU-only prediction: every sample buffered, integrated frame to frame from the truth start.
+  eskf::ImuBuffer imu;
+  std::optional<eskf::ImuPropagator> propagator;
+  std::optional<eskf::ImuState> imu_state;
+  if (options.poses == PoseSource::imu) {
+    const fs::path imu_file = mav0 / "imu0" / "data.csv";
+    const ReadRows<ImuSample> rows = read_imu_csv(imu_file, options.repeats);
+    for (const std::string& w : read_warnings(rows.report)) warnings << "spherebench track: warning: " << w << "\n";
+    for (const ImuSample& s : rows.rows) imu.add(s, imu_file.string());
+    if (imu.size() < 4) throw InputError(imu_file.string() + ": too few IMU samples for --poses imu");
+    const ImuNoise noise = fs::is_regular_file(options.dataset_dir / "imu.yaml")
+                               ? load_kalibr_imu(options.dataset_dir / "imu.yaml")
+                               : load_euroc_imu(options.dataset_dir);
+    propagator.emplace(noise, config.eskf.propagation);
+  }
 
   frontend::HofaTracker tracker(rig, config.panorama.to_spec(), config.hofa_options());
   fs::create_directories(options.output_dir);
@@ -173,11 +191,24 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
       continue;
     }
     const eskf::ImuState x = truth_state_at(gt.rows, t_imu, gt_file.string());
-    Transform T_world_body = Transform::Identity();
+    Transform T_world_body = Transform::Identity();  // the truth (for the truth errors)
     T_world_body.linear() = x.R_world_body;
     T_world_body.translation() = x.p_world;
+    Transform T_world_body_used = T_world_body;
+    if (propagator) {
+      if (t_imu > imu.last_ns() || t_imu < imu.first_ns()) {
+        ++frames_without_truth;  // outside the IMU stream: no prediction
+        continue;
+      }
+      imu_state = imu_state ? propagator->propagate(*imu_state, imu, t_imu) : x;
+      T_world_body_used.linear() = imu_state->R_world_body;
+      T_world_body_used.translation() = imu_state->p_world;
+      result.imu_final_position_error_m = (imu_state->p_world - x.p_world).norm();
+      result.imu_final_orientation_error_deg =
+          Eigen::AngleAxisd(imu_state->R_world_body.transpose() * x.R_world_body).angle() * 180.0 / std::numbers::pi;
+    }
     frames.load(f, images);
-    tracker.process(t_cam, images, T_world_body, &out);
+    tracker.process(t_cam, images, T_world_body_used, &out);
     ++result.frames;
 
     const double total_s = out.seconds.panorama + out.seconds.pyramid + out.seconds.seeds + out.seconds.tracking +
@@ -251,7 +282,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   }
   if (frames_without_truth > 0) {
     warnings << "spherebench track: warning: " << frames_without_truth
-             << " frames outside the ground truth's time span skipped\n";
+             << " frames outside the ground truth's (or, with --poses imu, the IMU's) time span skipped\n";
   }
   if (result.frames == 0) throw InputError(dataset + ": no frame with ground truth to track");
 
@@ -312,7 +343,8 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   const frontend::FrontendCounters& c = result.counters;
   std::ofstream y = open_out(options.output_dir / "tracks.yaml");
   y << "# spherebench track --poses truth\n"
-    << "dataset: " << dataset << "\nrig: " << loaded.source.string() << "\nfrontend: hofa\nposes: truth\n"
+    << "dataset: " << dataset << "\nrig: " << loaded.source.string() << "\nfrontend: hofa\nposes: "
+    << (options.poses == PoseSource::imu ? "imu" : "truth") << "\n"
     << "frames: " << result.frames << "\nkeyframes: " << c.keyframes << "\nobservations: " << c.observations
     << "\npoints: " << observations_per_point.size() << "\nlifetime_frames:\n  mean: " << num(result.mean_lifetime)
     << "\n  median: " << num(result.median_lifetime) << "\n  max: " << result.max_lifetime << "\n"
@@ -327,7 +359,13 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     y << "  " << frontend::to_string(static_cast<frontend::Rejection>(r)) << ": " << c.rejected[r] << "\n";
   }
   y << "frames_without_images: " << c.frames_without_images << "\nframes_without_ground_truth: "
-    << frames_without_truth << "\nstage_ms_median:\n";
+    << frames_without_truth << "\n";
+  if (options.poses == PoseSource::imu) {
+    y << "imu_prediction:   # drift of the IMU-only poses from the ground truth at the last frame\n"
+      << "  final_position_error_m: " << num(result.imu_final_position_error_m)
+      << "\n  final_orientation_error_deg: " << num(result.imu_final_orientation_error_deg) << "\n";
+  }
+  y << "stage_ms_median:\n";
   const char* stage_names[6] = {"panorama", "pyramid", "seeds", "tracking", "detection", "total"};
   for (int s = 0; s < 6; ++s) y << "  " << stage_names[s] << ": " << num(result.stage_ms_median[s]) << "\n";
   if (result.truth) {

@@ -1,5 +1,7 @@
 // `spherebench track`: the image front-end alone over an EuRoC/ASL dataset (simulated or real),
-// driven by poses from the dataset's ground truth (isolating the front-end from the filter).
+// driven by poses from the dataset's ground truth (isolating the front-end from the filter) or by
+// the IMU alone from the ground-truth start (PoseSource). The truth errors always use the ground
+// truth.
 //
 // Outputs in the output folder:
 //   observations.csv   "# t_ns, cam, id, u [px], v [px]": every observation the front-end made
@@ -36,6 +38,11 @@
 
 namespace sb::vio {
 
+// Where the front-end's body poses come from: the ground truth, or the measured IMU integrated
+// from the ground-truth state at the first frame (IMU-only prediction, drifting with the IMU's
+// noise and biases, as a filter's prediction would between updates).
+enum class PoseSource { truth, imu };
+
 struct TrackRunOptions {
   std::filesystem::path dataset_dir;   // the folder holding mav0/
   std::filesystem::path output_dir;    // created
@@ -45,6 +52,7 @@ struct TrackRunOptions {
   int overlay_every = 50;              // frames between overlay images; 0: none
   std::optional<std::size_t> max_frames;
   RepeatedStamps repeats = RepeatedStamps::skip;
+  PoseSource poses = PoseSource::truth;
 };
 
 struct TrackTruthFigures {
@@ -72,6 +80,8 @@ struct TrackRunResult {
   int max_lifetime = 0;
   std::vector<double> stage_ms_median;  // panorama, pyramid, seeds, tracking, detection, total
   std::optional<TrackTruthFigures> truth;
+  // --poses imu: how far the IMU-only prediction had drifted from the ground truth at the last frame.
+  double imu_final_position_error_m = 0.0, imu_final_orientation_error_deg = 0.0;
 };
 
 using TrackProgress = std::function<void(std::size_t done, std::size_t total)>;
