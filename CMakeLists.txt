@@ -19,7 +19,7 @@ include(GNUInstallDirs)
 
 # Dependencies: Debian 12 packages only, found through find_package / pkg-config.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ccalib features2d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ccalib features2d video)
 find_package(yaml-cpp REQUIRED)
 if(NOT TARGET yaml-cpp::yaml-cpp)
   add_library(yaml-cpp::yaml-cpp ALIAS yaml-cpp)

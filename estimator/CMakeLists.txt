@@ -40,6 +40,7 @@ target_link_libraries(sb_eval PUBLIC sb::core)
 
 sb_add_library(vio
   spherebench/vio/config/estimator_config.cpp
+  spherebench/vio/config/make_frontend.cpp
   spherebench/vio/eskf/bearing_measurement.cpp
   spherebench/vio/eskf/eskf.cpp
   spherebench/vio/eskf/imu_propagator.cpp
@@ -48,8 +49,12 @@ sb_add_library(vio
   spherebench/vio/eskf/schur_update.cpp
   spherebench/vio/eskf/static_init.cpp
   spherebench/vio/frontend/depth_filter.cpp
+  spherebench/vio/frontend/essential_ransac.cpp
+  spherebench/vio/frontend/frontend.cpp
+  spherebench/vio/frontend/grid_top_up.cpp
   spherebench/vio/frontend/hofa_tracker.cpp
   spherebench/vio/frontend/image_pyramid.cpp
+  spherebench/vio/frontend/klt_tracker.cpp
   spherebench/vio/frontend/pano_features.cpp
   spherebench/vio/frontend/pano_geometry.cpp
   spherebench/vio/frontend/patch_align.cpp

@@ -41,7 +41,8 @@ eskf:                  # the filter (spherebench/vio/eskf/eskf.h)
   imu_gap_accel_noise: 0.3         # m/s^2/sqrt(Hz), >= 0: extra accelerometer noise density over a gap
   gravity_mps2: 9.81               # m/s^2, > 0: gravity is (0, 0, -gravity_mps2) in the world
 
-frontend:              # the HOFA tracker on the panorama (spherebench/vio/frontend/hofa_tracker.h); detector: features
+frontend:              # the image front-end; HOFA's keys unprefixed (detector: features), KLT's prefixed klt_
+  kind: hofa                       # hofa | klt: HOFA on the panorama (frontend/hofa_tracker.h) or KLT per camera (frontend/klt_tracker.h)
   pyramid_levels: 4                # integer [1, 8]: panorama pyramid levels (2x2 means)
   cell_px: 64                      # px, integer >= 8: one tracked point per cell of the panorama
   max_features: 300                # integer >= 1: points alive at most
@@ -62,3 +63,14 @@ frontend:              # the HOFA tracker on the panorama (spherebench/vio/front
   align_estimate_gain: true        # true | false: photometric gain estimated (offset always)
   align_coarse_levels: 1           # integer [0, 7]: pyramid levels above the search level aligned first
   seed_convergence_fraction: 0.005 # (0, 1): a seed converges at sigma < fraction x its interval width (SVO: 1/200)
+  klt_window_px: 15                # px, integer [3, 101]: Lucas-Kanade window side (OpenVINS: 15)
+  klt_pyramid_levels: 5            # integer [0, 8]: pyramid levels above the image (OpenCV maxLevel; OpenVINS: 5)
+  klt_max_iterations: 30           # integer [1, 1000]: LK iterations per level at most (OpenVINS: 30) ...
+  klt_epsilon: 0.01                # px, > 0: ... or until a step is below this (OpenVINS: 0.01)
+  klt_max_features_per_camera: 200 # integer [1, 100000]: tracks per camera at most (OpenVINS num_pts on EuRoC: 200)
+  klt_grid_cells: 5                # integer [1, 64]: top-up grid of N x N cells per image (OpenVINS: 5 x 5)
+  klt_fast_threshold: 20           # grey levels, integer [1, 255]: FAST threshold of the top-up (OpenVINS: 20)
+  klt_min_distance_px: 10          # px, [1, 1000]: no two tracks of a camera closer (OpenVINS min_px_dist: 10)
+  klt_forward_backward_px: 0.5     # px, > 0: tracked back, a point must return this close to where it started
+  klt_ransac_angle_deg: 0.25       # deg, (0, 90): essential-matrix RANSAC on bearings, inlier angle to the epipolar plane (0.65 px at 150 px/rad)
+  klt_threads: 1                   # integer [0, 64]: workers over the cameras (0: one per camera); the output does not depend on it

@@ -88,6 +88,8 @@ sb_add_test(patch_align_test LABEL unit
   SOURCES frontend/patch_align_test.cpp LIBS sb::vio)
 sb_add_test(depth_filter_test LABEL unit
   SOURCES frontend/depth_filter_test.cpp LIBS sb::vio)
+sb_add_test(essential_ransac_test LABEL unit
+  SOURCES frontend/essential_ransac_test.cpp LIBS sb::vio)
 sb_add_test(euroc_images_test LABEL io
   SOURCES io/euroc_images_test.cpp LIBS sb::core)
 sb_add_test(estimator_config_test LABEL io

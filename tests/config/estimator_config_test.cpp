@@ -297,7 +297,28 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"EskfDepthRangeInverted", "eskf:\n  min_depth_m: 5\n  max_depth_m: 2\n",
                 {"eskf", "expected max_depth_m > min_depth_m"}},
         BadCase{"EskfUnknownKey", "eskf:\n  windows: 4\n", {"eskf: unknown field 'windows'", "window"}},
-        BadCase{"MalformedYamlTab", "panorama:\n\tradius_m: 1\n", {"malformed YAML at line 2"}}),
+        BadCase{"MalformedYamlTab", "panorama:\n\tradius_m: 1\n", {"malformed YAML at line 2"}},
+        BadCase{"FrontendUnknownKind", "frontend:\n  kind: orb\n",
+                {"frontend.kind", "expected hofa or klt", "'orb'"}},
+        BadCase{"KltWindowTooSmall", "frontend:\n  klt_window_px: 2\n",
+                {"frontend.klt_window_px", "expected an integer in [3, 101]", "'2'"}},
+        BadCase{"KltPyramidTooDeep", "frontend:\n  klt_pyramid_levels: 9\n",
+                {"frontend.klt_pyramid_levels", "expected an integer in [0, 8]", "'9'"}},
+        BadCase{"KltZeroEpsilon", "frontend:\n  klt_epsilon: 0\n", {"frontend.klt_epsilon", "> 0", "'0'"}},
+        BadCase{"KltNoFeatures", "frontend:\n  klt_max_features_per_camera: 0\n",
+                {"frontend.klt_max_features_per_camera", "expected an integer in [1, 100000]"}},
+        BadCase{"KltFastThresholdTooLarge", "frontend:\n  klt_fast_threshold: 256\n",
+                {"frontend.klt_fast_threshold", "expected an integer in [1, 255]", "'256'"}},
+        BadCase{"KltMinDistanceBelowAPixel", "frontend:\n  klt_min_distance_px: 0.5\n",
+                {"frontend.klt_min_distance_px", "expected a distance in [1, 1000] pixels", "'0.5'"}},
+        BadCase{"KltNegativeForwardBackward", "frontend:\n  klt_forward_backward_px: -1\n",
+                {"frontend.klt_forward_backward_px", "> 0", "'-1'"}},
+        BadCase{"KltRansacRightAngle", "frontend:\n  klt_ransac_angle_deg: 90\n",
+                {"frontend.klt_ransac_angle_deg", "expected an angle in (0, 90) degrees", "'90'"}},
+        BadCase{"KltNegativeThreads", "frontend:\n  klt_threads: -1\n",
+                {"frontend.klt_threads", "expected an integer in [0, 64]", "'-1'"}},
+        BadCase{"KltUnprefixedKey", "frontend:\n  window_px: 15\n",
+                {"frontend: unknown field 'window_px'", "klt_window_px"}}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 TEST(EstimatorConfig, EskfKeysParseAndRoundTrip) {
@@ -311,6 +332,38 @@ TEST(EstimatorConfig, EskfKeysParseAndRoundTrip) {
   apply_override(c, "eskf.min_parallax_deg=2.5");
   EXPECT_EQ(c.eskf.triangulation.min_parallax_rad, 2.5 * std::numbers::pi / 180.0);
   EXPECT_TRUE(parse(format_estimator_config(c)) == c);
+}
+
+TEST(EstimatorConfig, FrontendKindAndKltKeysParseAndRoundTrip) {
+  EXPECT_EQ(EstimatorConfig{}.frontend.kind, FrontendKind::hofa);  // HOFA unless asked otherwise
+  EstimatorConfig c = parse(
+      "frontend:\n  kind: klt\n  klt_window_px: 21\n  klt_pyramid_levels: 3\n  klt_max_iterations: 50\n"
+      "  klt_epsilon: 0.003\n  klt_max_features_per_camera: 150\n  klt_grid_cells: 8\n  klt_fast_threshold: 12\n"
+      "  klt_min_distance_px: 7.5\n  klt_forward_backward_px: 0.3\n  klt_ransac_angle_deg: 0.4\n"
+      "  klt_threads: 0\n  cell_px: 48\n");
+  EXPECT_EQ(c.frontend.kind, FrontendKind::klt);
+  const frontend::KltOptions& k = c.frontend.klt;
+  EXPECT_EQ(k.window_px, 21);
+  EXPECT_EQ(k.pyramid_levels, 3);
+  EXPECT_EQ(k.max_iterations, 50);
+  EXPECT_EQ(k.epsilon, 0.003);
+  EXPECT_EQ(k.max_features_per_camera, 150);
+  EXPECT_EQ(k.grid_cells, 8);
+  EXPECT_EQ(k.fast_threshold, 12);
+  EXPECT_EQ(k.min_distance_px, 7.5);
+  EXPECT_EQ(k.forward_backward_px, 0.3);
+  EXPECT_EQ(k.ransac_angle_deg, 0.4);
+  EXPECT_EQ(k.threads, 0);
+  EXPECT_EQ(c.frontend.hofa.cell_px, 48);  // HOFA's keys beside them, unprefixed
+  EXPECT_EQ(c.hofa_options().cell_px, 48);
+  apply_override(c, "frontend.kind=hofa");
+  apply_override(c, "frontend.klt_epsilon=0.1");
+  EXPECT_EQ(c.frontend.kind, FrontendKind::hofa);
+  EXPECT_EQ(c.frontend.klt.epsilon, 0.1);
+  EXPECT_TRUE(parse(format_estimator_config(c)) == c);
+  EXPECT_NE(format_estimator_config(c).find("  kind: hofa\n"), std::string::npos);
+  EXPECT_TRUE(throws_input_error_containing([] { resolve_estimator_config({}, {"frontend.kind=sift"}); },
+                                            {"command line", "frontend.kind", "expected hofa or klt", "'sift'"}));
 }
 
 TEST(EstimatorConfig, MissingFileNamesIt) {

@@ -13,18 +13,19 @@ namespace sb::cli {
 namespace {
 
 constexpr const char* kAbout =
-    "Runs the HOFA front-end (semi-direct tracking on the USPM panorama with a depth filter) over\n"
-    "an EuRoC/ASL dataset, simulated or real, with the body poses taken from the dataset's ground\n"
-    "truth (--poses truth), so that the front-end is measured apart from the filter. With the\n"
-    "simulator's depth maps (mav0/camK/depth/*.pfm) it also measures every observation against the\n"
-    "true projection of its point.\n";
+    "Runs the image front-end over an EuRoC/ASL dataset, simulated or real, with the body poses\n"
+    "taken from the dataset's ground truth (--poses truth), so that the front-end is measured apart\n"
+    "from the filter: HOFA (semi-direct tracking on the USPM panorama with a depth filter, the\n"
+    "default) or, with --set frontend.kind=klt, KLT (frame-to-frame Lucas-Kanade per camera, as\n"
+    "OpenVINS). With the simulator's depth maps (mav0/camK/depth/*.pfm) it also measures every\n"
+    "observation against the true projection of its point.\n";
 
 constexpr const char* kOutputs =
     "Writes to OUTDIR:\n"
     "  observations.csv     t_ns, cam, id, u, v of every observation\n"
-    "  points.csv           per point: first observation, initial and converged inverse range,\n"
-    "                       the true one (with depth maps)\n"
-    "  tracks.yaml          counts, lifetimes, seeds, drops and rejections by cause, median time\n"
+    "  points.csv           per point: first observation, initial and converged inverse range\n"
+    "                       (HOFA), the true one (with depth maps)\n"
+    "  tracks.yaml          the front-end, counts, lifetimes, seeds, drops and rejections by cause, median time\n"
     "                       per stage, the truth errors (with depth maps), the configuration\n"
     "  timing.csv           per frame: milliseconds per stage, observations\n"
     "  truth_errors.csv     (with depth maps) t_ns, id, cam, age, error_px per observation\n"

@@ -153,15 +153,59 @@ bool boolean(const YamlNode& n) {
   return false;
 }
 
-void parse_frontend(const YamlNode& node, FrontendConfig& c) {
-  if (!open_section(node, {"pyramid_levels", "cell_px", "max_features", "max_failures", "max_elevation_deg",
-                           "keyframe_min_tracked", "keyframe_min_angle_deg", "min_depth_m",
+// The klt_ keys of the frontend section (its keys were checked by parse_frontend).
+void parse_klt(const YamlNode& node, frontend::KltOptions& k) {
+  if (node.has("klt_window_px")) k.window_px = int_in(node.child("klt_window_px"), 3, 101);
+  if (node.has("klt_pyramid_levels")) k.pyramid_levels = int_in(node.child("klt_pyramid_levels"), 0, 8);
+  if (node.has("klt_max_iterations")) k.max_iterations = int_in(node.child("klt_max_iterations"), 1, 1000);
+  if (node.has("klt_epsilon")) k.epsilon = positive(node.child("klt_epsilon"), "a step in pixels");
+  if (node.has("klt_max_features_per_camera")) {
+    k.max_features_per_camera = int_in(node.child("klt_max_features_per_camera"), 1, 100000);
+  }
+  if (node.has("klt_grid_cells")) k.grid_cells = int_in(node.child("klt_grid_cells"), 1, 64);
+  if (node.has("klt_fast_threshold")) k.fast_threshold = int_in(node.child("klt_fast_threshold"), 1, 255);
+  if (node.has("klt_min_distance_px")) {
+    const YamlNode n = node.child("klt_min_distance_px");
+    const double v = n.as_double();
+    if (!(v >= 1.0 && v <= 1000.0)) n.fail("expected a distance in [1, 1000] pixels, got " + shown(n));
+    k.min_distance_px = v;
+  }
+  if (node.has("klt_forward_backward_px")) {
+    k.forward_backward_px = positive(node.child("klt_forward_backward_px"), "a distance in pixels");
+  }
+  if (node.has("klt_ransac_angle_deg")) {
+    const YamlNode n = node.child("klt_ransac_angle_deg");
+    const double v = n.as_double();
+    if (!(v > 0.0 && v < 90.0)) n.fail("expected an angle in (0, 90) degrees, got " + shown(n));
+    k.ransac_angle_deg = v;
+  }
+  if (node.has("klt_threads")) k.threads = int_in(node.child("klt_threads"), 0, 64);
+}
+
+void parse_frontend(const YamlNode& node, FrontendConfig& config) {
+  if (!open_section(node, {"kind", "pyramid_levels", "cell_px", "max_features", "max_failures",
+                           "max_elevation_deg", "keyframe_min_tracked", "keyframe_min_angle_deg", "min_depth_m",
                            "max_depth_m", "epipolar_step_px", "epipolar_max_steps", "max_mean_sq_diff",
                            "pixel_error", "clahe", "align_max_iterations", "align_converged_step_px",
                            "align_max_shift_px", "align_estimate_gain", "align_coarse_levels",
-                           "seed_convergence_fraction"})) {
+                           "seed_convergence_fraction", "klt_window_px", "klt_pyramid_levels",
+                           "klt_max_iterations", "klt_epsilon", "klt_max_features_per_camera", "klt_grid_cells",
+                           "klt_fast_threshold", "klt_min_distance_px", "klt_forward_backward_px",
+                           "klt_ransac_angle_deg", "klt_threads"})) {
     return;
   }
+  if (node.has("kind")) {
+    const YamlNode n = node.child("kind");
+    const std::string v = n.as_string();
+    if (v == "hofa") {
+      config.kind = FrontendKind::hofa;
+    } else if (v == "klt") {
+      config.kind = FrontendKind::klt;
+    } else {
+      n.fail("expected hofa or klt, got " + shown(n));
+    }
+  }
+  frontend::HofaOptions& c = config.hofa;
   if (node.has("pyramid_levels")) c.pyramid_levels = int_in(node.child("pyramid_levels"), 1, 8);
   if (node.has("cell_px")) c.cell_px = int_at_least(node.child("cell_px"), 8);
   if (node.has("max_features")) c.max_features = int_at_least(node.child("max_features"), 1);
@@ -201,6 +245,7 @@ void parse_frontend(const YamlNode& node, FrontendConfig& c) {
     if (!(v > 0.0 && v < 1.0)) n.fail("expected a fraction in (0, 1), got " + shown(n));
     c.depth_filter.convergence_fraction = v;
   }
+  parse_klt(node, config.klt);
 }
 
 // Applies every key present in `root` over `c`.
@@ -238,8 +283,10 @@ bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
   return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf && a.frontend == b.frontend;
 }
 
+std::string_view to_string(FrontendKind kind) { return kind == FrontendKind::klt ? "klt" : "hofa"; }
+
 frontend::HofaOptions EstimatorConfig::hofa_options() const {
-  frontend::HofaOptions o = frontend;
+  frontend::HofaOptions o = frontend.hofa;
   o.detector = features;
   return o;
 }
@@ -298,8 +345,9 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  imu_gap_gyro_noise: " << fmt(e.propagation.gap_gyro_noise_radps_per_rthz) << "\n"
      << "  imu_gap_accel_noise: " << fmt(e.propagation.gap_accel_noise_mps2_per_rthz) << "\n"
      << "  gravity_mps2: " << fmt(-e.propagation.gravity_world.z()) << "\n";
-  const FrontendConfig& h = config.frontend;
+  const frontend::HofaOptions& h = config.frontend.hofa;
   os << "frontend:\n"
+     << "  kind: " << to_string(config.frontend.kind) << "\n"
      << "  pyramid_levels: " << h.pyramid_levels << "\n"
      << "  cell_px: " << h.cell_px << "\n"
      << "  max_features: " << h.max_features << "\n"
@@ -320,6 +368,18 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  align_estimate_gain: " << (h.align.estimate_gain ? "true" : "false") << "\n"
      << "  align_coarse_levels: " << h.align.coarse_levels << "\n"
      << "  seed_convergence_fraction: " << fmt(h.depth_filter.convergence_fraction) << "\n";
+  const frontend::KltOptions& k = config.frontend.klt;
+  os << "  klt_window_px: " << k.window_px << "\n"
+     << "  klt_pyramid_levels: " << k.pyramid_levels << "\n"
+     << "  klt_max_iterations: " << k.max_iterations << "\n"
+     << "  klt_epsilon: " << fmt(k.epsilon) << "\n"
+     << "  klt_max_features_per_camera: " << k.max_features_per_camera << "\n"
+     << "  klt_grid_cells: " << k.grid_cells << "\n"
+     << "  klt_fast_threshold: " << k.fast_threshold << "\n"
+     << "  klt_min_distance_px: " << fmt(k.min_distance_px) << "\n"
+     << "  klt_forward_backward_px: " << fmt(k.forward_backward_px) << "\n"
+     << "  klt_ransac_angle_deg: " << fmt(k.ransac_angle_deg) << "\n"
+     << "  klt_threads: " << k.threads << "\n";
   return os.str();
 }
 

@@ -7,11 +7,16 @@
 //              min_parallax_deg, min_depth_m, max_depth_m, triangulation_outlier_sigma,
 //              max_landmarks_per_update, max_imu_step_s, max_imu_gap_s, imu_gap_gyro_noise,
 //              imu_gap_accel_noise, gravity_mps2
-//   frontend:  pyramid_levels, cell_px, max_features, max_failures, max_elevation_deg,
+//   frontend:  kind (hofa | klt: which front-end runs, make_frontend.h);
+//              HOFA's: pyramid_levels, cell_px, max_features, max_failures, max_elevation_deg,
 //              keyframe_min_tracked, keyframe_min_angle_deg, min_depth_m,
 //              max_depth_m, epipolar_step_px, epipolar_max_steps, max_mean_sq_diff, pixel_error,
 //              clahe, align_max_iterations, align_converged_step_px, align_max_shift_px,
-//              align_estimate_gain, align_coarse_levels, seed_convergence_fraction
+//              align_estimate_gain, align_coarse_levels, seed_convergence_fraction;
+//              KLT's (frontend/klt_tracker.h): klt_window_px, klt_pyramid_levels,
+//              klt_max_iterations, klt_epsilon, klt_max_features_per_camera, klt_grid_cells,
+//              klt_fast_threshold, klt_min_distance_px, klt_forward_backward_px,
+//              klt_ransac_angle_deg, klt_threads
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
@@ -59,9 +64,19 @@ using FeatureConfig = FeatureOptions;
 // The eskf section is the filter's own options struct (eskf/eskf.h).
 using EskfConfig = eskf::EskfOptions;
 
-// The frontend section is the HOFA tracker's options (frontend/frontend.h); its detector options
-// are the features section, filled in by hofa_options().
-using FrontendConfig = frontend::HofaOptions;
+enum class FrontendKind { hofa, klt };
+std::string_view to_string(FrontendKind kind);
+
+// The frontend section: which front-end runs, and the options of each (frontend/frontend.h). HOFA's
+// keys carry no prefix, KLT's the prefix klt_. HOFA's detector options are the features section,
+// filled in by hofa_options(); KLT has its own FAST threshold (klt_fast_threshold).
+struct FrontendConfig {
+  FrontendKind kind = FrontendKind::hofa;
+  frontend::HofaOptions hofa;
+  frontend::KltOptions klt;
+
+  friend bool operator==(const FrontendConfig&, const FrontendConfig&) = default;
+};
 
 struct EstimatorConfig {
   PanoramaConfig panorama;

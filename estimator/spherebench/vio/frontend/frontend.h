@@ -4,8 +4,9 @@
 // prediction, or the ground truth in test mode (`spherebench track --poses truth`).
 //
 // Implementations: HOFA (hofa_tracker.h: semi-direct tracking on the USPM panorama with a depth
-// filter, the paper's §III-B) and, as the comparator, KLT per physical camera. Both are
-// deterministic: the same frames give the same output, for any thread count.
+// filter, the paper's §III-B) and, as the comparator, KLT per physical camera (klt_tracker.h,
+// after OpenVINS TrackKLT). Both are deterministic: the same frames give the same output, for any
+// thread count. The factory that picks one from the configuration is config/make_frontend.h.
 #pragma once
 
 #include <array>
@@ -37,6 +38,10 @@ enum class Rejection : int {
   degenerate,     // no texture to align on
   epipolar_no_match,  // seed update: no patch along the epipolar curve was similar enough
   triangulation,      // seed update: the aligned match did not triangulate
+  klt_lost,           // KLT: Lucas-Kanade found no flow (no texture, or it left the pyramid)
+  forward_backward,   // KLT: tracking back did not return to the previous pixel
+  ransac,             // KLT: off the epipolar geometry of the camera's other tracks
+  crowded,            // KLT: closer than the minimum distance to an older track
   count
 };
 inline constexpr int kRejectionCount = static_cast<int>(Rejection::count);
@@ -49,7 +54,7 @@ struct FrontendCounters {
   long seeds_converged = 0;    // became landmarks
   long seed_updates = 0, seed_update_failures = 0;
   long seed_updates_skipped = 0;  // no baseline to the reference view yet (pure rotation, at rest)
-  long dropped_failures = 0, dropped_diverged = 0;
+  long dropped_failures = 0, dropped_diverged = 0;  // KLT: every rejection ends a track (a failure)
   long frames_without_images = 0;  // every camera image missing or empty
   std::array<long, kRejectionCount> rejected{};
 };
@@ -60,10 +65,10 @@ struct StageSeconds {
 };
 
 struct FrontendOutput {
-  std::vector<PixelObservation> observations;  // this frame, ascending id
+  std::vector<PixelObservation> observations;  // this frame, ascending id (new points included)
   std::vector<int> created, dropped;           // ids, ascending
-  int tracked = 0;                             // points observed this frame
-  int landmarks = 0, seeds = 0;                // alive after this frame
+  int tracked = 0;                             // points observed this frame, new points not counted
+  int landmarks = 0, seeds = 0;                // alive after this frame (KLT: none, it holds no ranges)
   bool keyframe = false;
   StageSeconds seconds;
 };
@@ -91,6 +96,38 @@ struct HofaOptions {
   friend bool operator==(const HofaOptions&, const HofaOptions&) = default;
 };
 
+// Pyramidal Lucas-Kanade per physical camera (klt_tracker.h), OpenVINS TrackKLT's defaults.
+struct KltOptions {
+  int window_px = 15;               // LK window side (OpenVINS: 15 x 15)
+  int pyramid_levels = 5;           // levels above the image (OpenCV maxLevel; OpenVINS: 5)
+  int max_iterations = 30;          // LK iterations per level at most …
+  double epsilon = 0.01;            // … or until a step is below this (px)
+  int max_features_per_camera = 200;  // tracks per camera at most (OpenVINS num_pts on EuRoC)
+  int grid_cells = 5;               // top-up grid: grid_cells x grid_cells cells per image
+  int fast_threshold = 20;          // FAST intensity threshold (gray levels)
+  double min_distance_px = 10.0;    // no two tracks of a camera closer than this (OpenVINS min_px_dist)
+  double forward_backward_px = 0.5; // tracked back, a point must return within this of its pixel
+  // Essential-matrix RANSAC on bearings: the inlier angle to the epipolar plane. A good track
+  // moves p95 0.27 px off its truth per frame on the rendered 150 px/rad fisheyes (0.1 degrees):
+  // 0.25 degrees keeps them with 2.5x margin, and rejects corners that stand still in the image
+  // while the camera moves within a few frames (klt_tracker_test); 0.5 degrees lets most through.
+  double ransac_angle_deg = 0.25;
+  int threads = 1;                  // workers over the cameras; 0: one per camera
+
+  friend bool operator==(const KltOptions&, const KltOptions&) = default;
+};
+
+// A point as the front-end holds it after the last frame, for reports (points.csv and the depth
+// filter's truth figures in spherebench track).
+struct PointState {
+  int id = 0;
+  int cam = 0;                     // the camera of its first observation
+  bool has_seed = false;           // it carries a depth-filter seed (HOFA); KLT points carry no range
+  bool landmark = false;           // its seed converged
+  bool from_triangulation = false; // its seed started from a cross-camera triangulation
+  Seed seed;
+};
+
 class Frontend {
  public:
   virtual ~Frontend() = default;
@@ -99,6 +136,8 @@ class Frontend {
   virtual void process(TimeNs t_ns, const std::vector<cv::Mat>& images, const Transform& T_world_body,
                        FrontendOutput* out) = 0;
   virtual const FrontendCounters& counters() const = 0;
+  // The points alive after the last frame, ascending id; reuses `out`'s storage.
+  virtual void point_states(std::vector<PointState>* out) const = 0;
 };
 
 }  // namespace sb::frontend

@@ -14,23 +14,6 @@
 
 namespace sb::frontend {
 
-std::string_view to_string(Rejection r) {
-  switch (r) {
-    case Rejection::not_visible: return "not_visible";
-    case Rejection::pole: return "pole";
-    case Rejection::seam: return "seam";
-    case Rejection::no_patch: return "no_patch";
-    case Rejection::left_image: return "left_image";
-    case Rejection::not_converged: return "not_converged";
-    case Rejection::moved_too_far: return "moved_too_far";
-    case Rejection::degenerate: return "degenerate";
-    case Rejection::epipolar_no_match: return "epipolar_no_match";
-    case Rejection::triangulation: return "triangulation";
-    case Rejection::count: break;
-  }
-  return "unknown";
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -485,6 +468,18 @@ void HofaTracker::process(TimeNs /*t_ns*/, const std::vector<cv::Mat>& images, c
   for (const Point& p : points_) (p.landmark ? out->landmarks : out->seeds) += 1;
   std::sort(out->observations.begin(), out->observations.end(),
             [](const PixelObservation& a, const PixelObservation& b) { return a.id < b.id; });
+}
+
+void HofaTracker::point_states(std::vector<PointState>* out) const {
+  out->clear();
+  for (const Point& p : points_) {
+    out->push_back({.id = p.id,
+                    .cam = p.ray_ref.cam,
+                    .has_seed = true,
+                    .landmark = p.landmark,
+                    .from_triangulation = p.from_triangulation,
+                    .seed = p.seed});
+  }
 }
 
 std::vector<HofaTracker::PointView> HofaTracker::points() const {

@@ -44,6 +44,7 @@ class HofaTracker final : public Frontend {
   void process(TimeNs t_ns, const std::vector<cv::Mat>& images, const Transform& T_world_body,
                FrontendOutput* out) override;
   const FrontendCounters& counters() const override { return counters_; }
+  void point_states(std::vector<PointState>* out) const override;
 
   // The last panorama (8-bit) and the tracker's geometry, for overlays and truth checks.
   const cv::Mat& panorama() const { return pano_; }

@@ -19,7 +19,7 @@
 #include "spherebench/core/io/pfm.h"
 #include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/euroc_io.h"
-#include "spherebench/vio/frontend/hofa_tracker.h"
+#include "spherebench/vio/config/make_frontend.h"
 #include "spherebench/vio/pipeline/truth_feature_run.h"
 
 namespace sb::vio {
@@ -105,16 +105,19 @@ void write_overlay(const fs::path& file, const std::vector<cv::Mat>& images,
   if (!cv::imwrite(file.string(), canvas)) throw InputError(file.string() + ": cannot write the overlay image");
 }
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 struct TruthPoint {
   Vec3 p_world;
   std::size_t frame = 0;
 };
 
-// What points.csv says of one point.
+// What points.csv says of one point. Without a seed (KLT) its range columns are NaN.
 struct PointRecord {
   TimeNs created_t_ns = 0, converged_t_ns = 0;
   int cam = 0;
   Vec2 uv = Vec2::Zero();
+  bool has_seed = false;
   bool from_triangulation = false;
   double rho_init = 0.0, sigma_init = 0.0, rho_min = 0.0, rho_max = 0.0;
   double rho = 0.0, sigma = 0.0;
@@ -141,7 +144,8 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   for (const std::string& w : read_warnings(gt.report)) warnings << "spherebench track: warning: " << w << "\n";
   const bool have_depth = fs::is_directory(mav0 / "cam0" / "depth");
 
-  frontend::HofaTracker tracker(rig, config.panorama.to_spec(), config.hofa_options());
+  const std::unique_ptr<frontend::Frontend> tracker = make_frontend(rig, config);
+  std::vector<frontend::PointState> states;
   fs::create_directories(options.output_dir);
   if (options.overlay_every > 0) fs::create_directories(options.output_dir / "overlays");
   std::ofstream obs_csv = open_out(options.output_dir / "observations.csv");
@@ -177,7 +181,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     T_world_body.linear() = x.R_world_body;
     T_world_body.translation() = x.p_world;
     frames.load(f, images);
-    tracker.process(t_cam, images, T_world_body, &out);
+    tracker->process(t_cam, images, T_world_body, &out);
     ++result.frames;
 
     const double total_s = out.seconds.panorama + out.seconds.pyramid + out.seconds.seeds + out.seconds.tracking +
@@ -191,12 +195,18 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     }
     timing_csv << "," << out.observations.size() << "\n";
     for (const int id : out.created) first_frame[id] = static_cast<int>(f);
-    for (const frontend::HofaTracker::PointView& v : tracker.points()) {
+    tracker->point_states(&states);
+    for (const frontend::PointState& v : states) {
       const bool is_new = std::binary_search(out.created.begin(), out.created.end(), v.id);
       PointRecord& rec = point_records[v.id];
       if (is_new) {
         rec.created_t_ns = t_cam;
-        rec.cam = v.ray_ref.cam;
+        rec.cam = v.cam;
+        rec.has_seed = v.has_seed;
+        if (!v.has_seed) {
+          rec.rho_init = rec.sigma_init = rec.rho_min = rec.rho_max = rec.rho = rec.sigma = kNaN;
+          continue;
+        }
         rec.from_triangulation = v.from_triangulation;
         rec.rho_init = v.seed.mu;
         rec.sigma_init = v.seed.sigma();
@@ -255,7 +265,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   }
   if (result.frames == 0) throw InputError(dataset + ": no frame with ground truth to track");
 
-  result.counters = tracker.counters();
+  result.counters = tracker->counters();
   std::vector<double> lifetimes;
   for (const auto& [id, n] : observations_per_point) lifetimes.push_back(n);
   if (!lifetimes.empty()) {
@@ -277,7 +287,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     std::vector<double> relative;
     long within = 0, holds = 0;
     for (const auto& [id, rec] : point_records) {
-      if (!std::isfinite(rec.true_rho)) continue;
+      if (!rec.has_seed || !std::isfinite(rec.true_rho)) continue;
       ++truth.seeds_initialised;
       const bool held = rec.from_triangulation ? std::abs(rec.rho_init - rec.true_rho) <= 3.0 * rec.sigma_init
                                                : rec.rho_min <= rec.true_rho && rec.true_rho <= rec.rho_max;
@@ -302,7 +312,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
                 "rho_max [1/m], converged_t_ns, rho [1/m], sigma [1/m], true_rho [1/m]\n";
   for (const auto& [id, rec] : point_records) {
     points_csv << id << "," << rec.created_t_ns << "," << rec.cam << "," << num(rec.uv.x()) << "," << num(rec.uv.y())
-               << "," << (rec.from_triangulation ? "triangulation" : "interval") << "," << num(rec.rho_init) << ","
+               << "," << (!rec.has_seed ? "none" : rec.from_triangulation ? "triangulation" : "interval") << "," << num(rec.rho_init) << ","
                << num(rec.sigma_init) << "," << num(rec.rho_min) << "," << num(rec.rho_max) << ","
                << rec.converged_t_ns << "," << num(rec.rho) << "," << num(rec.sigma) << "," << num(rec.true_rho)
                << "\n";
@@ -312,7 +322,8 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   const frontend::FrontendCounters& c = result.counters;
   std::ofstream y = open_out(options.output_dir / "tracks.yaml");
   y << "# spherebench track --poses truth\n"
-    << "dataset: " << dataset << "\nrig: " << loaded.source.string() << "\nfrontend: hofa\nposes: truth\n"
+    << "dataset: " << dataset << "\nrig: " << loaded.source.string() << "\nfrontend: " << to_string(config.frontend.kind)
+    << "\nposes: truth\n"
     << "frames: " << result.frames << "\nkeyframes: " << c.keyframes << "\nobservations: " << c.observations
     << "\npoints: " << observations_per_point.size() << "\nlifetime_frames:\n  mean: " << num(result.mean_lifetime)
     << "\n  median: " << num(result.median_lifetime) << "\n  max: " << result.max_lifetime << "\n"
@@ -348,7 +359,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   std::istringstream cfg(format_estimator_config(config));
   for (std::string line; std::getline(cfg, line);) y << "  " << line << "\n";
 
-  summary << "track: " << result.frames << " frames, " << c.keyframes << " keyframes, " << c.observations
+  summary << "track: " << to_string(config.frontend.kind) << ": " << result.frames << " frames, " << c.keyframes << " keyframes, " << c.observations
           << " observations of " << observations_per_point.size() << " points (median lifetime "
           << num(result.median_lifetime) << " frames), " << c.seeds_converged << " of " << c.seeds_created
           << " seeds converged; " << num(result.stage_ms_median[5]) << " ms/frame median\n";

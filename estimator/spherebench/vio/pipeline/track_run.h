@@ -1,9 +1,11 @@
 // `spherebench track`: the image front-end alone over an EuRoC/ASL dataset (simulated or real),
-// driven by poses from the dataset's ground truth (isolating the front-end from the filter).
+// driven by poses from the dataset's ground truth (isolating the front-end from the filter). The
+// front-end is the configuration's (frontend.kind: hofa or klt, config/make_frontend.h).
 //
 // Outputs in the output folder:
 //   observations.csv   "# t_ns, cam, id, u [px], v [px]": every observation the front-end made
-//   tracks.yaml        frames, keyframes, observations, track lifetimes (mean, median, max), seeds
+//   tracks.yaml        the front-end's kind, frames, keyframes, observations, track lifetimes
+//                      (mean, median, max), seeds
 //                      created (from triangulation / from the depth interval), converged, dropped
 //                      and rejections by cause, time per stage (median, mean, p95 in ms) and, with
 //                      depth truth, the truth errors below
@@ -11,9 +13,10 @@
 //   truth_errors.csv   (with mav0/camK/depth/*.pfm) per observation after the first: t_ns, id,
 //                      cam, age (frames since the point was created), error_px
 //   points.csv         per point: id, created_t_ns, cam, u, v (first observation), init
-//                      (triangulation | interval), its initial inverse range rho and sigma, the
-//                      interval rho_min, rho_max, converged_t_ns (0: never), rho and sigma then,
-//                      true_rho (with depth truth; nan at a depth edge)
+//                      (triangulation | interval; none: no seed, as with KLT, whose range columns
+//                      are nan), its initial inverse range rho and sigma, the interval rho_min,
+//                      rho_max, converged_t_ns (0: never), rho and sigma then, true_rho (with
+//                      depth truth; nan at a depth edge)
 //   overlays/<t_ns>.png  every N frames: the camera images side by side with the observations,
 //                      coloured by track age
 // Truth errors: a point's 3-D position is its first observation's pixel lifted by the camera
@@ -58,7 +61,8 @@ struct TrackTruthFigures {
   long observations_age5 = 0, observations_age50 = 0;
   // The depth filter: converged seeds with a true inverse range, the fraction within 3σ of it,
   // their median relative error |ρ − ρ_true|/ρ_true; the initial seeds (μ ± 3σ for triangulated
-  // ones, the interval otherwise) that held the true inverse range.
+  // ones, the interval otherwise) that held the true inverse range. Zero for a front-end without
+  // seeds (KLT).
   long seeds_converged = 0;
   double converged_within_3_sigma = 0.0, converged_median_relative_error = 0.0;
   long seeds_initialised = 0;
