@@ -57,6 +57,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES frontend/alignment_truth_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(hofa_tracking_truth_test LABEL sim
     SOURCES frontend/hofa_tracking_truth_test.cpp LIBS sb::sim sb::vio)
+  sb_add_test(klt_tracker_test LABEL sim
+    SOURCES frontend/klt_tracker_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(scenario_test LABEL io
     SOURCES sim/scenario_test.cpp LIBS sb::sim)
   sb_add_test(dataset_writer_test LABEL io

@@ -1,7 +1,8 @@
-// `spherebench track` as a user runs it: its help, its errors for bad input, and a run on the real
-// EuRoC V1_01 slice in ../shared (two pinhole cameras, ground truth, four images listed in
-// cam1/data.csv but missing), where there is no depth truth: the run completes, reports the
-// missing images, and writes its files.
+// `spherebench track` as a user runs it: its help, its errors for bad input, and runs of both
+// front-ends (HOFA, the default, and KLT with --set frontend.kind=klt) on the real EuRoC V1_01
+// slice in ../shared (two pinhole cameras, ground truth, four images listed in cam1/data.csv but
+// missing), where there is no depth truth: the run completes, reports the missing images, and
+// writes its files.
 #include <gtest/gtest.h>
 
 #include <yaml-cpp/yaml.h>
@@ -72,6 +73,7 @@ TEST(CliTrack, RealEurocSliceIsTrackedAndItsMissingImagesReported) {
   }
   EXPECT_FALSE(fs::exists(out / "truth_errors.csv"));  // no depth maps in a real dataset
   const YAML::Node y = YAML::LoadFile((out / "tracks.yaml").string());
+  EXPECT_EQ(y["frontend"].as<std::string>(), "hofa");  // the default
   std::printf("[ figures ] EuRoC V1_01 slice: %d frames, %d points, %d observations, median lifetime %s frames\n",
               y["frames"].as<int>(), y["points"].as<int>(), y["observations"].as<int>(),
               y["lifetime_frames"]["median"].as<std::string>().c_str());
@@ -79,6 +81,37 @@ TEST(CliTrack, RealEurocSliceIsTrackedAndItsMissingImagesReported) {
   // The slice starts nearly at rest: the points found in the first frame stay tracked.
   EXPECT_GT(y["points"].as<int>(), 20);
   EXPECT_GT(y["lifetime_frames"]["median"].as<double>(), 50.0);
+}
+
+TEST(CliTrack, KltOnTheRealEurocSliceRunsAndTracksYamlSaysSo) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = track({(test::shared_dir() / "data" / "euroc_v101_micro").string(), "--quiet", "--set",
+                                    "frontend.kind=klt", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"observations.csv", "points.csv", "tracks.yaml", "timing.csv"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  }
+  const YAML::Node y = YAML::LoadFile((out / "tracks.yaml").string());
+  std::printf("[ figures ] EuRoC V1_01 slice, KLT: %d frames, %d points, %d observations, median lifetime %s frames, "
+              "%s ms/frame median\n",
+              y["frames"].as<int>(), y["points"].as<int>(), y["observations"].as<int>(),
+              y["lifetime_frames"]["median"].as<std::string>().c_str(),
+              y["stage_ms_median"]["total"].as<std::string>().c_str());
+  EXPECT_EQ(y["frontend"].as<std::string>(), "klt");
+  EXPECT_EQ(y["config"]["frontend"]["kind"].as<std::string>(), "klt");
+  EXPECT_EQ(y["frames"].as<int>(), 95);
+  EXPECT_EQ(y["seeds"]["created"].as<int>(), 0);  // KLT holds no depth-filter seeds
+  // Two cameras of up to 200 tracks each over 95 frames, nearly at rest: measured 299 points and
+  // 24329 observations, median lifetime 95 frames (the whole slice); bounds about a third.
+  EXPECT_GT(y["points"].as<int>(), 100);
+  EXPECT_GT(y["observations"].as<int>(), 8000);
+  EXPECT_GT(y["lifetime_frames"]["median"].as<double>(), 30.0);
+  // points.csv: one row per point, no seed ("none"), its range columns nan.
+  const std::string points = test::read_text(out / "points.csv");
+  EXPECT_NE(points.find(",none,nan,nan,nan,nan,0,nan,nan,"), std::string::npos) << points.substr(0, 400);
+  EXPECT_EQ(points.find(",interval,"), std::string::npos);
 }
 
 }  // namespace
