@@ -61,6 +61,8 @@ if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(hofa_seams_exposure_test LABEL sim
     SOURCES frontend/hofa_seams_exposure_test.cpp LIBS sb::sim sb::vio)
   add_dependencies(hofa_seams_exposure_test spherebench)
+  sb_add_test(klt_tracker_test LABEL sim
+    SOURCES frontend/klt_tracker_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(scenario_test LABEL io
     SOURCES sim/scenario_test.cpp LIBS sb::sim)
   sb_add_test(dataset_writer_test LABEL io
@@ -92,6 +94,8 @@ sb_add_test(patch_align_test LABEL unit
   SOURCES frontend/patch_align_test.cpp LIBS sb::vio)
 sb_add_test(depth_filter_test LABEL unit
   SOURCES frontend/depth_filter_test.cpp LIBS sb::vio)
+sb_add_test(essential_ransac_test LABEL unit
+  SOURCES frontend/essential_ransac_test.cpp LIBS sb::vio)
 sb_add_test(euroc_images_test LABEL io
   SOURCES io/euroc_images_test.cpp LIBS sb::core)
 sb_add_test(estimator_config_test LABEL io
