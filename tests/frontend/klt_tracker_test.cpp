@@ -64,6 +64,12 @@ TEST(KltTrackingTruth, ObservationsDriftFrameToFrameWithinTheMeasuredBounds) {
   ASSERT_TRUE(klt.truth.has_value() && hofa.truth.has_value());
   print_figures("klt", klt);
   print_figures("hofa", hofa);
+  const vio::TrackTruthFigures &k = *klt.truth, &h = *hofa.truth;
+  std::printf("[ figures ] klt | hofa: error median %.3f | %.3f px, p95 %.3f | %.3f px, median at age 5 %.3f | %.3f px, "
+              "at age 50 %.3f | %.3f px; %ld | %ld points, %ld | %ld observations, %.2f | %.2f ms/frame\n",
+              k.median_px, h.median_px, k.p95_px, h.p95_px, k.median_age5_px, h.median_age5_px, k.median_age50_px,
+              h.median_age50_px, k.points, h.points, k.observations, h.observations, klt.stage_ms_median.back(),
+              hofa.stage_ms_median.back());
   const vio::TrackTruthFigures& t = *klt.truth;
   EXPECT_EQ(klt.frames, 81u);
   // Measured: 1578 points with truth, 53169 observations (4 cameras × up to 200 tracks).
@@ -92,9 +98,14 @@ TEST(KltTrackingTruth, OneWorkerAndOnePerCameraGiveTheSameBytes) {
   track(a, {"frontend.kind=klt", "frontend.klt_threads=1"});
   track(b, {"frontend.kind=klt", "frontend.klt_threads=0"});
   for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) {
-    EXPECT_EQ(test::read_text(a / f), test::read_text(b / f)) << f;
+    const std::string x = test::read_text(a / f), y = test::read_text(b / f);
+    // Compared as a whole, reported by the first differing line: EXPECT_EQ on megabytes of text
+    // would print an edit-distance diff that takes gigabytes.
+    const auto at = std::mismatch(x.begin(), x.end(), y.begin(), y.end());
+    const std::size_t line = static_cast<std::size_t>(std::count(x.begin(), at.first, '\n')) + 1;
+    EXPECT_TRUE(x == y) << f << " differs from line " << line << " (" << x.size() << " vs " << y.size() << " bytes)";
+    EXPECT_FALSE(x.empty()) << f;
   }
-  EXPECT_FALSE(test::read_text(a / "observations.csv").empty());
 }
 
 // ---------------------------------------------------------------------------------------------
