@@ -96,9 +96,7 @@ TEST(HofaTrackingTruth, TheSameFramesGiveTheSameBytes) {
   const fs::path a = test::temp_path("a"), b = test::temp_path("b");
   track(a);
   track(b);
-  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) {
-    EXPECT_EQ(test::read_text(a / f), test::read_text(b / f)) << f;
-  }
+  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) test::expect_same_text(a / f, b / f);
 }
 
 TEST(HofaTrackingTruth, OneAndTwoThreadsGiveTheSameBytes) {
@@ -108,9 +106,7 @@ TEST(HofaTrackingTruth, OneAndTwoThreadsGiveTheSameBytes) {
   cv::setNumThreads(2);
   track(two);
   cv::setNumThreads(-1);
-  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) {
-    EXPECT_EQ(test::read_text(one / f), test::read_text(two / f)) << f;
-  }
+  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) test::expect_same_text(one / f, two / f);
 }
 
 // Runs the tracker over the sequence's frames with `edit(frame, images)` applied first; returns

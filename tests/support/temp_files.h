@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -35,6 +36,17 @@ inline std::string read_text(const std::filesystem::path& file) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
+}
+
+// Two files with the same text, compared as a whole and reported by their first differing line:
+// EXPECT_EQ on megabytes of text would print an edit-distance diff that takes gigabytes.
+inline void expect_same_text(const std::filesystem::path& a, const std::filesystem::path& b) {
+  const std::string x = read_text(a), y = read_text(b);
+  const auto at = std::mismatch(x.begin(), x.end(), y.begin(), y.end());
+  const long line = std::count(x.begin(), at.first, '\n') + 1;
+  EXPECT_TRUE(x == y) << a << " and " << b << " differ from line " << line << " (" << x.size() << " vs " << y.size()
+                      << " bytes)";
+  EXPECT_FALSE(x.empty()) << a;
 }
 
 }  // namespace sb::test
