@@ -17,6 +17,7 @@
 #include "spherebench/vio/frontend/hofa_tracker.h"
 #include "spherebench/vio/pipeline/track_run.h"
 #include "spherebench/vio/pipeline/truth_feature_run.h"
+#include "support/frontend_frames.h"
 #include "support/generated_sequence.h"
 #include "support/temp_files.h"
 
@@ -96,7 +97,9 @@ TEST(HofaTrackingTruth, TheSameFramesGiveTheSameBytes) {
   const fs::path a = test::temp_path("a"), b = test::temp_path("b");
   track(a);
   track(b);
-  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) test::expect_same_text(a / f, b / f);
+  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) {
+    EXPECT_NO_FATAL_FAILURE(test::expect_same_text(a / f, b / f)) << f;
+  }
 }
 
 TEST(HofaTrackingTruth, OneAndTwoThreadsGiveTheSameBytes) {
@@ -106,30 +109,17 @@ TEST(HofaTrackingTruth, OneAndTwoThreadsGiveTheSameBytes) {
   cv::setNumThreads(2);
   track(two);
   cv::setNumThreads(-1);
-  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) test::expect_same_text(one / f, two / f);
+  for (const char* f : {"observations.csv", "points.csv", "truth_errors.csv"}) {
+    EXPECT_NO_FATAL_FAILURE(test::expect_same_text(one / f, two / f)) << f;
+  }
 }
 
 // Runs the tracker over the sequence's frames with `edit(frame, images)` applied first; returns
 // the observations per frame.
-std::vector<FrontendOutput> run_with(const std::function<void(std::size_t, std::vector<cv::Mat>&)>& edit,
-                                     FrontendCounters* counters) {
-  const Rig rig = load_kalibr_camchain(sequence() / "camchain-imucam.yaml");
-  EurocFrames frames(sequence(), rig);
-  const std::vector<GroundTruthState> gt =
-      read_ground_truth_csv(sequence() / "mav0" / "state_groundtruth_estimate0" / "data.csv").rows;
-  HofaTracker tracker(rig, PanoramaSpec{}, HofaOptions{});
-  std::vector<FrontendOutput> outs;
-  std::vector<cv::Mat> images;
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    frames.load(f, images);
-    edit(f, images);
-    const eskf::ImuState x = vio::truth_state_at(gt, frames.t_ns(f), "gt");
-    Transform T = Transform::Identity();
-    T.linear() = x.R_world_body;
-    T.translation() = x.p_world;
-    outs.emplace_back();
-    tracker.process(frames.t_ns(f), images, T, &outs.back());
-  }
+std::vector<FrontendOutput> run_with(const test::FrameEdit& edit, FrontendCounters* counters) {
+  static const test::TruthFrames truth = test::load_truth_frames(sequence());
+  HofaTracker tracker(truth.rig, PanoramaSpec{}, HofaOptions{});
+  std::vector<FrontendOutput> outs = test::run_frontend(tracker, sequence(), truth, edit);
   *counters = tracker.counters();
   return outs;
 }

@@ -23,6 +23,7 @@
 #include "spherebench/vio/frontend/klt_tracker.h"
 #include "spherebench/vio/pipeline/track_run.h"
 #include "spherebench/vio/pipeline/truth_feature_run.h"
+#include "support/frontend_frames.h"
 #include "support/generated_sequence.h"
 #include "support/temp_files.h"
 
@@ -111,46 +112,16 @@ TEST(KltTrackingTruth, OneWorkerAndOnePerCameraGiveTheSameBytes) {
 // ---------------------------------------------------------------------------------------------
 // The tracker driven frame by frame, with edits to the images, measured against the same truth.
 
-struct Sequence {
-  Rig rig;
-  std::vector<TimeNs> t_ns;
-  std::vector<Transform> T_world_body;
-};
-
-const Sequence& loaded() {
-  static const Sequence s = [] {
-    Sequence q;
-    q.rig = load_kalibr_camchain(sequence() / "camchain-imucam.yaml");
-    const EurocFrames frames(sequence(), q.rig);
-    const std::vector<GroundTruthState> gt =
-        read_ground_truth_csv(sequence() / "mav0" / "state_groundtruth_estimate0" / "data.csv").rows;
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      const eskf::ImuState x = vio::truth_state_at(gt, frames.t_ns(f), "gt");
-      Transform T = Transform::Identity();
-      T.linear() = x.R_world_body;
-      T.translation() = x.p_world;
-      q.t_ns.push_back(frames.t_ns(f));
-      q.T_world_body.push_back(T);
-    }
-    return q;
-  }();
+const test::TruthFrames& loaded() {
+  static const test::TruthFrames s = test::load_truth_frames(sequence());
   return s;
 }
 
 using Edit = std::function<void(std::size_t, std::vector<cv::Mat>&)>;
 
 std::vector<FrontendOutput> run_with(const Edit& edit, FrontendCounters* counters, KltOptions options = {}) {
-  const Sequence& s = loaded();
-  EurocFrames frames(sequence(), s.rig);
-  KltTracker tracker(s.rig, options);
-  std::vector<FrontendOutput> outs;
-  std::vector<cv::Mat> images;
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    frames.load(f, images);
-    edit(f, images);
-    outs.emplace_back();
-    tracker.process(s.t_ns[f], images, s.T_world_body[f], &outs.back());
-  }
+  KltTracker tracker(loaded().rig, options);
+  std::vector<FrontendOutput> outs = test::run_frontend(tracker, sequence(), loaded(), edit);
   if (counters) *counters = tracker.counters();
   return outs;
 }
@@ -166,19 +137,9 @@ struct TruthError {
   double px = 0.0;
 };
 
-std::optional<double> range_at(const cv::Mat& range_m, const Vec2& uv) {
-  const int u0 = static_cast<int>(std::floor(uv.x())), v0 = static_cast<int>(std::floor(uv.y()));
-  if (u0 < 0 || v0 < 0 || u0 + 1 >= range_m.cols || v0 + 1 >= range_m.rows) return std::nullopt;
-  const double r00 = range_m.at<float>(v0, u0), r01 = range_m.at<float>(v0, u0 + 1);
-  const double r10 = range_m.at<float>(v0 + 1, u0), r11 = range_m.at<float>(v0 + 1, u0 + 1);
-  const double lo = std::min({r00, r01, r10, r11}), hi = std::max({r00, r01, r10, r11});
-  if (!(lo > 0.0) || hi > 1.01 * lo) return std::nullopt;
-  const double a = uv.x() - u0, b = uv.y() - v0;
-  return (1 - b) * ((1 - a) * r00 + a * r01) + b * ((1 - a) * r10 + a * r11);
-}
 
 std::vector<TruthError> truth_errors(const std::vector<FrontendOutput>& outs) {
-  const Sequence& s = loaded();
+  const test::TruthFrames& s = loaded();
   std::map<int, std::pair<std::size_t, Vec3>> points;  // id → first frame, p_world
   std::vector<TruthError> errors;
   for (std::size_t f = 0; f < outs.size(); ++f) {
@@ -193,7 +154,7 @@ std::vector<TruthError> truth_errors(const std::vector<FrontendOutput>& outs) {
         }
         Vec3 bearing_cam;
         const std::optional<double> r =
-            rc.camera.unproject(o.uv_px, &bearing_cam) ? range_at(depth[o.cam], o.uv_px) : std::nullopt;
+            rc.camera.unproject(o.uv_px, &bearing_cam) ? vio::rendered_range_at(depth[o.cam], o.uv_px) : std::nullopt;
         if (r) points[o.id] = {f, T_world_cam * (*r * bearing_cam)};
         continue;
       }
@@ -289,7 +250,7 @@ TEST(KltTracking, TracksFollowedAcrossACameraGapAreKeptOnlyWhereTheyReturnForwar
 }
 
 TEST(KltTracking, TracksKeepTheMinimumDistanceTheCapAndTheLensArea) {
-  const Sequence& s = loaded();
+  const test::TruthFrames& s = loaded();
   const KltOptions o;
   KltTracker lens(s.rig, o);  // for its valid areas
   const std::vector<FrontendOutput> outs = run_with(no_edit, nullptr, o);

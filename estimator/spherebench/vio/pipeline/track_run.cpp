@@ -44,18 +44,6 @@ double quantile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
 }
 
-// The rendered range at a sub-pixel position: bilinear in the four neighbours where they agree
-// within 1 % (one smooth surface), else nothing.
-std::optional<double> range_at(const cv::Mat& range_m, const Vec2& uv) {
-  const int u0 = static_cast<int>(std::floor(uv.x())), v0 = static_cast<int>(std::floor(uv.y()));
-  if (u0 < 0 || v0 < 0 || u0 + 1 >= range_m.cols || v0 + 1 >= range_m.rows) return std::nullopt;
-  const double r00 = range_m.at<float>(v0, u0), r01 = range_m.at<float>(v0, u0 + 1);
-  const double r10 = range_m.at<float>(v0 + 1, u0), r11 = range_m.at<float>(v0 + 1, u0 + 1);
-  const double lo = std::min({r00, r01, r10, r11}), hi = std::max({r00, r01, r10, r11});
-  if (!(lo > 0.0) || !std::isfinite(hi) || hi > 1.01 * lo) return std::nullopt;
-  const double a = uv.x() - u0, b = uv.y() - v0;
-  return (1 - b) * ((1 - a) * r00 + a * r01) + b * ((1 - a) * r10 + a * r11);
-}
 
 // Per camera, the depth maps of one frame, read on first use.
 class DepthFrame {
@@ -128,6 +116,17 @@ struct PointRecord {
 };
 
 }  // namespace
+
+std::optional<double> rendered_range_at(const cv::Mat& range_m, const Vec2& uv) {
+  const int u0 = static_cast<int>(std::floor(uv.x())), v0 = static_cast<int>(std::floor(uv.y()));
+  if (u0 < 0 || v0 < 0 || u0 + 1 >= range_m.cols || v0 + 1 >= range_m.rows) return std::nullopt;
+  const double r00 = range_m.at<float>(v0, u0), r01 = range_m.at<float>(v0, u0 + 1);
+  const double r10 = range_m.at<float>(v0 + 1, u0), r11 = range_m.at<float>(v0 + 1, u0 + 1);
+  const double lo = std::min({r00, r01, r10, r11}), hi = std::max({r00, r01, r10, r11});
+  if (!(lo > 0.0) || !std::isfinite(hi) || hi > 1.01 * lo) return std::nullopt;
+  const double a = uv.x() - u0, b = uv.y() - v0;
+  return (1 - b) * ((1 - a) * r00 + a * r01) + b * ((1 - a) * r10 + a * r11);
+}
 
 TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& progress, std::ostream& summary,
                          std::ostream& warnings) {
@@ -262,12 +261,13 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
         // The first observation: the point at the rendered range of its pixel.
         Vec3 b;
         const cv::Mat* range = depth.get(o.cam);
-        const std::optional<double> r =
-            range && rig.cameras[o.cam].camera.unproject(o.uv_px, &b) ? range_at(*range, o.uv_px) : std::nullopt;
+        const double range_m = range && rig.cameras[o.cam].camera.unproject(o.uv_px, &b)
+                                   ? rendered_range_at(*range, o.uv_px).value_or(0.0)
+                                   : 0.0;
         point_records[o.id].uv = o.uv_px;
-        if (r) {
-          truth_points[o.id] = {T_world_cam * (*r * b), f};
-          point_records[o.id].true_rho = 1.0 / *r;
+        if (range_m > 0.0) {
+          truth_points[o.id] = {T_world_cam * (range_m * b), f};
+          point_records[o.id].true_rho = 1.0 / range_m;
           ++truth.points;
         } else {
           ++truth.points_without_depth;

@@ -34,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "spherebench/core/io/read_report.h"
 #include "spherebench/vio/config/estimator_config.h"
 #include "spherebench/vio/frontend/frontend.h"
@@ -86,6 +88,11 @@ struct TrackRunResult {
   // --poses imu: how far the IMU-only prediction had drifted from the ground truth at the last frame.
   double imu_final_position_error_m = 0.0, imu_final_orientation_error_deg = 0.0;
 };
+
+// The rendered range (a depth map of range along each pixel's ray) at a sub-pixel position:
+// bilinear in the four neighbours where they agree within 1 % (one smooth surface, no depth
+// edge), else nothing. The truth errors place each point at this range.
+std::optional<double> rendered_range_at(const cv::Mat& range_m, const Vec2& uv);
 
 using TrackProgress = std::function<void(std::size_t done, std::size_t total)>;
 
