@@ -5,7 +5,7 @@
 
 name: seeker_omni4_room        # names the output folder; letters, digits, '_', '-', '.'
 seed: 1                        # uint64: seeds every random stream (IMU noise, landmarks); same seed = same files
-scene: room                    # room | corridor | hall -> models/<scene>.xml; room: 6 x 5 x 3 m, centred at the origin, floor z = 0
+scene: room                    # room | corridor | hall | tiles -> models/<scene>.xml; room: 6 x 5 x 3 m, centred at the origin, floor z = 0
 rig: seeker_omni4              # a preset in rigs/ or a Kalibr camchain path relative to this file
 # imu: path/to/imu.yaml        # Kalibr imu.yaml relative to this file (default: the preset's imu.yaml)
 camera_rate_hz: 20             # Hz; 1e9 / rate must be a whole number of ns (20 -> 50 000 000 ns)
@@ -27,6 +27,7 @@ render:
                                # default run above 0.5x real time on 2 cores (2 gives ~0.2x)
   brightness: 1.0              # > 0: global brightness gain
   brightness_schedule: []      # [{t_s, gain > 0}], t_s from the sequence start, strictly increasing; linear in between
+  camera_gains: []             # [gain > 0 per camera] or []: a fixed exposure factor per camera
 
 noise:
   pixel_sigma_px: 0.0          # px >= 0: for consumers of tracks.csv; the written tracks are exact truth

@@ -61,6 +61,9 @@ if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(hofa_seams_exposure_test LABEL sim
     SOURCES frontend/hofa_seams_exposure_test.cpp LIBS sb::sim sb::vio)
   add_dependencies(hofa_seams_exposure_test spherebench)
+  sb_add_test(matcher_hazards_test LABEL sim
+    SOURCES triangulation/matcher_hazards_test.cpp LIBS sb::sim sb::vio)
+  add_dependencies(matcher_hazards_test spherebench)
   sb_add_test(klt_tracker_test LABEL sim
     SOURCES frontend/klt_tracker_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(scenario_test LABEL io

@@ -1,8 +1,9 @@
 // The HOFA front-end's panorama hazards against rendered truth, on the same 4 s rendered sequence
 // as hofa_tracking_truth_test: tracks that pass from one source camera to another and tracks that
 // cross the panorama's 360° wrap keep the accuracy of the others (or are rejected and counted,
-// never silently wrong); and a ±20 % exposure step during the run leaves the errors within 1.2×
-// of the constant-exposure run.
+// never silently wrong); a ±20 % exposure step during the run leaves the errors within 1.2×
+// of the constant-exposure run, and so does CLAHE; and the `tiles` scene (repeated texture) with
+// a different exposure per camera keeps the default sequence's bounds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,10 +43,22 @@ fs::path exposure_step_sequence() {
   return dir;
 }
 
-vio::TrackRunResult track(const fs::path& sequence, const fs::path& out) {
+// Repeated texture and four exposures: the tiles scene, camera gains 0.6, 1.0, 1.5, 0.8.
+fs::path tiles_sequence() {
+  std::vector<std::pair<std::string, std::string>> edits = base_edits();
+  edits.emplace_back("scene", "tiles");
+  edits.emplace_back("camera_gains", "[0.6, 1.0, 1.5, 0.8]");
+  static const fs::path dir =
+      test::generated_sequence("hofa_tiles", test::edited_scenario("seeker_omni4_room.yaml", edits));
+  return dir;
+}
+
+vio::TrackRunResult track(const fs::path& sequence, const fs::path& out,
+                          const std::vector<std::string>& overrides = {}) {
   vio::TrackRunOptions o;
   o.dataset_dir = sequence;
   o.output_dir = out;
+  o.overrides = overrides;
   o.overlay_every = 0;
   std::ostringstream summary, warnings;
   return vio::run_track(o, {}, summary, warnings);
@@ -138,6 +151,41 @@ TEST(HofaExposure, A20PercentBrightnessStepKeepsTheErrorsWithin1Point2Times) {
   EXPECT_LT(stepped.truth->p95_px, 1.2 * constant.truth->p95_px);
   // And it loses almost no observations (measured 0.9 % fewer; offset-only alignment loses 5 %).
   EXPECT_GT(static_cast<double>(stepped.truth->observations), 0.97 * static_cast<double>(constant.truth->observations));
+}
+
+TEST(HofaExposure, ClaheKeepsTheErrorsWithin1Point2Times) {
+  const vio::TrackRunResult plain = track(constant_sequence(), test::temp_path("plain"));
+  const vio::TrackRunResult clahe = track(constant_sequence(), test::temp_path("clahe"), {"frontend.clahe=true"});
+  ASSERT_TRUE(plain.truth && clahe.truth);
+  std::printf("[ figures ] without CLAHE: median %.3f p95 %.3f px; with CLAHE: median %.3f p95 %.3f px, %ld "
+              "observations, converged seeds %.1f %% within 3 sigma\n",
+              plain.truth->median_px, plain.truth->p95_px, clahe.truth->median_px, clahe.truth->p95_px,
+              clahe.truth->observations, 100.0 * clahe.truth->converged_within_3_sigma);
+  // Both patches of an alignment come from equalised images; the equalisation changes between
+  // frames only as the local histograms do, which the gain/offset absorbs (measured 1.05× median).
+  EXPECT_LT(clahe.truth->median_px, 1.2 * plain.truth->median_px);
+  EXPECT_LT(clahe.truth->p95_px, 1.2 * plain.truth->p95_px);
+  EXPECT_GE(clahe.truth->converged_within_3_sigma, 0.97);
+}
+
+TEST(HofaHazards, RepeatedTextureAndPerCameraExposureKeepTheDefaultBounds) {
+  const vio::TrackRunResult hofa = track(tiles_sequence(), test::temp_path("tiles_hofa"));
+  const vio::TrackRunResult klt = track(tiles_sequence(), test::temp_path("tiles_klt"), {"frontend.kind=klt"});
+  ASSERT_TRUE(hofa.truth && klt.truth);
+  std::printf("[ figures ] tiles, gains 0.6/1.0/1.5/0.8: HOFA median %.3f p95 %.3f px over %ld observations, "
+              "converged seeds %.1f %% within 3 sigma, median relative error %.2f %%; KLT median %.3f p95 %.3f px "
+              "over %ld\n",
+              hofa.truth->median_px, hofa.truth->p95_px, hofa.truth->observations,
+              100.0 * hofa.truth->converged_within_3_sigma, 100.0 * hofa.truth->converged_median_relative_error,
+              klt.truth->median_px, klt.truth->p95_px, klt.truth->observations);
+  // The default sequence's track bounds (median < 0.3 px, p95 < 1 px; measured 0.145 and 0.78).
+  EXPECT_LT(hofa.truth->median_px, 0.3);
+  EXPECT_LT(hofa.truth->p95_px, 1.0);
+  // Look-alikes along the epipolar curve cost the depth filter a little: measured 96.7 % within
+  // 3σ here against 98.5 % in the room; 95 % is the bound for this harder scene.
+  EXPECT_GE(hofa.truth->converged_within_3_sigma, 0.95);
+  EXPECT_LT(hofa.truth->converged_median_relative_error, 0.02);
+  EXPECT_LE(hofa.truth->median_px, klt.truth->median_px);  // measured 0.145 vs 0.392
 }
 
 }  // namespace

@@ -275,10 +275,10 @@ TEST(Scenario, ExactPeriods) {
 }
 
 TEST(Scenario, SceneNamesResolveUnderTheModelsDir) {
-  EXPECT_EQ(scene_names(), (std::vector<std::string>{"room", "corridor", "hall"}));
+  EXPECT_EQ(scene_names(), (std::vector<std::string>{"room", "corridor", "hall", "tiles"}));
   EXPECT_EQ(scene_model_file("/m", "corridor"), std::filesystem::path("/m/corridor.xml"));
   EXPECT_TRUE(test::throws_input_error_containing([] { scene_model_file("/m", "garden"); },
-                                                  {"unknown scene 'garden'", "room corridor hall"}));
+                                                  {"unknown scene 'garden'", "room corridor hall tiles"}));
 }
 
 // ---- one test per kind of bad input ----
@@ -400,6 +400,27 @@ TEST(ScenarioErrors, NonPositiveBrightness) {
                          {"render.brightness: expected a value > 0", "got '0'"}));
   EXPECT_TRUE(fails_with(std::string(kMinimal) + "render:\n  brightness_schedule:\n    - {t_s: 0, gain: -1}\n",
                          {"render.brightness_schedule[0].gain: expected a value > 0", "got '-1'"}));
+}
+
+TEST(ScenarioErrors, CameraGainsNeedOnePositiveGainPerRigCamera) {
+  EXPECT_TRUE(fails_with(std::string(kMinimal) + "render:\n  camera_gains: [1, 0.5, 2]\n",
+                         {"render.camera_gains: expected one gain per rig camera (2), got 3"}));
+  EXPECT_TRUE(fails_with(std::string(kMinimal) + "render:\n  camera_gains: [1, 0]\n",
+                         {"render.camera_gains[1]: expected a value > 0", "got '0'"}));
+  EXPECT_TRUE(fails_with(std::string(kMinimal) + "render:\n  camera_gains: 2\n",
+                         {"render.camera_gains: expected a list of one gain > 0 per camera"}));
+}
+
+TEST(Scenario, CameraGainsScaleEachCameraAndEchoLosslessly) {
+  const Scenario s = load_text(std::string(kMinimal) + "render:\n  camera_gains: [0.7, 1.3]\n");
+  EXPECT_EQ(camera_gain(s.render, 0), 0.7);
+  EXPECT_EQ(camera_gain(s.render, 1), 1.3);
+  const std::string echo = format_scenario_echo(s, "v1");
+  EXPECT_NE(echo.find("camera_gains: [0.7, 1.3]"), std::string::npos) << echo;
+  const Scenario b = parse_scenario(echo, s.source, "/nonexistent", dirs());
+  EXPECT_EQ(b.render.camera_gains, s.render.camera_gains);
+  // Without the key every camera has gain 1.
+  EXPECT_EQ(camera_gain(load_text(kMinimal).render, 1), 1.0);
 }
 
 TEST(ScenarioErrors, OutOfRangeValues) {

@@ -260,8 +260,8 @@ void parse_trajectory(const YamlNode& node, TrajectorySpec& t) {
   }
 }
 
-void parse_render(const YamlNode& node, RenderSettings& r) {
-  if (!open_section(node, {"supersample", "brightness", "brightness_schedule"})) return;
+void parse_render(const YamlNode& node, std::size_t n_cameras, RenderSettings& r) {
+  if (!open_section(node, {"supersample", "brightness", "brightness_schedule", "camera_gains"})) return;
   if (node.has("supersample")) r.supersample = int_in(node.child("supersample"), 1, 4);
   if (node.has("brightness")) r.brightness = positive(node.child("brightness"), "(a gain)");
   if (node.has("brightness_schedule")) {
@@ -281,6 +281,18 @@ void parse_render(const YamlNode& node, RenderSettings& r) {
       }
       key.gain = positive(k.child("gain"), "(a gain)");
       r.brightness_schedule.push_back(key);
+    }
+  }
+  if (node.has("camera_gains")) {
+    const YamlNode list = node.child("camera_gains");
+    if (!list.raw().IsSequence()) list.fail("expected a list of one gain > 0 per camera, got " + shown(list));
+    r.camera_gains.clear();
+    for (std::size_t i = 0; i < list.raw().size(); ++i) {
+      r.camera_gains.push_back(positive(list_item(list, i), "(a gain)"));
+    }
+    if (!r.camera_gains.empty() && r.camera_gains.size() != n_cameras) {
+      list.fail("expected one gain per rig camera (" + std::to_string(n_cameras) + "), got " +
+                std::to_string(r.camera_gains.size()));
     }
   }
 }
@@ -312,7 +324,7 @@ void parse_output(const YamlNode& node, OutputSettings& o) {
 }  // namespace
 
 const std::vector<std::string>& scene_names() {
-  static const std::vector<std::string> names = {"room", "corridor", "hall"};
+  static const std::vector<std::string> names = {"room", "corridor", "hall", "tiles"};
   return names;
 }
 
@@ -338,6 +350,10 @@ bool exact_period_ns(double rate_hz, TimeNs* period_ns) {
   if (p != std::floor(p) || 1e9 / p != rate_hz) return false;
   *period_ns = static_cast<TimeNs>(p);
   return true;
+}
+
+double camera_gain(const RenderSettings& render, std::size_t cam) {
+  return render.camera_gains.empty() ? 1.0 : render.camera_gains.at(cam);
 }
 
 double brightness_at(const RenderSettings& render, double t_s) {
@@ -405,7 +421,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   s.imu.rate_hz = s.imu_rate_hz;
 
   parse_trajectory(root.child("trajectory"), s.trajectory);
-  if (root.has("render")) parse_render(root.child("render"), s.render);
+  if (root.has("render")) parse_render(root.child("render"), s.rig.cameras.size(), s.render);
   if (root.has("noise")) parse_noise(root.child("noise"), s.noise);
   if (root.has("landmarks")) parse_landmarks(root.child("landmarks"), s.landmarks);
   if (root.has("output")) parse_output(root.child("output"), s.output);
@@ -479,6 +495,11 @@ std::string format_scenario_echo(const Scenario& s, const std::string& software_
       os << "    - {t_s: " << fmt(k.t_s) << ", gain: " << fmt(k.gain) << "}\n";
     }
   }
+  os << "  camera_gains: [";
+  for (std::size_t k = 0; k < s.render.camera_gains.size(); ++k) {
+    os << (k ? ", " : "") << fmt(s.render.camera_gains[k]);
+  }
+  os << "]\n";
   os << "noise:\n"
      << "  pixel_sigma_px: " << fmt(s.noise.pixel_sigma_px) << "\n"
      << "  imu: " << b(s.noise.imu) << "\n"

@@ -4,7 +4,7 @@
 //
 // Keys (required: name, scene, rig, trajectory.kind; everything else has the default shown):
 //   name: string of [A-Za-z0-9_.-]          seed: uint64 (0)
-//   scene: room | corridor | hall            → models/<scene>.xml under ScenarioDirs::models_dir
+//   scene: room | corridor | hall | tiles →  models/<scene>.xml under ScenarioDirs::models_dir
 //                                              (the file is not required to exist here)
 //   rig: a preset name (rigs/<name>/camchain-imucam.yaml) or a Kalibr camchain path, relative to
 //        the scenario file's folder
@@ -23,7 +23,8 @@
 //        last t_s (giving it is an error, as are the parametric keys)
 //   render: supersample (int 1–4, 2), brightness (> 0, 1.0), brightness_schedule: [{t_s, gain > 0}]
 //        with strictly increasing t_s ≥ 0 (seconds from the start of the sequence, i.e. of the
-//        static phase); see brightness_at()
+//        static phase); see brightness_at(); camera_gains: [gain > 0 per camera] (empty: all 1),
+//        one per rig camera, a fixed exposure factor of each camera on top of brightness_at()
 //   noise: pixel_sigma_px (≥ 0, 0.0: tracks are exact truth), imu (bool, true: add Kalibr noise)
 //   landmarks: count (int ≥ 0, 2000), min_depth_m (> 0, 0.1), max_depth_m (> min, 50)
 //   output: depth (bool, true), masks (bool, true)
@@ -43,7 +44,8 @@
 namespace sb::sim {
 
 // The shipped scenes, in a fixed order: room (6 × 5 × 3 m, centred at the origin, floor z = 0),
-// corridor (20 m along x, 2 m wide, 2.5 m high), hall (30 × 20 × 8 m).
+// corridor (20 m along x, 2 m wide, 2.5 m high), hall (30 × 20 × 8 m), tiles (the room's geometry
+// with repeated texture: a checkerboard floor and walls that repeat one tile every 0.4 m).
 const std::vector<std::string>& scene_names();
 bool is_scene_name(const std::string& name);
 // models_dir/<name>.xml; InputError for an unknown name (listing the known ones).
@@ -64,6 +66,7 @@ struct RenderSettings {
   int supersample = 2;    // k × k samples per output pixel
   double brightness = 1.0;
   std::vector<BrightnessKey> brightness_schedule;  // empty: constant gain 1
+  std::vector<double> camera_gains;  // per rig camera, multiplies brightness_at(); empty: all 1
 };
 
 struct NoiseSettings {
@@ -120,6 +123,8 @@ std::string format_scenario_echo(const Scenario& scenario, const std::string& so
 // Render brightness at time t_s from the start of the sequence: brightness × gain(t), the gain
 // interpolated linearly between schedule keys and held before the first and after the last.
 double brightness_at(const RenderSettings& render, double t_s);
+// The fixed exposure factor of rig camera `cam` (1 when camera_gains is empty).
+double camera_gain(const RenderSettings& render, std::size_t cam);
 
 // 1e9 / rate_hz as an exact integer number of ns; false when it is not one (or rate_hz ≤ 0).
 bool exact_period_ns(double rate_hz, TimeNs* period_ns);

@@ -155,7 +155,8 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
       // The rig moves as MuJoCo's mocap body; its cameras are posed from the body's pose.
       scene.set_rig_pose(trajectory.at(ft.t_scene_ns).T_world_body);
       job.T_world_cam = scene.rig_pose() * sc.rig.cameras[k].T_body_cam();
-      job.gain = brightness_at(sc.render, static_cast<double>(ft.t_scene_ns) * 1e-9);
+      job.gain = brightness_at(sc.render, static_cast<double>(ft.t_scene_ns) * 1e-9) *
+                 camera_gain(sc.render, static_cast<std::size_t>(k));
       job.mosaic = &mosaics[k][static_cast<std::size_t>(images_of_camera[k]++ % kRing)];
       renderers[k]->render_faces(gl, job.T_world_cam, with_depth, job.mosaic);
       stats.seconds_faces += renderers[k]->last_face_seconds();

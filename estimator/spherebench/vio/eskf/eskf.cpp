@@ -123,6 +123,12 @@ void Eskf::inject(const VecX& dx) {
   }
 }
 
+const ImuState& Eskf::predict(TimeNs t_ns) {
+  check_frame_time(t_ns);
+  propagate_to(t_ns);
+  return x_;
+}
+
 FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>& observations) {
   check_frame_time(t_ns);
   FrameResult result;

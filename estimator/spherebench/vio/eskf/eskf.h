@@ -101,6 +101,10 @@ class Eskf {
 
   // Buffers an IMU sample (duplicates skipped and counted; see ImuBuffer::add).
   void add_imu(const ImuSample& sample);
+  // Propagates state and covariance to the frame at t_ns and returns the IMU prediction there, the
+  // pose an image front-end predicts its features from; process_frame at the same t_ns then
+  // continues from it (the propagation is not repeated). Same checks as process_frame.
+  const ImuState& predict(TimeNs t_ns);
   // Processes a frame at t_ns (cameras synchronised); needs IMU samples up to t_ns.
   FrameResult process_frame(TimeNs t_ns, const std::vector<PixelObservation>& observations);
 

@@ -13,16 +13,32 @@ namespace sb {
 namespace {
 
 
-// Zero-mean SSD per pixel of two equally sized float patches.
-double zmssd(const cv::Mat& a, const cv::Mat& b) {
+// Zero-mean SSD per pixel of two equally sized float patches, with b's contrast scaled to a's
+// (gain g = σa/σb clamped to [1/max_gain, max_gain]): cameras differ in exposure, and a gain
+// change scales the zero-mean patch. The score stays in gray² of a; max_gain 1 is plain ZMSSD.
+double gain_compensated_zmssd(const cv::Mat& a, const cv::Mat& b, double max_gain) {
   const double n = static_cast<double>(a.total());
-  const double ma = cv::mean(a)[0], mb = cv::mean(b)[0];
+  double sa = 0.0, sb = 0.0, saa = 0.0, sbb = 0.0;
+  for (int r = 0; r < a.rows; ++r) {
+    const float* pa = a.ptr<float>(r);
+    const float* pb = b.ptr<float>(r);
+    for (int c = 0; c < a.cols; ++c) {
+      sa += pa[c];
+      sb += pb[c];
+      saa += static_cast<double>(pa[c]) * pa[c];
+      sbb += static_cast<double>(pb[c]) * pb[c];
+    }
+  }
+  const double ma = sa / n, mb = sb / n;
+  const double va = std::max(saa / n - ma * ma, 0.0), vb = std::max(sbb / n - mb * mb, 0.0);
+  double g = vb > 1e-9 ? std::sqrt(va / vb) : 1.0;
+  g = std::clamp(g, 1.0 / max_gain, max_gain);
   double s = 0.0;
   for (int r = 0; r < a.rows; ++r) {
     const float* pa = a.ptr<float>(r);
     const float* pb = b.ptr<float>(r);
     for (int c = 0; c < a.cols; ++c) {
-      const double d = (pa[c] - ma) - (pb[c] - mb);
+      const double d = (pa[c] - ma) - g * (pb[c] - mb);
       s += d * d;
     }
   }
@@ -198,7 +214,7 @@ bool CrossCameraMatcher::search_raw(int k, int j, const Vec3& b_pano, const Vec2
   std::size_t best = 0;
   for (std::size_t i = 0; i < uv_s.size(); ++i) {
     cv::getRectSubPix(images_[j], psize, cv::Point2f(static_cast<float>(uv_s[i].x()), static_cast<float>(uv_s[i].y())), cand, CV_32F);
-    score[i] = zmssd(ref, cand);
+    score[i] = gain_compensated_zmssd(ref, cand, options_.max_gain);
     if (score[i] < score[best]) best = i;
   }
   if (best == 0 || best + 1 == uv_s.size() || !(score[best] < options_.max_mean_sq_diff)) return false;
@@ -247,7 +263,7 @@ bool CrossCameraMatcher::search_rectified(const RectifiedPair& p, int k, int j, 
   std::vector<double> score(static_cast<std::size_t>(n));
   int best = 0;
   for (int i = 0; i < n; ++i) {
-    score[i] = zmssd(ref, strip(cv::Rect(i, 0, 2 * R + 1, 2 * R + 1)));
+    score[i] = gain_compensated_zmssd(ref, strip(cv::Rect(i, 0, 2 * R + 1, 2 * R + 1)), options_.max_gain);
     if (score[i] < score[best]) best = i;
   }
   if (best == 0 || best == n - 1 || !(score[best] < options_.max_mean_sq_diff)) return false;
@@ -267,7 +283,7 @@ bool CrossCameraMatcher::search_rectified(const RectifiedPair& p, int k, int j, 
     int back = 0;
     std::vector<double> back_score(static_cast<std::size_t>(m));
     for (int i = 0; i < m; ++i) {
-      back_score[i] = zmssd(ref_j, strip_k(cv::Rect(i, 0, 2 * R + 1, 2 * R + 1)));
+      back_score[i] = gain_compensated_zmssd(ref_j, strip_k(cv::Rect(i, 0, 2 * R + 1, 2 * R + 1)), options_.max_gain);
       if (back_score[i] < back_score[back]) back = i;
     }
     double back_col = b0 + back;

@@ -4,7 +4,8 @@
 // other camera j that sees its sphere point, the correspondence is searched along the epipolar
 // curve of that ray, over the inverse depths [1/max_depth, 1/min_depth] narrowed by HOFA's range
 // (the inverse depths that keep the point inside j's horizontal field of view), by patch ZMSSD
-// (zero-mean sum of squared differences), refined to sub-pixel by a parabola through the best three
+// (zero-mean sum of squared differences, the candidate's contrast scaled to the reference's),
+// refined to sub-pixel by a parabola through the best three
 // samples, then verified (a unique minimum along the curve, and a forward–backward search that
 // returns to the feature; MatcherOptions). Pairs whose optical axes are within parallel_axes_deg search the raw images along the
 // projected curve (sampled every pixel). Other pairs are first remapped onto a common cylindrical
@@ -32,6 +33,9 @@ struct MatcherOptions {
   double min_depth_m = 0.3;           // search domain along the reference ray
   double max_depth_m = 50.0;
   double max_mean_sq_diff = 400.0;    // accept ZMSSD/pixel below this (gray²; 20 gray RMS)
+  // The candidate patch's contrast is scaled to the reference's (cameras differ in exposure) by
+  // at most this factor either way; 1: plain ZMSSD.
+  double max_gain = 3.0;
   double parallel_axes_deg = 25.0;    // pairs closer than this search the raw images
   double pixel_sigma_px = 0.5;        // matching noise for the triangulation covariance
   // Verification of a match (wrong matches on real wide-baseline images pass the score gate):
@@ -61,7 +65,7 @@ struct RectifiedPair {
 struct FeatureMatch {
   int cam = 0;
   Vec2 uv_px;               // matched pixel in that camera
-  double mean_sq_diff = 0;  // best ZMSSD per pixel
+  double mean_sq_diff = 0;  // best gain-compensated ZMSSD per pixel
   bool rectified = false;
 };
 
