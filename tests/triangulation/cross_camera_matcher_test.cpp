@@ -126,8 +126,8 @@ TEST(CrossCameraMatcher, ResultsDoNotDependOnTheThreadCount) {
 // The real EuRoC V1_01 stereo frame 0 (../shared): the room is smooth surfaces (floor, road mat,
 // padded walls, a checkerboard), so a triangulated point whose depth differs by more than 30 %
 // from the median of its panorama neighbours (≥ 3 within 60 px) is a wrong match. Without the
-// verification (ratio test, forward–backward check) three such points pass the score gate (one at
-// 0.44 m on the floor mat whose neighbours are at 1.8 m); with it, none.
+// verification (ratio test, forward–backward check) two such points pass the score gate; with
+// it, none.
 struct EurocFrame {
   std::vector<TriangulatedFeature> tri;
   PanoFeatureSet features;
@@ -191,8 +191,8 @@ TEST(CrossCameraMatcherReal, EurocStereoFrameHasNoDepthUnlikeItsNeighbours) {
               "%d unlike\n",
               verified, unlike, unverified, unlike_off);
   EXPECT_EQ(unlike, 0);
-  EXPECT_GT(verified, 60);       // measured 75: the check costs a few good matches, not most
-  EXPECT_GT(unlike_off, 0);      // the control: the check is what removes them (measured 3)
+  EXPECT_GT(verified, 60);       // measured 78: the check costs a few good matches, not most
+  EXPECT_GT(unlike_off, 0);      // the control: the check is what removes them (measured 2)
 }
 
 }  // namespace
