@@ -62,6 +62,7 @@ sb_add_library(vio
   spherebench/vio/panorama/inverse_depth_range.cpp
   spherebench/vio/panorama/pano_stitcher.cpp
   spherebench/vio/panorama/uspm.cpp
+  spherebench/vio/pipeline/filter_run.cpp
   spherebench/vio/pipeline/pano_outputs.cpp
   spherebench/vio/pipeline/pano_run.cpp
   spherebench/vio/pipeline/track_run.cpp

@@ -6,8 +6,8 @@ panorama:
   radius_m: 5          # m, > 0: sphere radius = the scene depth the panorama assumes
   fov_h_deg: 360       # deg, (0, 360]: azimuth span of the equirectangular image
   fov_v_deg: 180       # deg, (0, 180]: elevation span
-  width_px: 2048       # px, [1, 16384]: panorama width (columns span exactly fov_h_deg)
-  height_px: 1024      # px, [1, 16384]: panorama height (rows span exactly fov_v_deg)
+  width_px: 1536       # px, [1, 16384]: panorama width (columns span exactly fov_h_deg)
+  height_px: 768       # px, [1, 16384]: panorama height (rows span exactly fov_v_deg)
   # T_body_pano: pose of the panorama frame P in the body (IMU) frame, p_body = T_body_pano * p_pano,
   # a rigid 4x4 as 4 rows (Kalibr style). Absent (the default): P at the body origin, oriented like
   # cam0 (z along cam0's optical axis, y along cam0's down). Example, P = body frame:
@@ -19,7 +19,7 @@ panorama:
 
 features:
   fast_threshold: 20   # grey levels, integer [1, 255]: FAST corner intensity threshold
-  cell_px: 32          # px, integer >= 4: side of a square detection grid cell
+  cell_px: 24          # px, integer >= 4: side of a square detection grid cell
   max_per_cell: 1      # count, integer >= 1: features kept per grid cell
   border_px: 8         # px, integer >= 0: margin along the image border without detections
 
@@ -44,7 +44,7 @@ eskf:                  # the filter (spherebench/vio/eskf/eskf.h)
 frontend:              # the image front-end; HOFA's keys unprefixed (detector: features), KLT's prefixed klt_
   kind: hofa                       # hofa | klt: HOFA on the panorama (frontend/hofa_tracker.h) or KLT per camera (frontend/klt_tracker.h)
   pyramid_levels: 4                # integer [1, 8]: panorama pyramid levels (2x2 means)
-  cell_px: 64                      # px, integer >= 8: one tracked point per cell of the panorama
+  cell_px: 48                      # px, integer >= 8: one tracked point per cell of the panorama
   max_features: 300                # integer >= 1: points alive at most
   max_failures: 10                 # integer >= 0: a point failing more frames is dropped (SVO: 10)
   max_elevation_deg: 70            # deg, (0, 90]: points beyond this latitude are not tracked (pole stretch)

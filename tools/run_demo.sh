@@ -5,8 +5,9 @@
 # build/demo_sequence/ (EuRoC/ASL layout, Kalibr files, truth), and one of its frames goes through
 # the panorama and cross-camera triangulation (build/demo_pano/); with the real EuRoC slice in
 # ../shared a real frame does too. Then the estimator (the Sphere-VIO ESKF) runs on the sequence's
-# truth landmark tracks with 1 px noise (spherebench vio --truth-features; the image front-end is
-# later work) and prints its errors against truth (build/demo_vio/).
+# truth landmark tracks with 1 px noise (spherebench vio --truth-features, build/demo_vio/), and
+# on the sequence's images through the HOFA front-end (spherebench vio, build/demo_vio_images/);
+# each prints its errors against truth.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 # The main job needs the program alone: tests and benchmarks are built by the test command.
@@ -41,3 +42,8 @@ echo
 echo "[demo] the estimator on the sequence's truth tracks with 1 px noise, against ground truth:"
 "$SB" vio "$SB_BUILD/demo_sequence" --truth-features --pixel-sigma 1 --seed 1 -o "$SB_BUILD/demo_vio" --quiet
 echo "[demo] see $SB_BUILD/demo_vio/vio.yaml and $SB_BUILD/demo_vio/eval/*.png (trajectory, error, NEES)"
+
+echo
+echo "[demo] the whole estimator on the sequence's images (HOFA front-end + ESKF), against ground truth:"
+"$SB" vio "$SB_BUILD/demo_sequence" -o "$SB_BUILD/demo_vio_images" --quiet
+echo "[demo] see $SB_BUILD/demo_vio_images/vio.yaml, timing.csv and eval/*.png"

@@ -140,8 +140,8 @@ TEST(EstimatorConfig, OverridesApply) {
   EXPECT_EQ(c.features.fast_threshold, 40);
   ASSERT_TRUE(c.panorama.T_body_pano.has_value());
   EXPECT_EQ(c.panorama.T_body_pano->translation().x(), 0.5);
-  EXPECT_EQ(c.panorama.height_px, 1024);  // untouched keys keep their values
-  EXPECT_EQ(c.features.cell_px, 32);
+  EXPECT_EQ(c.panorama.height_px, 768);  // untouched keys keep their values
+  EXPECT_EQ(c.features.cell_px, 24);
 }
 
 TEST(EstimatorConfig, ResolvedConfigIsTheFileThenEachOverrideInOrder) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "spherebench/core/common/chi2.h"
+#include "spherebench/core/common/error.h"
 #include "spherebench/eval/chi2.h"
 #include "support/truth_vio.h"
 
@@ -348,6 +349,35 @@ OutlierRun run_with_outliers(std::uint64_t seed) {
   out.gate_decisions = r.stats.landmarks_used + r.stats.landmarks_rejected_chi2;
   out.final_pos_err_m = r.err_pos_m.back();
   return out;
+}
+
+// The front-end is given the prediction at the frame before the frame's update: predict() then
+// process_frame() must be the filter that process_frame() alone is, bit for bit.
+TEST(EskfPredict, PredictThenProcessEqualsProcessAlone) {
+  test::TruthVioConfig c;
+  c.duration_s = 2.0;
+  const test::TruthVio d = test::make_truth_vio(c);
+  EskfOptions options;
+  Mat15 P0 = Mat15::Identity() * 1e-6;
+  Eskf a(d.rig, d.imu_noise, options), b(d.rig, d.imu_noise, options);
+  a.initialize(d.truth_at(d.frames.front().t_ns), P0);
+  b.initialize(d.truth_at(d.frames.front().t_ns), P0);
+  for (const ImuSample& s : d.imu) {
+    a.add_imu(s);
+    b.add_imu(s);
+  }
+  for (std::size_t k = 0; k + 1 < d.frames.size(); ++k) {
+    const test::TruthVioFrame& f = d.frames[k];
+    const ImuState predicted = b.predict(f.t_ns);
+    EXPECT_EQ(predicted.t_ns, f.t_ns);
+    a.process_frame(f.t_ns, f.observations);
+    b.process_frame(f.t_ns, f.observations);
+    ASSERT_EQ(a.state().p_world, b.state().p_world) << "frame " << k;
+    ASSERT_EQ(a.state().R_world_body, b.state().R_world_body) << "frame " << k;
+    ASSERT_EQ(a.covariance(), b.covariance()) << "frame " << k;
+  }
+  // And a frame before the filter time is refused, as by process_frame.
+  EXPECT_THROW(b.predict(d.frames.front().t_ns), InputError);
 }
 
 TEST(EskfOutliers, RejectsAtLeast95PercentOfRandomBearingsOnThreeSeeds) {

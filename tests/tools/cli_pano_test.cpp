@@ -77,8 +77,8 @@ TEST(CliPano, DepthsOfTheSphereSceneAgreeWithTruth) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   }
   const cv::Mat pano = cv::imread((out / "panorama.png").string(), cv::IMREAD_UNCHANGED);
-  EXPECT_EQ(pano.cols, 2048);
-  EXPECT_EQ(pano.rows, 1024);
+  EXPECT_EQ(pano.cols, 1536);
+  EXPECT_EQ(pano.rows, 768);
   const Rig rig = load_kalibr_camchain(rig_preset_camchain(test::rigs_dir(), "seeker_omni4"));
   PanoramaSpec spec;
   spec.radius_m = kRadius;

@@ -1,6 +1,7 @@
-// `spherebench vio --truth-features` end to end: a short sequence rendered by the real simulator
-// (MuJoCo + OSMesa, the default scenario shortened), the filter on its truth tracks with pixel
-// noise, the files it writes and their figures, determinism, and its errors for bad input.
+// `spherebench vio` end to end: a short sequence rendered by the real simulator (MuJoCo + OSMesa,
+// the default scenario shortened), the filter on its images through the front-end and, with
+// --truth-features, on its truth tracks with pixel noise; the files it writes and their figures,
+// determinism, and its errors for bad input.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -159,11 +160,96 @@ TEST_F(CliVio, StrictRefusesARepeatedImuStamp) {
   EXPECT_NE(r.err.find("imu0/data.csv"), std::string::npos) << r.err;
 }
 
-TEST_F(CliVio, WithoutTruthFeaturesItSaysTheFrontEndIsLaterWork) {
+TEST_F(CliVio, ImagesRunTheFrontEndIntoTheFilterAndWriteEveryOutput) {
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = vio({sequence().string(), "--quiet", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"trajectory.tum", "pose_covariance.csv", "covariance_diag.csv", "nees.csv", "timing.csv",
+                        "vio.yaml", "eval/eval.yaml", "eval/errors.csv", "eval/trajectory_xy.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  }
+  EXPECT_EQ(test::read_text(out / "vio.yaml").rfind("# spherebench vio (images)", 0), 0u);
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["frames"].as<int>(), 65);
+  EXPECT_EQ(y["init"].as<std::string>(), "static");  // the default on images
+  EXPECT_EQ(y["frontend"]["kind"].as<std::string>(), "hofa");
+  const double ate = y["ate_rmse_m"].as<double>();
+  std::printf("[ figures ] 3.2 s default-rig sequence from images, HOFA: ATE %.4f m, mean NEES orientation %.2f "
+              "position %.2f, %.0f observations per frame, %d keyframes, front-end %.2f ms/frame median, filter %.2f\n",
+              ate, y["mean_nees"]["orientation"].as<double>(), y["mean_nees"]["position"].as<double>(),
+              y["mean_observations_per_frame"].as<double>(), y["frontend"]["keyframes"].as<int>(),
+              y["time_per_frame_ms"]["frontend_median"].as<double>(), y["time_per_frame_ms"]["median"].as<double>());
+  // 2 cm: the target for the 20 s default sequence from images; this 2 s of motion is inside it
+  // (measured 1.5 cm, against 0.2 cm from truth tracks).
+  EXPECT_LT(ate, 0.02);
+  EXPECT_GT(y["stats"]["landmarks_used"].as<int>(), 500);  // measured 1061
+  // timing.csv: one row per frame, the front-end's stages then the filter.
+  std::istringstream timing(test::read_text(out / "timing.csv"));
+  int rows = 0;
+  for (std::string line; std::getline(timing, line);) rows += line.empty() || line[0] == '#' ? 0 : 1;
+  EXPECT_EQ(rows, 65);
+}
+
+TEST_F(CliVio, ImagesWithTheKltFrontEndRunBehindTheSameCommand) {
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = vio({sequence().string(), "--quiet", "--set", "frontend.kind=klt", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["frontend"]["kind"].as<std::string>(), "klt");
+  EXPECT_EQ(y["frontend"]["seeds_created"].as<int>(), 0);
+  const double ate = y["ate_rmse_m"].as<double>();
+  std::printf("[ figures ] 3.2 s default-rig sequence from images, KLT: ATE %.4f m, %.0f observations per frame, "
+              "front-end %.2f ms/frame median\n",
+              ate, y["mean_observations_per_frame"].as<double>(), y["time_per_frame_ms"]["frontend_median"].as<double>());
+  EXPECT_LT(ate, 0.02);  // measured 0.3 cm
+}
+
+TEST_F(CliVio, ImagesGiveTheSameBytesOnOneAndTwoThreads) {
+  const fs::path a = test::temp_path("t1"), b = test::temp_path("t2");
+  ASSERT_EQ(vio({sequence().string(), "--quiet", "--threads", "1", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(vio({sequence().string(), "--quiet", "--threads", "2", "-o", b.string()}).exit_code, 0);
+  for (const char* f : {"trajectory.tum", "pose_covariance.csv", "nees.csv"}) {
+    EXPECT_NO_FATAL_FAILURE(test::expect_same_text(a / f, b / f)) << f;
+  }
+}
+
+TEST_F(CliVio, ImagesWithoutGroundTruthWriteTheEstimateWithoutErrors) {
+  const fs::path copy = test::temp_path("seq_without_truth");
+  fs::remove_all(copy);
+  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  fs::remove_all(copy / "mav0" / "state_groundtruth_estimate0");
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = vio({copy.string(), "--quiet", "--max-frames", "30", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("state_groundtruth_estimate0/data.csv missing"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("no ground truth"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_regular_file(out / "trajectory.tum"));
+  EXPECT_FALSE(fs::exists(out / "eval"));
+  EXPECT_FALSE(fs::exists(out / "nees.csv"));
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_FALSE(y["ground_truth"].as<bool>());
+  EXPECT_EQ(y["frames"].as<int>(), 30);
+  // Initialising from the truth needs one.
+  const test::ProgramRun t = vio({copy.string(), "--quiet", "--init", "truth", "-o", test::temp_path("x").string()});
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("init truth starts the filter from the ground truth"), std::string::npos) << t.err;
+}
+
+TEST_F(CliVio, TruthFeatureOptionsAreRefusedOnImages) {
   // Checked before anything is read: any folder name will do.
-  const test::ProgramRun r = vio({test::temp_path("no_sequence").string(), "-o", test::temp_path("x").string()});
+  const std::string none = test::temp_path("no_sequence").string(), out = test::temp_path("x").string();
+  test::ProgramRun r = vio({none, "--pixel-sigma", "0.5", "-o", out});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("only --truth-features is implemented"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--pixel-sigma: only with --truth-features"), std::string::npos) << r.err;
+  r = vio({none, "--truth-features", "--max-frames", "3", "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--max-frames: only with images"), std::string::npos) << r.err;
+  r = vio({none, "-o", out});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no such dataset folder"), std::string::npos) << r.err;
 }
 
 TEST_F(CliVio, MissingTracksNameTheFile) {

@@ -126,7 +126,7 @@ TEST(CrossCameraMatcher, ResultsDoNotDependOnTheThreadCount) {
 // The real EuRoC V1_01 stereo frame 0 (../shared): the room is smooth surfaces (floor, road mat,
 // padded walls, a checkerboard), so a triangulated point whose depth differs by more than 30 %
 // from the median of its panorama neighbours (≥ 3 within 60 px) is a wrong match. Without the
-// verification (ratio test, forward–backward check) two such points pass the score gate; with
+// verification (ratio test, forward–backward check) ten such points pass the score gate; with
 // it, none.
 struct EurocFrame {
   std::vector<TriangulatedFeature> tri;
@@ -191,8 +191,8 @@ TEST(CrossCameraMatcherReal, EurocStereoFrameHasNoDepthUnlikeItsNeighbours) {
               "%d unlike\n",
               verified, unlike, unverified, unlike_off);
   EXPECT_EQ(unlike, 0);
-  EXPECT_GT(verified, 60);       // measured 78: the check costs a few good matches, not most
-  EXPECT_GT(unlike_off, 0);      // the control: the check is what removes them (measured 2)
+  EXPECT_GT(verified, 60);       // measured 110: the check costs a few good matches, not most
+  EXPECT_GT(unlike_off, 0);      // the control: the check is what removes them (measured 10)
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ TEST(MatcherHazards, RepeatedTextureAndPerCameraExposureGiveFewWrongDepthsWithVe
               "unverified %d, %d wrong (%.1f %%)\n",
               on.triangulated, on.wrong, 100.0 * on.wrong / std::max(on.triangulated, 1), off.triangulated,
               off.wrong, 100.0 * off.wrong / std::max(off.triangulated, 1));
-  ASSERT_GT(on.triangulated, 300);           // measured 483
+  ASSERT_GT(on.triangulated, 300);           // measured 528
   EXPECT_LE(on.wrong, 0.01 * on.triangulated);  // measured 0
   EXPECT_GT(off.wrong, on.wrong);  // the control: the verification is what removes them (measured 1)
 }
@@ -108,9 +108,9 @@ TEST(MatcherHazards, GainCompensationKeepsTheMatchesOfCamerasWithDifferentExposu
               "the same with plain ZMSSD %d, %d wrong\n",
               same.triangulated, same.wrong, gains.triangulated, gains.wrong, gains_plain.triangulated,
               gains_plain.wrong);
-  ASSERT_GT(same.triangulated, 300);                   // measured 537
+  ASSERT_GT(same.triangulated, 300);                   // measured 605
   EXPECT_LE(gains.wrong, 0.01 * gains.triangulated);    // measured 0
-  EXPECT_GE(gains.triangulated, 0.85 * same.triangulated);  // measured 493 of 537 (92 %)
+  EXPECT_GE(gains.triangulated, 0.85 * same.triangulated);  // measured 551 of 605 (91 %)
   EXPECT_GT(gains.triangulated, gains_plain.triangulated);  // the control: plain ZMSSD loses them
 }
 

@@ -48,8 +48,8 @@ struct PanoramaConfig {
   double radius_m = 5.0;     // > 0, the sphere radius (assumed scene depth)
   double fov_h_deg = 360.0;  // (0, 360], azimuth span
   double fov_v_deg = 180.0;  // (0, 180], elevation span
-  int width_px = 2048;       // [1, 16384]
-  int height_px = 1024;      // [1, 16384]
+  int width_px = 1536;       // [1, 16384]
+  int height_px = 768;       // [1, 16384]
   // Pose of the panorama frame in the body frame (rigid). Unset: the Uspm default (body origin,
   // oriented like cam0).
   std::optional<Transform> T_body_pano;

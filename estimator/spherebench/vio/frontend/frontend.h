@@ -75,7 +75,7 @@ struct FrontendOutput {
 
 struct HofaOptions {
   int pyramid_levels = 4;
-  int cell_px = 64;                // one tracked point per cell of the panorama (pano px)
+  int cell_px = 48;                // one tracked point per cell of the panorama (pano px)
   int max_features = 300;          // alive points kept at most
   int max_failures = 10;           // a point is dropped after more failed frames (SVO: 10)
   double max_elevation_deg = 70.0; // points beyond this latitude are not tracked (pole stretch)

@@ -21,7 +21,7 @@ namespace sb {
 
 struct FeatureOptions {
   int fast_threshold = 20;  // [1, 255], FAST intensity threshold (gray levels)
-  int cell_px = 32;         // ≥ 4, bucketing grid cell (panorama pixels)
+  int cell_px = 24;         // ≥ 4, bucketing grid cell (panorama pixels)
   int max_per_cell = 1;     // ≥ 1, strongest corners kept per cell
   int border_px = 8;        // ≥ 0, distance to the mask edge a corner must keep
 

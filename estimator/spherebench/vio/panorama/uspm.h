@@ -25,8 +25,8 @@ struct PanoramaSpec {
   double radius_m = 5.0;                     // r, the sphere radius (the assumed scene depth)
   double fov_h_rad = 2.0 * std::numbers::pi;  // θ_h, the azimuth span (≤ 2π)
   double fov_v_rad = std::numbers::pi;        // φ_v, the elevation span (≤ π)
-  int width_px = 2048;
-  int height_px = 1024;
+  int width_px = 1536;
+  int height_px = 768;
   // Pose of P in the body frame. Unset: P at the body origin, oriented like cam0 (z along cam0's
   // optical axis, y along cam0's down), so the panorama is centred on cam0's view.
   std::optional<Transform> T_body_pano;

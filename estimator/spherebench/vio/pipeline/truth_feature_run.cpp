@@ -84,90 +84,20 @@ std::vector<TruthFeatureFrame> add_pixel_noise(const TruthFeatureSequence& seq, 
   return out;
 }
 
-eskf::ImuState truth_state_at(const std::vector<GroundTruthState>& gt, TimeNs t, const std::string& source) {
-  if (gt.empty() || t < gt.front().t_ns || t > gt.back().t_ns) {
-    throw InputError(source + ": no ground truth at t_ns " + std::to_string(t) + " (it covers [" +
-                     (gt.empty() ? std::string("none") : std::to_string(gt.front().t_ns) + ", " +
-                                                         std::to_string(gt.back().t_ns)) +
-                     "])");
-  }
-  auto it = std::lower_bound(gt.begin(), gt.end(), t, [](const GroundTruthState& g, TimeNs v) { return g.t_ns < v; });
-  const GroundTruthState& b = *it;
-  const GroundTruthState& a = it == gt.begin() ? b : *(it - 1);
-  const double w = b.t_ns == a.t_ns ? 1.0 : static_cast<double>(t - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  eskf::ImuState x;
-  x.t_ns = t;
-  x.R_world_body = a.q_world_body.normalized().slerp(w, b.q_world_body.normalized()).toRotationMatrix();
-  x.p_world = (1 - w) * a.p_world + w * b.p_world;
-  x.v_world = (1 - w) * a.v_world + w * b.v_world;
-  x.accel_bias = (1 - w) * a.accel_bias + w * b.accel_bias;
-  x.gyro_bias = (1 - w) * a.gyro_bias + w * b.gyro_bias;
-  return x;
-}
-
 VioRunResult run_truth_features(const TruthFeatureSequence& seq, const std::vector<TruthFeatureFrame>& frames,
                                 const eskf::EskfOptions& filter_options, const VioRunOptions& run_options,
                                 const VioProgress& progress) {
-  using clock = std::chrono::steady_clock;
-  const std::string gt_source = (resolve_mav0(seq.dir) / "state_groundtruth_estimate0" / "data.csv").string();
-  const std::string imu_source = (resolve_mav0(seq.dir) / "imu0" / "data.csv").string();
-  VioRunResult out;
-  eskf::Eskf filter(seq.rig, seq.imu_noise, filter_options);
-  const TimeNs t0 = frames.front().t_ns;
-  if (run_options.init == InitMode::truth) {
-    eskf::Vec15 sd;
-    sd << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-3, 1e-3, 1e-3;
-    filter.initialize(truth_state_at(seq.ground_truth, t0, gt_source), sd.array().square().matrix().asDiagonal());
-  } else {
-    eskf::StaticInitOptions o = run_options.static_init;
-    o.gravity_mps2 = -filter_options.propagation.gravity_world.z();
-    const eskf::StaticInitResult init = eskf::static_initialize(seq.imu, t0, seq.imu_noise, o, imu_source);
-    filter.initialize(init.state, init.P0);
-    // Truth → filter world: the yaw and translation of the first pose (the gauge).
-    const eskf::ImuState g0 = truth_state_at(seq.ground_truth, t0, gt_source);
-    const Mat3 R = init.state.R_world_body * g0.R_world_body.transpose();
-    const double yaw = std::atan2(R(1, 0), R(0, 0));
-    out.T_filter_truth.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-    out.T_filter_truth.translation() = init.state.p_world - out.T_filter_truth.linear() * g0.p_world;
-  }
-  // IMU lookahead: the cubic interpolation uses two samples past the frame.
-  TimeNs period = 5'000'000;
-  if (seq.imu.size() > 2) period = seq.imu[seq.imu.size() / 2 + 1].t_ns - seq.imu[seq.imu.size() / 2].t_ns;
-  std::size_t next = 0;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const TruthFeatureFrame& f = frames[i];
-    // Two samples past the frame time for the cubic interpolation: normally within two periods,
-    // after a gap the first two after it (the frame is then propagated across the gap).
-    const auto after_frame = std::upper_bound(seq.imu.begin(), seq.imu.end(), f.t_ns,
-                                              [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
-    const std::size_t needed = static_cast<std::size_t>(after_frame - seq.imu.begin()) + 2;
-    while (next < seq.imu.size() && (seq.imu[next].t_ns <= f.t_ns + 2 * period || next < needed)) {
-      filter.add_imu(seq.imu[next++]);
-    }
-    if (seq.imu.empty() || seq.imu.back().t_ns < f.t_ns) break;  // the IMU ends before this frame
-    VioFrameRecord r;
-    r.t_ns = f.t_ns;
-    const auto a = clock::now();
-    r.result = filter.process_frame(f.t_ns, f.observations);
-    r.seconds = std::chrono::duration<double>(clock::now() - a).count();
-    r.state = filter.state();
-    r.P = filter.imu_covariance();
-    eskf::ImuState g = truth_state_at(seq.ground_truth, f.t_ns, gt_source);
-    g.R_world_body = out.T_filter_truth.linear() * g.R_world_body;
-    g.p_world = out.T_filter_truth * g.p_world;
-    g.v_world = out.T_filter_truth.linear() * g.v_world;
-    r.truth = g;
-    const eskf::Vec15 e = eskf::boxminus(g, r.state);
-    r.nees_theta = eskf::block_nees(e, r.P, eskf::kTheta, 3);
-    r.nees_pos = eskf::block_nees(e, r.P, eskf::kPos, 3);
-    r.nees_full = e.dot(r.P.ldlt().solve(e));
-    r.err_pos_m = e.segment<3>(eskf::kPos).norm();
-    r.err_theta_rad = e.segment<3>(eskf::kTheta).norm();
-    out.frames.push_back(std::move(r));
-    if (progress) progress(i + 1, frames.size());
-  }
-  out.stats = filter.stats();
-  return out;
+  const FilterInputs inputs{seq.rig, seq.imu_noise, seq.imu, seq.ground_truth,
+                            (resolve_mav0(seq.dir) / "imu0" / "data.csv").string(),
+                            (resolve_mav0(seq.dir) / "state_groundtruth_estimate0" / "data.csv").string()};
+  std::vector<TimeNs> t_ns;
+  t_ns.reserve(frames.size());
+  for (const TruthFeatureFrame& f : frames) t_ns.push_back(f.t_ns);
+  const ObservationSource tracks = [&frames](std::size_t i, TimeNs, const eskf::ImuState&,
+                                             std::vector<PixelObservation>* observations) {
+    *observations = frames[i].observations;
+  };
+  return run_filter(inputs, t_ns, tracks, filter_options, run_options, progress);
 }
 
 }  // namespace sb::vio

@@ -11,13 +11,6 @@
 // form one filter frame. Noise: u += σ·n(seed, 100 + k, frame, 2·id), v += σ·n(…, 2·id + 1)
 // (estimator/common/counter_rng.h), so the same seed gives the same measurements on every machine;
 // a noisy pixel that leaves the image is dropped.
-//
-// Initialisation: `truth` (the ground truth at the first frame, P0 = diag(σ_θ 1e-3 rad, σ_p 1e-3 m,
-// σ_v 1e-2 m/s, σ_ba 1e-2 m/s², σ_bg 1e-3 rad/s)²) or `static` (eskf/static_init.h over the
-// first second; the truth is then expressed in the filter's world by the yaw and translation of
-// the first pose — the gauge — for the NEES).
-// NEES per frame against the ground truth at the frame time (linearly interpolated, attitude by
-// slerp), in the imu_state.h convention: orientation (3), position (3) and the full 15-dof state.
 #pragma once
 
 #include <filesystem>
@@ -25,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "spherebench/vio/eskf/eskf.h"
-#include "spherebench/vio/eskf/static_init.h"
 #include "spherebench/core/io/euroc_csv.h"
 #include "spherebench/core/rig/rig.h"
+#include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/vio/pipeline/filter_run.h"
 
 namespace sb::vio {
 
@@ -59,35 +52,7 @@ TruthFeatureSequence load_truth_feature_sequence(const std::filesystem::path& di
 std::vector<TruthFeatureFrame> add_pixel_noise(const TruthFeatureSequence& seq, double sigma_px,
                                                std::uint64_t seed, long* dropped);
 
-enum class InitMode { truth, static_start };
-
-struct VioRunOptions {
-  InitMode init = InitMode::truth;
-  eskf::StaticInitOptions static_init;
-};
-
-struct VioFrameRecord {
-  TimeNs t_ns = 0;
-  eskf::ImuState state;
-  eskf::Mat15 P = eskf::Mat15::Zero();
-  eskf::ImuState truth;                 // in the filter's world
-  double nees_theta = 0.0, nees_pos = 0.0, nees_full = 0.0;
-  double err_pos_m = 0.0, err_theta_rad = 0.0;
-  double seconds = 0.0;                 // process_frame wall time
-  eskf::FrameResult result;
-};
-
-struct VioRunResult {
-  std::vector<VioFrameRecord> frames;
-  eskf::EskfStats stats;
-  Transform T_filter_truth = Transform::Identity();  // truth world → filter world (identity for truth init)
-};
-
-// The ground-truth state at any t inside the ground truth (linear, slerp); InputError outside.
-eskf::ImuState truth_state_at(const std::vector<GroundTruthState>& gt, TimeNs t_ns, const std::string& source);
-
-using VioProgress = std::function<void(std::size_t done, std::size_t total)>;
-
+// The filter (filter_run.h) on the given frames of the sequence.
 VioRunResult run_truth_features(const TruthFeatureSequence& seq, const std::vector<TruthFeatureFrame>& frames,
                                 const eskf::EskfOptions& filter_options, const VioRunOptions& run_options,
                                 const VioProgress& progress = {});

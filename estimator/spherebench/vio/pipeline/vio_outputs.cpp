@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <numbers>
+#include <limits>
 #include <sstream>
 
 #include "spherebench/core/common/error.h"
@@ -80,12 +81,15 @@ std::vector<eval::PoseCovariance> pose_covariances(const VioRunResult& run) {
   return rows;
 }
 
-VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult& evaluation) {
+VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult* evaluation) {
   VioRunFigures f;
   f.frames = run.frames.size();
-  std::vector<double> ms;
+  std::vector<double> ms, source_ms, total_ms;
   for (const VioFrameRecord& r : run.frames) {
     ms.push_back(1e3 * r.seconds);
+    source_ms.push_back(1e3 * r.source_seconds);
+    total_ms.push_back(1e3 * (r.seconds + r.source_seconds));
+    f.mean_observations += r.observations;
     f.mean_nees_orientation += r.nees_theta;
     f.mean_nees_position += r.nees_pos;
     f.mean_nees_full += r.nees_full;
@@ -94,6 +98,11 @@ VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult& e
   f.mean_nees_orientation /= n;
   f.mean_nees_position /= n;
   f.mean_nees_full /= n;
+  f.mean_observations /= n;
+  f.source_median_ms = percentile(source_ms, 0.5);
+  f.source_p95_ms = percentile(source_ms, 0.95);
+  f.total_median_ms = percentile(total_ms, 0.5);
+  f.total_p95_ms = percentile(total_ms, 0.95);
   for (const double m : ms) f.time_mean_ms += m / n;
   f.time_median_ms = percentile(ms, 0.5);
   f.time_p95_ms = percentile(ms, 0.95);
@@ -101,7 +110,7 @@ VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult& e
   const VioFrameRecord& last = run.frames.back();
   f.final_position_error_m = last.err_pos_m;
   f.final_orientation_error_deg = deg(last.err_theta_rad);
-  f.ate_rmse_m = evaluation.ate.translation_m.rmse;
+  f.ate_rmse_m = evaluation ? evaluation->ate.translation_m.rmse : std::numeric_limits<double>::quiet_NaN();
   return f;
 }
 
@@ -144,15 +153,31 @@ double longest_gap_s(const eskf::PropagationStats& p) {
 }  // namespace
 
 void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& inputs, const EstimatorConfig& config,
-                    const eskf::EskfStats& st, const VioRunFigures& f) {
+                    const eskf::EskfStats& st, const VioRunFigures& f, bool has_truth) {
   std::ofstream y = open_out(file);
-  y << "# spherebench vio --truth-features\n"
-    << "sequence: " << inputs.sequence << "\n"
-    << "pixel_sigma_px: " << shortest(inputs.pixel_sigma_px) << "\nseed: " << inputs.seed
-    << "\ninit: " << to_string(inputs.init) << "\n"
-    << "frames: " << f.frames << "\nobservations_in_tracks: " << inputs.observations_in_tracks
-    << "\nobservations_dropped_outside_image: " << inputs.observations_dropped_outside_image << "\n"
-    << "stats:\n  updates: " << st.updates << "\n  landmarks_used: " << st.landmarks_used
+  if (inputs.frontend) {
+    const frontend::FrontendCounters& c = *inputs.frontend;
+    y << "# spherebench vio (images)\n"
+      << "dataset: " << inputs.sequence << "\nrig: " << inputs.rig_source << "\ninit: " << to_string(inputs.init)
+      << "\nframes: " << f.frames << "\nimages_missing: " << inputs.images_missing
+      << "\nmean_observations_per_frame: " << shortest(f.mean_observations) << "\n"
+      << "frontend:\n  kind: " << inputs.frontend_kind << "\n  keyframes: " << c.keyframes
+      << "\n  observations: " << c.observations << "\n  seeds_created: " << c.seeds_created
+      << "\n  seeds_converged: " << c.seeds_converged << "\n  dropped_failures: " << c.dropped_failures
+      << "\n  dropped_diverged: " << c.dropped_diverged << "\n  frames_without_images: " << c.frames_without_images
+      << "\n  rejected:\n";
+    for (int k = 0; k < frontend::kRejectionCount; ++k) {
+      y << "    " << frontend::to_string(static_cast<frontend::Rejection>(k)) << ": " << c.rejected[k] << "\n";
+    }
+  } else {
+    y << "# spherebench vio --truth-features\n"
+      << "sequence: " << inputs.sequence << "\n"
+      << "pixel_sigma_px: " << shortest(inputs.pixel_sigma_px) << "\nseed: " << inputs.seed
+      << "\ninit: " << to_string(inputs.init) << "\n"
+      << "frames: " << f.frames << "\nobservations_in_tracks: " << inputs.observations_in_tracks
+      << "\nobservations_dropped_outside_image: " << inputs.observations_dropped_outside_image << "\n";
+  }
+  y << "stats:\n  updates: " << st.updates << "\n  landmarks_used: " << st.landmarks_used
     << "\n  observations_used: " << st.observations_used << "\n  landmarks_rejected_chi2: "
     << st.landmarks_rejected_chi2 << "\n  observations_rejected: " << st.observations_rejected
     << "\n  pixels_not_lifted: " << st.pixels_not_lifted << "\n  imu_steps: " << st.propagation.steps
@@ -169,24 +194,38 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
   }
   y
     << "time_per_frame_ms:\n  median: " << shortest(f.time_median_ms) << "\n  mean: " << shortest(f.time_mean_ms)
-    << "\n  p95: " << shortest(f.time_p95_ms) << "\n  max: " << shortest(f.time_max_ms) << "\n"
-    << "mean_nees:\n  orientation: " << shortest(f.mean_nees_orientation)
+    << "\n  p95: " << shortest(f.time_p95_ms) << "\n  max: " << shortest(f.time_max_ms)
+    << "   # the filter (predict + update)\n"
+    << "  frontend_median: " << shortest(f.source_median_ms) << "\n  frontend_p95: " << shortest(f.source_p95_ms)
+    << "\n  total_median: " << shortest(f.total_median_ms) << "\n  total_p95: " << shortest(f.total_p95_ms)
+    << "\n";
+  if (!has_truth) {
+    y << "ground_truth: false   # no errors, NEES or eval/\n";
+  } else {
+    y << "mean_nees:\n  orientation: " << shortest(f.mean_nees_orientation)
     << "   # 3 dof: 3 when consistent\n  position: " << shortest(f.mean_nees_position)
     << "   # 3 dof\n  full: " << shortest(f.mean_nees_full) << "   # 15 dof\n"
     << "final_error:\n  position_m: " << shortest(f.final_position_error_m)
     << "\n  orientation_deg: " << shortest(f.final_orientation_error_deg) << "\n"
-    << "ate_rmse_m: " << shortest(f.ate_rmse_m) << "\n"
-    << "config:\n";
+      << "ate_rmse_m: " << shortest(f.ate_rmse_m) << "\n";
+  }
+  y << "config:\n";
   std::istringstream cfg(format_estimator_config(config));
   for (std::string line; std::getline(cfg, line);) y << "  " << line << "\n";
 }
 
-std::string format_vio_summary(const eskf::EskfStats& st, const VioRunFigures& f) {
+std::string format_vio_summary(const eskf::EskfStats& st, const VioRunFigures& f, bool has_truth) {
   std::ostringstream s;
   s << "vio: " << f.frames << " frames, " << st.updates << " updates, " << st.landmarks_used
     << " landmark updates, " << st.observations_rejected << " outlier observations rejected; "
-    << fixed(f.time_median_ms, "%.2f") << " ms/frame median\n"
-    << "vio: errors against truth: ATE RMSE " << fixed(f.ate_rmse_m, "%.4f") << " m, final position "
+    << fixed(f.time_median_ms, "%.2f") << " ms/frame median in the filter, " << fixed(f.total_median_ms, "%.2f")
+    << " in all\n"
+    ;
+  if (!has_truth) {
+    s << "vio: no ground truth in the dataset: no errors or NEES\n";
+    return s.str();
+  }
+  s << "vio: errors against truth: ATE RMSE " << fixed(f.ate_rmse_m, "%.4f") << " m, final position "
     << fixed(f.final_position_error_m, "%.4f") << " m, final orientation "
     << fixed(f.final_orientation_error_deg, "%.3f") << " deg\n"
     << "vio: mean NEES orientation " << fixed(f.mean_nees_orientation, "%.2f") << " (3 dof), position "

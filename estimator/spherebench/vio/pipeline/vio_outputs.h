@@ -20,6 +20,7 @@
 
 #include "spherebench/eval/evaluation.h"
 #include "spherebench/vio/config/estimator_config.h"
+#include "spherebench/vio/frontend/frontend.h"
 #include "spherebench/core/io/read_report.h"
 #include "spherebench/vio/pipeline/truth_feature_run.h"
 
@@ -39,17 +40,27 @@ std::vector<eval::PoseCovariance> pose_covariances(const VioRunResult& run);
 // The figures vio.yaml and the summary report.
 struct VioRunFigures {
   std::size_t frames = 0;
-  double time_median_ms = 0.0, time_mean_ms = 0.0, time_p95_ms = 0.0, time_max_ms = 0.0;
+  double time_median_ms = 0.0, time_mean_ms = 0.0, time_p95_ms = 0.0, time_max_ms = 0.0;  // the filter
+  // The observation source (the front-end on images; ~0 for truth tracks) and source + filter.
+  double source_median_ms = 0.0, source_p95_ms = 0.0, total_median_ms = 0.0, total_p95_ms = 0.0;
+  double mean_observations = 0.0;  // per frame, handed to the filter
   double mean_nees_orientation = 0.0, mean_nees_position = 0.0, mean_nees_full = 0.0;
   double final_position_error_m = 0.0, final_orientation_error_deg = 0.0;
   double ate_rmse_m = 0.0;
 };
-// `run` has at least one frame; `evaluation` is the run's against its truth.
-VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult& evaluation);
+// `run` has at least one frame; `evaluation` is the run's against its truth (null without truth:
+// the error figures are NaN).
+VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult* evaluation);
 
 // What vio.yaml echoes about the run's inputs.
 struct VioRunInputs {
   std::string sequence;
+  // Image mode: the front-end that ran and its counters (null: --truth-features, whose pixel σ,
+  // seed and track counts follow).
+  const frontend::FrontendCounters* frontend = nullptr;
+  std::string frontend_kind;
+  std::string rig_source;
+  long images_missing = 0;       // listed in a camK/data.csv without a file
   double pixel_sigma_px = 1.0;  // the noise added to the tracks
   std::uint64_t seed = 1;
   InitMode init = InitMode::truth;
@@ -61,9 +72,11 @@ struct VioRunInputs {
 
 void write_covariance_diag_csv(const std::filesystem::path& file, const VioRunResult& run);
 void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run);
+// `has_truth` false: no mean_nees, final_error and ate_rmse_m (ground_truth: false instead).
 void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& inputs, const EstimatorConfig& config,
-                    const eskf::EskfStats& stats, const VioRunFigures& figures);
-// Three lines "vio: …": counts and time per frame, errors against truth, mean NEES.
-std::string format_vio_summary(const eskf::EskfStats& stats, const VioRunFigures& figures);
+                    const eskf::EskfStats& stats, const VioRunFigures& figures, bool has_truth = true);
+// Three lines "vio: …": counts and time per frame, errors against truth, mean NEES (without truth,
+// one line saying there is none in place of the last two).
+std::string format_vio_summary(const eskf::EskfStats& stats, const VioRunFigures& figures, bool has_truth = true);
 
 }  // namespace sb::vio

@@ -1,12 +1,19 @@
 #include "spherebench/vio/pipeline/vio_run.h"
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <ostream>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/euroc_images.h"
+#include "spherebench/core/rig/dataset_rig.h"
+#include "spherebench/core/rig/euroc_io.h"
+#include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/eval/eval_report.h"
 #include "spherebench/eval/pose_covariance.h"
 #include "spherebench/eval/trajectory.h"
+#include "spherebench/vio/config/make_frontend.h"
 
 namespace sb::vio {
 namespace {
@@ -36,19 +43,44 @@ void write_estimate(const fs::path& out, const VioRunResult& run) {
 }
 
 // The evaluation against the truth already brought into the filter's world, written to out/eval.
-eval::EvalResult evaluate_run(const TruthVioOptions& options, const VioRunResult& run) {
+eval::EvalResult evaluate_run(const fs::path& dataset_dir, const fs::path& output_dir, const VioRunResult& run) {
   const std::vector<eval::StampedPose> est = estimated_poses(run), gt = truth_poses(run);
   const std::vector<eval::PoseCovariance> covariances = pose_covariances(run);
   eval::EvalOptions eo;
   eo.align = eval::AlignMode::none;
   const eval::EvalResult result = eval::evaluate(est, gt, &covariances, eo);
   eval::EvalInputs inputs;
-  inputs.gt_path = (options.sequence_dir / "mav0" / "state_groundtruth_estimate0" / "data.csv").string();
-  inputs.est_path = (options.output_dir / "trajectory.tum").string();
-  inputs.covariance_path = (options.output_dir / "pose_covariance.csv").string();
+  inputs.gt_path = (resolve_mav0(dataset_dir) / "state_groundtruth_estimate0" / "data.csv").string();
+  inputs.est_path = (output_dir / "trajectory.tum").string();
+  inputs.covariance_path = (output_dir / "pose_covariance.csv").string();
   inputs.options = eo;
-  eval::write_eval_outputs(options.output_dir / "eval", inputs, gt, result);
+  eval::write_eval_outputs(output_dir / "eval", inputs, gt, result);
   return result;
+}
+
+void warn_gaps(const eskf::EskfStats& stats, std::ostream& warnings) {
+  for (const eskf::ImuGap& g : stats.propagation.gaps) {
+    warnings << "spherebench vio: warning: no IMU samples for " << g.length_s() << " s (t_ns " << g.t_begin_ns
+             << " to " << g.t_end_ns << "); propagated across the gap with its covariance grown\n";
+  }
+}
+
+// timing.csv of the image mode: the front-end's stages, its whole call, the filter, the total.
+void write_timing_csv(const fs::path& file, const VioRunResult& run, const std::vector<frontend::StageSeconds>& st) {
+  std::ofstream out(file);
+  if (!out) throw InputError(file.string() + ": cannot write");
+  out << "# t_ns, panorama_ms, pyramid_ms, seeds_ms, tracking_ms, detection_ms, frontend_ms, filter_ms, total_ms, "
+         "observations\n";
+  for (std::size_t i = 0; i < run.frames.size(); ++i) {
+    const VioFrameRecord& r = run.frames[i];
+    const frontend::StageSeconds& s = st[i];
+    out << r.t_ns;
+    for (const double v : {s.panorama, s.pyramid, s.seeds, s.tracking, s.detection, r.source_seconds, r.seconds,
+                           r.source_seconds + r.seconds}) {
+      out << ',' << std::round(v * 1e6) / 1e3;
+    }
+    out << ',' << r.observations << '\n';
+  }
 }
 
 }  // namespace
@@ -82,16 +114,113 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   write_estimate(options.output_dir, result.run);
   write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
   write_nees_csv(options.output_dir / "nees.csv", result.run);
-  result.evaluation = evaluate_run(options, result.run);
-  result.figures = vio_run_figures(result.run, result.evaluation);
+  result.evaluation = evaluate_run(options.sequence_dir, options.output_dir, result.run);
+  result.figures = vio_run_figures(result.run, &result.evaluation);
   write_vio_yaml(options.output_dir / "vio.yaml", inputs, result.config, result.run.stats, result.figures);
-  for (const eskf::ImuGap& g : result.run.stats.propagation.gaps) {
-    warnings << "spherebench vio: warning: no IMU samples for " << g.length_s() << " s (t_ns " << g.t_begin_ns
-             << " to " << g.t_end_ns << "); propagated across the gap with its covariance grown\n";
-  }
+  warn_gaps(result.run.stats, warnings);
 
   summary << format_vio_summary(result.run.stats, result.figures) << "vio: wrote " << options.output_dir.string()
           << "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, vio.yaml, eval/}\n";
+  return result;
+}
+
+ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& progress, std::ostream& summary,
+                             std::ostream& warnings) {
+  const std::string dataset = options.dataset_dir.string();
+  if (!fs::is_directory(options.dataset_dir)) throw InputError(dataset + ": no such dataset folder");
+  ImageVioResult result;
+  result.config = resolve_estimator_config(options.config_file, options.overrides);
+  const DatasetRig loaded = load_dataset_rig(options.dataset_dir, options.rig);
+  const Rig& rig = loaded.rig;
+  const fs::path mav0 = resolve_mav0(options.dataset_dir);
+  const ImuNoise imu_noise = !options.imu_file.empty() ? load_kalibr_imu(options.imu_file)
+                             : fs::is_regular_file(options.dataset_dir / "imu.yaml")
+                                 ? load_kalibr_imu(options.dataset_dir / "imu.yaml")
+                                 : load_euroc_imu(options.dataset_dir);
+  const fs::path imu_file = mav0 / "imu0" / "data.csv";
+  if (!fs::is_regular_file(imu_file)) throw InputError(imu_file.string() + ": missing (vio needs the IMU)");
+  const ReadRows<ImuSample> imu = read_imu_csv(imu_file, options.repeats);
+  const fs::path gt_file = mav0 / "state_groundtruth_estimate0" / "data.csv";
+  const bool have_truth = fs::is_regular_file(gt_file);
+  const ReadRows<GroundTruthState> gt =
+      have_truth ? read_ground_truth_csv(gt_file, options.repeats) : ReadRows<GroundTruthState>{};
+  if (!have_truth) {
+    warnings << "spherebench vio: warning: " << gt_file.string()
+             << " missing: the estimate is written without errors, NEES or eval/\n";
+  }
+  EurocFrames frames(options.dataset_dir, rig, options.repeats);
+  for (const ReadReport* r : {&imu.report, &gt.report}) {
+    for (const std::string& w : read_warnings(*r)) warnings << "spherebench vio: warning: " << w << "\n";
+  }
+  for (const std::string& w : frames.warnings()) warnings << "spherebench vio: warning: " << w << "\n";
+
+  // The frames inside both the IMU stream and the ground truth, on the IMU clock.
+  const auto shift_ns = static_cast<TimeNs>(std::llround(rig.cameras[0].timeshift_cam_imu_s * 1e9));
+  std::vector<std::size_t> frame_index;
+  std::vector<TimeNs> t_imu;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const TimeNs t = frames.t_ns(f) + shift_ns;
+    if (imu.rows.empty() || t < imu.rows.front().t_ns) continue;
+    if (have_truth && (gt.rows.empty() || t < gt.rows.front().t_ns || t > gt.rows.back().t_ns)) continue;
+    if (options.max_frames && frame_index.size() >= *options.max_frames) break;
+    frame_index.push_back(f);
+    t_imu.push_back(t);
+  }
+  if (frame_index.empty()) {
+    throw InputError(dataset + (have_truth ? ": no camera frame lies inside both the IMU stream and the ground truth"
+                                           : ": no camera frame lies inside the IMU stream"));
+  }
+  long missing = 0;
+  for (int k = 0; k < frames.num_cameras(); ++k) missing += static_cast<long>(frames.stream(k).missing_files());
+
+  const std::unique_ptr<frontend::Frontend> tracker = make_frontend(rig, result.config);
+  std::vector<cv::Mat> images;
+  frontend::FrontendOutput out;
+  const ObservationSource front_end = [&](std::size_t i, TimeNs t, const eskf::ImuState& predicted,
+                                          std::vector<PixelObservation>* observations) {
+    frames.load(frame_index[i], images);
+    Transform T_world_body = Transform::Identity();
+    T_world_body.linear() = predicted.R_world_body;
+    T_world_body.translation() = predicted.p_world;
+    tracker->process(t, images, T_world_body, &out);
+    *observations = out.observations;
+    result.stages.push_back(out.seconds);
+  };
+  const FilterInputs inputs{rig, imu_noise, imu.rows, gt.rows, imu_file.string(), gt_file.string()};
+  VioRunOptions run_options;
+  run_options.init = options.init;
+  result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress);
+  if (result.run.frames.empty()) throw InputError(dataset + ": no frame could be processed");
+  result.frontend = tracker->counters();
+
+  fs::create_directories(options.output_dir);
+  write_estimate(options.output_dir, result.run);
+  write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
+  if (result.run.has_truth) write_nees_csv(options.output_dir / "nees.csv", result.run);
+  write_timing_csv(options.output_dir / "timing.csv", result.run, result.stages);
+  if (result.run.has_truth) result.evaluation = evaluate_run(options.dataset_dir, options.output_dir, result.run);
+  result.figures = vio_run_figures(result.run, result.run.has_truth ? &result.evaluation : nullptr);
+  VioRunInputs echo;
+  echo.sequence = dataset;
+  echo.frontend = &result.frontend;
+  echo.frontend_kind = std::string(to_string(result.config.frontend.kind));
+  echo.rig_source = loaded.source.string();
+  echo.images_missing = missing;
+  echo.init = options.init;
+  echo.imu_read = imu.report;
+  echo.ground_truth_read = gt.report;
+  write_vio_yaml(options.output_dir / "vio.yaml", echo, result.config, result.run.stats, result.figures,
+                 result.run.has_truth);
+  warn_gaps(result.run.stats, warnings);
+  summary << "vio: " << echo.frontend_kind << " front-end: " << result.frontend.keyframes << " keyframes, "
+          << result.frontend.seeds_converged << " of " << result.frontend.seeds_created << " seeds converged, "
+          << std::round(result.figures.mean_observations) << " observations per frame, "
+          << std::round(result.figures.source_median_ms * 100) / 100 << " ms/frame median\n"
+          << format_vio_summary(result.run.stats, result.figures, result.run.has_truth) << "vio: wrote "
+          << options.output_dir.string()
+          << (result.run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "
+                                     "vio.yaml, eval/}\n"
+                                   : "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, timing.csv, vio.yaml}\n");
   return result;
 }
 

@@ -1,0 +1,78 @@
+// The filter over a sequence, whatever produces its observations: the one loop that feeds the IMU,
+// predicts each frame, asks an observation source for the frame's pixel observations (the
+// simulator's truth tracks, or an image front-end given the prediction), updates, and records
+// the state against the ground truth.
+//
+// Initialisation: `truth` (the ground truth at the first frame, P0 = diag(σ_θ 1e-3 rad, σ_p 1e-3 m,
+// σ_v 1e-2 m/s, σ_ba 1e-2 m/s², σ_bg 1e-3 rad/s)²) or `static` (eskf/static_init.h over the
+// first second; the truth is then expressed in the filter's world by the yaw and translation of
+// the first pose — the gauge — for the NEES).
+// NEES per frame against the ground truth at the frame time (linearly interpolated, attitude by
+// slerp), in the imu_state.h convention: orientation (3), position (3) and the full 15-dof state.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "spherebench/core/io/euroc_csv.h"
+#include "spherebench/core/rig/rig.h"
+#include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/vio/eskf/static_init.h"
+
+namespace sb::vio {
+
+enum class InitMode { truth, static_start };
+
+struct VioRunOptions {
+  InitMode init = InitMode::truth;
+  eskf::StaticInitOptions static_init;
+};
+
+struct VioFrameRecord {
+  TimeNs t_ns = 0;
+  eskf::ImuState state;
+  eskf::Mat15 P = eskf::Mat15::Zero();
+  eskf::ImuState truth;                 // in the filter's world
+  double nees_theta = 0.0, nees_pos = 0.0, nees_full = 0.0;
+  double err_pos_m = 0.0, err_theta_rad = 0.0;
+  double seconds = 0.0;                 // the filter's wall time (predict + process_frame)
+  double source_seconds = 0.0;          // the observation source's (the front-end's) wall time
+  int observations = 0;                 // handed to the filter
+  eskf::FrameResult result;
+};
+
+struct VioRunResult {
+  std::vector<VioFrameRecord> frames;
+  eskf::EskfStats stats;
+  Transform T_filter_truth = Transform::Identity();  // truth world → filter world (identity for truth init)
+  bool has_truth = true;  // false without ground truth: the records' truth, NEES and errors are NaN
+};
+
+// The ground-truth state at any t inside the ground truth (linear, slerp); InputError outside.
+eskf::ImuState truth_state_at(const std::vector<GroundTruthState>& gt, TimeNs t_ns, const std::string& source);
+
+using VioProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+// What the filter reads besides observations. `imu_source` and `gt_source` name the files in errors.
+struct FilterInputs {
+  const Rig& rig;
+  const ImuNoise& imu_noise;
+  const std::vector<ImuSample>& imu;
+  const std::vector<GroundTruthState>& ground_truth;
+  std::string imu_source, gt_source;
+};
+
+// Fills `observations` (cleared by the caller) for frame `frame` at t_ns, given the filter's IMU
+// prediction of the body state there.
+using ObservationSource = std::function<void(std::size_t frame, TimeNs t_ns, const eskf::ImuState& predicted,
+                                             std::vector<PixelObservation>* observations)>;
+
+// Runs the filter over the frames at `frame_t_ns` (IMU clock, increasing); stops early when the
+// IMU ends before a frame. An empty ground truth is allowed with static initialisation (a real
+// recording without it): nothing is compared then.
+VioRunResult run_filter(const FilterInputs& inputs, const std::vector<TimeNs>& frame_t_ns,
+                        const ObservationSource& source, const eskf::EskfOptions& filter_options,
+                        const VioRunOptions& run_options, const VioProgress& progress = {});
+
+}  // namespace sb::vio
