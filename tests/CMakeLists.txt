@@ -35,6 +35,8 @@ sb_add_test(euroc_io_test LABEL io
   SOURCES rig/euroc_io_test.cpp LIBS sb::core)
 sb_add_test(rig_errors_test LABEL io
   SOURCES rig/rig_errors_test.cpp LIBS sb::core)
+sb_add_test(dataset_rig_test LABEL io
+  SOURCES rig/dataset_rig_test.cpp LIBS sb::core)
 sb_add_test(camera_queries_test LABEL unit
   SOURCES rig/camera_queries_test.cpp LIBS sb::core)
 sb_add_test(camera_validation_test LABEL unit

@@ -238,6 +238,24 @@ TEST_F(CliVio, ImagesWithoutGroundTruthWriteTheEstimateWithoutErrors) {
   EXPECT_NE(t.err.find("init truth starts the filter from the ground truth"), std::string::npos) << t.err;
 }
 
+TEST_F(CliVio, ImagesOnACameraSubsetRunTheRigAsAStereoPair) {
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r =
+      vio({sequence().string(), "--quiet", "--cameras", "0,1", "--max-frames", "40", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  ASSERT_EQ(y["cameras"].size(), 2u);
+  EXPECT_EQ(y["cameras"][0].as<std::string>(), "cam0");
+  EXPECT_EQ(y["cameras"][1].as<std::string>(), "cam1");
+  EXPECT_EQ(y["frames"].as<int>(), 40);
+  // A camchain whose camera count differs from the dataset's camera folders names both.
+  const test::ProgramRun bad = vio({sequence().string(), "--rig", "euroc_stereo", "-o", test::temp_path("x").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("the rig has 2 cameras, but"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("has 4 camera folders"), std::string::npos) << bad.err;
+}
+
 TEST_F(CliVio, TruthFeatureOptionsAreRefusedOnImages) {
   // Checked before anything is read: any folder name will do.
   const std::string none = test::temp_path("no_sequence").string(), out = test::temp_path("x").string();

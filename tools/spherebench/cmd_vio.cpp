@@ -11,6 +11,7 @@
 #include "help_format.h"
 #include "option_values.h"
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/vio/pipeline/vio_run.h"
 
 namespace sb::cli {
@@ -43,6 +44,7 @@ struct VioCommandOptions {
   std::optional<std::uint64_t> seed;
   std::optional<vio::InitMode> init;
   std::string rig;
+  std::string cameras;
   std::string imu;
   std::string config;
   std::vector<std::string> overrides;
@@ -64,6 +66,7 @@ vio::VioProgress progress_line(std::ostream& out) {
 void run_truth_features(const VioCommandOptions& o, Streams io) {
   if (o.max_frames) throw InputError("--max-frames: only with images (not --truth-features)");
   if (!o.imu.empty()) throw InputError("--imu: only with images (--truth-features reads the sequence's imu.yaml)");
+  if (!o.cameras.empty()) throw InputError("--cameras: only with images (not --truth-features)");
   vio::TruthVioOptions r;
   r.sequence_dir = o.dataset;
   r.output_dir = o.output;
@@ -85,6 +88,7 @@ void run_images(const VioCommandOptions& o, Streams io) {
   r.dataset_dir = o.dataset;
   r.output_dir = o.output;
   r.rig = o.rig;
+  if (!o.cameras.empty()) r.cameras = parse_camera_list(o.cameras, "--cameras");
   r.imu_file = o.imu;
   r.config_file = o.config;
   r.overrides = o.overrides;
@@ -101,7 +105,7 @@ Command add_vio_command(CLI::App& parent, Streams io) {
   VioCommandOptions& o = *options;
   CLI::App* cmd = add_command(
       parent, "vio", "run the estimator on a dataset's images (or --truth-features: the simulator's truth tracks)",
-      {.arguments = "DATASET -o OUTDIR [--init static|truth] [--rig RIG] [--imu FILE]\n"
+      {.arguments = "DATASET -o OUTDIR [--init static|truth] [--rig RIG] [--cameras LIST] [--imu FILE]\n"
                     "[--max-frames N] [--threads N] [--config FILE] [--set section.key=value]... [--strict] [--quiet]\n"
                     "spherebench vio SEQUENCE_DIR --truth-features -o OUTDIR [--pixel-sigma PX] [--seed N] ...",
        .about = kAbout,
@@ -132,6 +136,10 @@ Command add_vio_command(CLI::App& parent, Streams io) {
                   "Kalibr camchain file or preset; default DATASET/camchain-imucam.yaml if it\n"
                   "exists, else the EuRoC mav0/camK/sensor.yaml files")
       ->type_name("RIG");
+  cmd->add_option("--cameras", o.cameras,
+                  "images: run on these rig cameras only, e.g. 0,1 (a stereo pair of a\n"
+                  "multi-camera dataset; default: all)")
+      ->type_name("LIST");
   cmd->add_option("--imu", o.imu,
                   "Kalibr imu.yaml of the IMU noise (images; default DATASET/imu.yaml, else\n"
                   "mav0/imu0/sensor.yaml)")

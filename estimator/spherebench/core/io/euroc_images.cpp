@@ -62,11 +62,13 @@ EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig, R
   const std::filesystem::path mav0 = resolve_mav0(dataset);
   const std::size_t n = rig.cameras.size();
   for (std::size_t k = 0; k < n; ++k) {
-    const std::string label = "cam" + std::to_string(k);
+    // The rig camera's label names its folder (Kalibr's cam0, cam1, … are EuRoC's), so a subset
+    // of a rig reads its own cameras' folders.
+    const std::string label = rig.cameras[k].label.empty() ? "cam" + std::to_string(k) : rig.cameras[k].label;
     const std::filesystem::path dir = mav0 / label;
     if (!std::filesystem::is_directory(dir)) {
       throw InputError(dir.string() + ": camera folder not found (the rig has " + std::to_string(n) +
-                       " cameras, expected mav0/cam0 … mav0/cam" + std::to_string(n - 1) + ")");
+                       " cameras; camera " + std::to_string(k) + " is labelled '" + label + "')");
     }
     streams_.emplace_back(dir, repeats);
     cameras_.push_back(CameraInfo{label, rig.cameras[k].camera.width_px(),

@@ -75,7 +75,8 @@ class EurocCameraStream {
 // The synchronised multi-camera frame index of a dataset.
 class EurocFrames {
  public:
-  // Reads mav0/cam0 … mav0/cam{N-1}/data.csv, N = rig.cameras.size(); the rig gives the expected
+  // Reads mav0/<label>/data.csv for each rig camera (Kalibr labels cam0, cam1, …; an empty label is
+  // camK for rig camera k); the rig gives the expected
   // image sizes. `dataset` may be the folder holding mav0/ or mav0/ itself. Throws InputError when
   // a camera folder or data.csv is missing or malformed, or when no timestamp is common to all
   // cameras. `repeats` applies to every camera's data.csv.

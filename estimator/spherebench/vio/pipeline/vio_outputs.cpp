@@ -158,7 +158,8 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
   if (inputs.frontend) {
     const frontend::FrontendCounters& c = *inputs.frontend;
     y << "# spherebench vio (images)\n"
-      << "dataset: " << inputs.sequence << "\nrig: " << inputs.rig_source << "\ninit: " << to_string(inputs.init)
+      << "dataset: " << inputs.sequence << "\nrig: " << inputs.rig_source << "\ncameras: [" << inputs.cameras
+      << "]\ninit: " << to_string(inputs.init)
       << "\nframes: " << f.frames << "\nimages_missing: " << inputs.images_missing
       << "\nmean_observations_per_frame: " << shortest(f.mean_observations) << "\n"
       << "frontend:\n  kind: " << inputs.frontend_kind << "\n  keyframes: " << c.keyframes

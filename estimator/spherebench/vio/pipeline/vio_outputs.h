@@ -60,6 +60,7 @@ struct VioRunInputs {
   const frontend::FrontendCounters* frontend = nullptr;
   std::string frontend_kind;
   std::string rig_source;
+  std::string cameras;           // the labels of the cameras used, "cam0, cam1"
   long images_missing = 0;       // listed in a camK/data.csv without a file
   double pixel_sigma_px = 1.0;  // the noise added to the tracks
   std::uint64_t seed = 1;

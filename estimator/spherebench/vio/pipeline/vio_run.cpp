@@ -131,7 +131,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   ImageVioResult result;
   result.config = resolve_estimator_config(options.config_file, options.overrides);
   const DatasetRig loaded = load_dataset_rig(options.dataset_dir, options.rig);
-  const Rig& rig = loaded.rig;
+  const Rig rig = select_cameras(loaded.rig, options.cameras, "--cameras");
   const fs::path mav0 = resolve_mav0(options.dataset_dir);
   const ImuNoise imu_noise = !options.imu_file.empty() ? load_kalibr_imu(options.imu_file)
                              : fs::is_regular_file(options.dataset_dir / "imu.yaml")
@@ -205,6 +205,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   echo.frontend = &result.frontend;
   echo.frontend_kind = std::string(to_string(result.config.frontend.kind));
   echo.rig_source = loaded.source.string();
+  for (const RigCamera& c : rig.cameras) echo.cameras += (echo.cameras.empty() ? "" : ", ") + c.label;
   echo.images_missing = missing;
   echo.init = options.init;
   echo.imu_read = imu.report;

@@ -63,6 +63,7 @@ struct ImageVioOptions {
   std::filesystem::path dataset_dir;   // the folder holding mav0/
   std::filesystem::path output_dir;    // created
   std::string rig;                     // camchain path or preset name; empty: the dataset's own
+  std::vector<int> cameras;            // a subset of the rig's cameras (e.g. {0, 1}: a stereo pair); empty: all
   std::filesystem::path imu_file;      // Kalibr imu.yaml; empty: see above
   std::filesystem::path config_file;   // empty: the built-in defaults
   std::vector<std::string> overrides;  // `section.key=value`
