@@ -16,6 +16,7 @@
 #include "support/generated_sequence.h"
 #include "support/run_spherebench.h"
 #include "support/temp_files.h"
+#include "support/test_paths.h"
 
 namespace sb {
 namespace {
@@ -254,6 +255,38 @@ TEST_F(CliVio, ImagesOnACameraSubsetRunTheRigAsAStereoPair) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("the rig has 2 cameras, but"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("has 4 camera folders"), std::string::npos) << bad.err;
+}
+
+// The real EuRoC V1_01 slice (../shared): 4.7 s nearly at rest with the motors' vibration, four
+// cam1 images listed but missing.
+TEST_F(CliVio, RealEurocSliceRefusesStaticInitNamingTheStillnessTest) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const fs::path euroc = test::shared_dir() / "data" / "euroc_v101_micro";
+  const test::ProgramRun r = vio({euroc.string(), "--quiet", "-o", test::temp_path("x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("accelerometer standard deviation over the first 1 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the start is not static"), std::string::npos) << r.err;
+}
+
+TEST_F(CliVio, RealEurocSliceRunsFromTheTruthWithItsMissingImagesCounted) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const fs::path euroc = test::shared_dir() / "data" / "euroc_v101_micro";
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = vio({euroc.string(), "--quiet", "--init", "truth", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("1403715278012143104.png not found"), std::string::npos) << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["images_missing"].as<int>(), 4);
+  EXPECT_EQ(y["frames"].as<int>(), 95);  // the frames both cameras have
+  const double ate = y["ate_rmse_m"].as<double>();
+  std::printf("[ figures ] EuRoC V1_01 slice from images, init truth: ATE %.4f m, %d updates, %.0f observations "
+              "per frame\n",
+              ate, y["stats"]["updates"].as<int>(), y["mean_observations_per_frame"].as<double>());
+  // Nearly at rest the landmarks have almost no parallax (measured 5 updates in 95 frames): the
+  // estimate is the IMU's, measured 0.28 m of drift in 4.7 s; the 2 cm target needs cross-camera
+  // observations in the filter or a stationary update, not there yet.
+  EXPECT_LT(ate, 1.0);
 }
 
 TEST_F(CliVio, TruthFeatureOptionsAreRefusedOnImages) {

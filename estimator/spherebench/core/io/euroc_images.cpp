@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string_view>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -161,63 +162,86 @@ void EurocFrames::load(std::size_t frame, std::vector<cv::Mat>& images) {
     throw std::out_of_range("EurocFrames::load: frame " + std::to_string(frame) + " of " +
                             std::to_string(size()));
   }
-  images.resize(streams_.size());
-  for (std::size_t k = 0; k < streams_.size(); ++k) {
+  const std::size_t n = streams_.size();
+  images.resize(n);
+  buffers_.resize(n);
+  errors_.assign(n, std::string());
+  converted_.assign(n, 0);
+  // The cameras decode in parallel, each into its own slot; errors and warnings are then taken in
+  // camera order, so what is reported does not depend on the thread count.
+  cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      try {
+        converted_[static_cast<std::size_t>(k)] =
+            decode(files_[frame * n + static_cast<std::size_t>(k)], cameras_[static_cast<std::size_t>(k)],
+                   buffers_[static_cast<std::size_t>(k)], images[static_cast<std::size_t>(k)]);
+      } catch (const InputError& e) {
+        errors_[static_cast<std::size_t>(k)] = e.what();
+      }
+    }
+  });
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!errors_[k].empty()) throw InputError(errors_[k]);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
     CameraInfo& cam = cameras_[k];
-    const std::filesystem::path& file = files_[frame * streams_.size() + k];
-    const std::string where = file.string() + ": " + cam.label + ": ";
-    {
-      std::ifstream in(file, std::ios::binary);
-      if (!in) throw InputError(where + "cannot open image file for reading");
-      in.seekg(0, std::ios::end);
-      const std::streamoff bytes = in.tellg();
-      in.seekg(0, std::ios::beg);
-      if (bytes <= 0) throw InputError(where + "image file is empty (expected an 8-bit grayscale image)");
-      buffer_.resize(static_cast<std::size_t>(bytes));
-      if (!in.read(reinterpret_cast<char*>(buffer_.data()), bytes)) {
-        throw InputError(where + "cannot read image file");
-      }
-    }
-    // Decoded into a fresh Mat, not straight into images[k]: imdecode(buf, flags, &dst) leaves dst
-    // untouched (the previous frame's pixels) when no decoder accepts the bytes or the header is
-    // bad, and returns dst, so such a failure would go unnoticed.
-    cv::Mat decoded;
-    try {
-      decoded = cv::imdecode(buffer_, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception& e) {
-      throw InputError(where + "cannot decode image (expected a readable 8-bit grayscale image): " + e.what());
-    }
-    if (decoded.empty()) {
-      throw InputError(where + "cannot decode image: corrupt or not an image file (expected a readable "
-                               "8-bit grayscale image, e.g. PNG)");
-    }
-    if (decoded.depth() != CV_8U) {
-      throw InputError(where + "image is " + depth_name(decoded.depth()) + " with " +
-                       std::to_string(decoded.channels()) + " channel(s), expected 8-bit grayscale");
-    }
-    if (decoded.channels() != 1 && decoded.channels() != 3 && decoded.channels() != 4) {
-      throw InputError(where + "image has " + std::to_string(decoded.channels()) +
-                       " channels, expected 1 (8-bit grayscale)");
-    }
-    if (decoded.cols != cam.width_px || decoded.rows != cam.height_px) {
-      std::ostringstream os;
-      os << where << "image is " << decoded.cols << "x" << decoded.rows << " px, expected "
-         << cam.width_px << "x" << cam.height_px << " (the rig's " << cam.label << " resolution)";
-      throw InputError(os.str());
-    }
-    // Into the caller's Mat: copyTo / cvtColor reuse its buffer when size and type match.
-    if (decoded.channels() == 1) {
-      decoded.copyTo(images[k]);
-    } else {
-      if (!cam.warned_color) {
-        warnings_.push_back(where + "image has " + std::to_string(decoded.channels()) +
-                            " channels; converted to gray (further images of " + cam.label +
-                            " are converted without a warning)");
-        cam.warned_color = true;
-      }
-      cv::cvtColor(decoded, images[k], decoded.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+    if (converted_[k] == 0 || cam.warned_color) continue;
+    warnings_.push_back(files_[frame * n + k].string() + ": " + cam.label + ": image has " +
+                        std::to_string(converted_[k]) + " channels; converted to gray (further images of " +
+                        cam.label + " are converted without a warning)");
+    cam.warned_color = true;
+  }
+}
+
+int EurocFrames::decode(const std::filesystem::path& file, const CameraInfo& cam, std::vector<unsigned char>& buffer,
+                        cv::Mat& image) {
+  const std::string where = file.string() + ": " + cam.label + ": ";
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(where + "cannot open image file for reading");
+    in.seekg(0, std::ios::end);
+    const std::streamoff bytes = in.tellg();
+    in.seekg(0, std::ios::beg);
+    if (bytes <= 0) throw InputError(where + "image file is empty (expected an 8-bit grayscale image)");
+    buffer.resize(static_cast<std::size_t>(bytes));
+    if (!in.read(reinterpret_cast<char*>(buffer.data()), bytes)) {
+      throw InputError(where + "cannot read image file");
     }
   }
+  // Decoded into a fresh Mat, not straight into `image`: imdecode(buf, flags, &dst) leaves dst
+  // untouched (the previous frame's pixels) when no decoder accepts the bytes or the header is
+  // bad, and returns dst, so such a failure would go unnoticed.
+  cv::Mat decoded;
+  try {
+    decoded = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(where + "cannot decode image (expected a readable 8-bit grayscale image): " + e.what());
+  }
+  if (decoded.empty()) {
+    throw InputError(where + "cannot decode image: corrupt or not an image file (expected a readable "
+                             "8-bit grayscale image, e.g. PNG)");
+  }
+  if (decoded.depth() != CV_8U) {
+    throw InputError(where + "image is " + depth_name(decoded.depth()) + " with " +
+                     std::to_string(decoded.channels()) + " channel(s), expected 8-bit grayscale");
+  }
+  if (decoded.channels() != 1 && decoded.channels() != 3 && decoded.channels() != 4) {
+    throw InputError(where + "image has " + std::to_string(decoded.channels()) +
+                     " channels, expected 1 (8-bit grayscale)");
+  }
+  if (decoded.cols != cam.width_px || decoded.rows != cam.height_px) {
+    std::ostringstream os;
+    os << where << "image is " << decoded.cols << "x" << decoded.rows << " px, expected " << cam.width_px << "x"
+       << cam.height_px << " (the rig's " << cam.label << " resolution)";
+    throw InputError(os.str());
+  }
+  // Into the caller's Mat: copyTo / cvtColor reuse its buffer when size and type match.
+  if (decoded.channels() == 1) {
+    decoded.copyTo(image);
+    return 0;
+  }
+  cv::cvtColor(decoded, image, decoded.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+  return decoded.channels();
 }
 
 }  // namespace sb

@@ -120,7 +120,13 @@ class EurocFrames {
   std::vector<std::filesystem::path> files_;
   std::vector<std::size_t> unmatched_;
   std::vector<std::string> warnings_;
-  std::vector<unsigned char> buffer_;  // file bytes, reused across loads
+  // Reads and decodes one image into `image` (gray); the channel count when it was converted from
+  // colour, else 0. InputError naming the file and camera.
+  static int decode(const std::filesystem::path& file, const CameraInfo& cam, std::vector<unsigned char>& buffer,
+                    cv::Mat& image);
+  std::vector<std::vector<unsigned char>> buffers_;  // file bytes per camera, reused across loads
+  std::vector<std::string> errors_;                  // per camera, of the last load
+  std::vector<int> converted_;                       // per camera, of the last load
 };
 
 }  // namespace sb
