@@ -46,7 +46,7 @@ frontend:              # the image front-end; HOFA's keys unprefixed (detector: 
   pyramid_levels: 4                # integer [1, 8]: panorama pyramid levels (2x2 means)
   cell_px: 48                      # px, integer >= 8: one tracked point per cell of the panorama
   max_features: 300                # integer >= 1: points alive at most
-  max_failures: 10                 # integer >= 0: a point failing more frames is dropped (SVO: 10)
+  max_failures: 3                  # integer >= 0: a point failing more frames in a row is dropped (SVO: 10, which starves the budget here)
   max_elevation_deg: 70            # deg, (0, 90]: points beyond this latitude are not tracked (pole stretch)
   keyframe_min_tracked: 120        # integer >= 0: a keyframe when fewer points are observed
   keyframe_min_angle_deg: 5        # deg, > 0: ... or when their median viewing angle changed more than this since the last keyframe

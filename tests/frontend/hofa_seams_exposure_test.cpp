@@ -162,7 +162,7 @@ TEST(HofaExposure, ClaheKeepsTheErrorsWithin1Point2Times) {
               plain.truth->median_px, plain.truth->p95_px, clahe.truth->median_px, clahe.truth->p95_px,
               clahe.truth->observations, 100.0 * clahe.truth->converged_within_3_sigma);
   // Both patches of an alignment come from equalised images; the equalisation changes between
-  // frames only as the local histograms do, which the gain/offset absorbs (measured 1.05× median, 1.07× p95).
+  // frames only as the local histograms do, which the gain/offset absorbs (measured 1.01× median and p95).
   EXPECT_LT(clahe.truth->median_px, 1.2 * plain.truth->median_px);
   EXPECT_LT(clahe.truth->p95_px, 1.2 * plain.truth->p95_px);
   EXPECT_GE(clahe.truth->converged_within_3_sigma, 0.97);
@@ -178,14 +178,14 @@ TEST(HofaHazards, RepeatedTextureAndPerCameraExposureKeepTheDefaultBounds) {
               hofa.truth->median_px, hofa.truth->p95_px, hofa.truth->observations,
               100.0 * hofa.truth->converged_within_3_sigma, 100.0 * hofa.truth->converged_median_relative_error,
               klt.truth->median_px, klt.truth->p95_px, klt.truth->observations);
-  // The default sequence's track bounds (median < 0.3 px, p95 < 1 px; measured 0.142 and 0.815).
+  // The default sequence's track bounds (median < 0.3 px, p95 < 1 px; measured 0.139 and 0.720).
   EXPECT_LT(hofa.truth->median_px, 0.3);
   EXPECT_LT(hofa.truth->p95_px, 1.0);
-  // Look-alikes along the epipolar curve can cost the depth filter: measured 98.6 % within 3σ
-  // here (99.0 % in the room); 95 % is the bound for this harder scene.
+  // Look-alikes along the epipolar curve can cost the depth filter: measured 98.9 % within 3σ
+  // here (99.6 % in the room); 95 % is the bound for this harder scene.
   EXPECT_GE(hofa.truth->converged_within_3_sigma, 0.95);
   EXPECT_LT(hofa.truth->converged_median_relative_error, 0.02);
-  EXPECT_LE(hofa.truth->median_px, klt.truth->median_px);  // measured 0.142 vs 0.392
+  EXPECT_LE(hofa.truth->median_px, klt.truth->median_px);  // measured 0.139 vs 0.392
 }
 
 }  // namespace

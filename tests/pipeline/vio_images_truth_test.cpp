@@ -55,14 +55,14 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
   const ImageRun klt = run_images("klt", {"frontend.kind=klt"});
   ASSERT_EQ(hofa.result.run.frames.size(), 401u);
   EXPECT_TRUE(hofa.finite && klt.finite);
-  // The target is 2 cm; measured 2.6 cm (HOFA) and 3.2 cm (KLT), against 0.6 cm from the truth
-  // tracks: the front-end's observations are 30× fewer than the truth tracks' (about 130 per
+  // The target is 2 cm; measured 2.9 cm (HOFA) and 3.2 cm (KLT), against 0.7 cm from the truth
+  // tracks: the front-end's observations are 30× fewer than the truth tracks' (about 170 per
   // frame). 4 cm bounds what is reached today.
   EXPECT_LT(hofa.result.figures.ate_rmse_m, 0.04);
   EXPECT_LT(klt.result.figures.ate_rmse_m, 0.05);
   EXPECT_LT(hofa.result.figures.ate_rmse_m, klt.result.figures.ate_rmse_m);  // HOFA the more accurate
-  // Orientation NEES within a factor 2 of its 3 dof (measured 3.42); position is conservative
-  // (measured 0.45: the covariance grows during the static start, with no parallax), and never
+  // Orientation NEES within a factor 2 of its 3 dof (measured 3.47); position is conservative
+  // (measured 0.55: the covariance grows during the static start, with no parallax), and never
   // over-confident beyond a factor 2.
   EXPECT_GT(hofa.result.figures.mean_nees_orientation, 1.5);
   EXPECT_LT(hofa.result.figures.mean_nees_orientation, 6.0);
@@ -72,7 +72,7 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
 TEST(VioImagesTruth, FourCamerasBeatTheirFrontStereoPair) {
   const ImageRun four = run_images("hofa_four", {});
   const ImageRun pair = run_images("hofa_cams01", {}, {0, 1});
-  // Measured 2.6 cm against 19.7 cm: the pair sees about half the sphere and loses its points at
+  // Measured 2.9 cm against 7.8 cm: the pair sees about half the sphere and loses its points at
   // every turn.
   EXPECT_LT(four.result.figures.ate_rmse_m, 0.5 * pair.result.figures.ate_rmse_m);
   EXPECT_TRUE(pair.finite);

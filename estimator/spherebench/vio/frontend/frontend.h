@@ -77,7 +77,7 @@ struct HofaOptions {
   int pyramid_levels = 4;
   int cell_px = 48;                // one tracked point per cell of the panorama (pano px)
   int max_features = 300;          // alive points kept at most
-  int max_failures = 10;           // a point is dropped after more failed frames (SVO: 10)
+  int max_failures = 3;            // a point is dropped after more failed frames in a row (SVO: 10; see README)
   double max_elevation_deg = 70.0; // points beyond this latitude are not tracked (pole stretch)
   int keyframe_min_tracked = 120;  // a new keyframe when fewer points are observed …
   double keyframe_min_angle_deg = 5.0;  // … or their median viewing-angle change since the last keyframe exceeds this
