@@ -74,3 +74,7 @@ frontend:              # the image front-end; HOFA's keys unprefixed (detector: 
   klt_forward_backward_px: 0.5     # px, > 0: tracked back, a point must return this close to where it started
   klt_ransac_angle_deg: 0.25       # deg, (0, 90): essential-matrix RANSAC on bearings, inlier angle to the epipolar plane (0.65 px at 150 px/rad)
   klt_threads: 1                   # integer [0, 64]: workers over the cameras (0: one per camera); the output does not depend on it
+
+health:                # tracking-loss detection on images (spherebench vio)
+  min_observations: 10             # integer >= 0: tracking is lost when fewer points are observed ... (0: never)
+  lost_frames: 5                   # integer >= 1: ... in this many frames in a row; the front-end is then reset

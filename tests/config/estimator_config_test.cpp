@@ -318,7 +318,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"KltNegativeThreads", "frontend:\n  klt_threads: -1\n",
                 {"frontend.klt_threads", "expected an integer in [0, 64]", "'-1'"}},
         BadCase{"KltUnprefixedKey", "frontend:\n  window_px: 15\n",
-                {"frontend: unknown field 'window_px'", "klt_window_px"}}),
+                {"frontend: unknown field 'window_px'", "klt_window_px"}},
+        BadCase{"HealthZeroLostFrames", "health:\n  lost_frames: 0\n",
+                {"health.lost_frames", "expected an integer in [1, 1000000]", "'0'"}},
+        BadCase{"HealthNegativeObservations", "health:\n  min_observations: -2\n",
+                {"health.min_observations", "expected an integer in [0, 1000000]", "'-2'"}}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 TEST(EstimatorConfig, EskfKeysParseAndRoundTrip) {
@@ -364,6 +368,15 @@ TEST(EstimatorConfig, FrontendKindAndKltKeysParseAndRoundTrip) {
   EXPECT_NE(format_estimator_config(c).find("  kind: hofa\n"), std::string::npos);
   EXPECT_TRUE(throws_input_error_containing([] { resolve_estimator_config({}, {"frontend.kind=sift"}); },
                                             {"command line", "frontend.kind", "expected hofa or klt", "'sift'"}));
+}
+
+TEST(EstimatorConfig, HealthKeysParseAndRoundTrip) {
+  EstimatorConfig c = parse("health:\n  min_observations: 25\n  lost_frames: 3\n");
+  EXPECT_EQ(c.health.min_observations, 25);
+  EXPECT_EQ(c.health.lost_frames, 3);
+  apply_override(c, "health.lost_frames=8");
+  EXPECT_EQ(c.health.lost_frames, 8);
+  EXPECT_TRUE(parse(format_estimator_config(c)) == c);
 }
 
 TEST(EstimatorConfig, MissingFileNamesIt) {

@@ -7,11 +7,15 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "support/generated_sequence.h"
 #include "support/run_spherebench.h"
@@ -287,6 +291,47 @@ TEST_F(CliVio, RealEurocSliceRunsFromTheTruthWithItsMissingImagesCounted) {
   // estimate is the IMU's, measured 0.28 m of drift in 4.7 s; the 2 cm target needs cross-camera
   // observations in the filter or a stationary update, not there yet.
   EXPECT_LT(ate, 1.0);
+}
+
+TEST_F(CliVio, ImagesBlackForHalfASecondAreATrackingLossFromWhichTrackingResumes) {
+  // Frames 30–41 (1.5–2.05 s, moving) of every camera replaced by black images of the same size.
+  const fs::path copy = test::temp_path("seq_black");
+  fs::remove_all(copy);
+  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  for (int k = 0; k < 4; ++k) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(copy / "mav0" / ("cam" + std::to_string(k)) / "data")) {
+      files.push_back(e.path());
+    }
+    // In time order: the file names are timestamps in ns without leading zeros.
+    std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+      return std::stoll(a.stem().string()) < std::stoll(b.stem().string());
+    });
+    ASSERT_EQ(files.size(), 65u);
+    for (std::size_t f = 30; f <= 41; ++f) {
+      const cv::Mat image = cv::imread(files[f].string(), cv::IMREAD_UNCHANGED);
+      ASSERT_TRUE(cv::imwrite(files[f].string(), cv::Mat::zeros(image.size(), image.type())));
+    }
+  }
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = vio({copy.string(), "--quiet", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("tracking lost at t_ns"), std::string::npos) << r.err;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["frames"].as<int>(), 65);
+  ASSERT_EQ(y["tracking_loss"]["count"].as<int>(), 1);
+  const YAML::Node e = y["tracking_loss"]["events"][0];
+  // Lost at the fifth black frame (health.lost_frames 5), back at the first textured one.
+  EXPECT_EQ(e["t_ns"].as<long>(), 1'700'000'000);
+  EXPECT_EQ(e["recovered_t_ns"].as<long>(), 2'100'000'000);
+  EXPECT_NE(e["reason"].as<std::string>().find("fewer than 10 observations in 5 frames"), std::string::npos);
+  // The pose is carried by the IMU through the loss and corrected after it: never NaN, and the
+  // run stays near the clean run (measured ATE 1.4 cm, the clean run 1.5 cm).
+  const double ate = y["ate_rmse_m"].as<double>();
+  std::printf("[ figures ] 12 black frames: one tracking-loss event, ATE %.4f m\n", ate);
+  EXPECT_TRUE(std::isfinite(ate));
+  EXPECT_LT(ate, 0.03);
 }
 
 TEST_F(CliVio, TruthFeatureOptionsAreRefusedOnImages) {

@@ -248,14 +248,21 @@ void parse_frontend(const YamlNode& node, FrontendConfig& config) {
   parse_klt(node, config.klt);
 }
 
+void parse_health(const YamlNode& node, HealthConfig& c) {
+  if (!open_section(node, {"min_observations", "lost_frames"})) return;
+  if (node.has("min_observations")) c.min_observations = int_in(node.child("min_observations"), 0, 1'000'000);
+  if (node.has("lost_frames")) c.lost_frames = int_in(node.child("lost_frames"), 1, 1'000'000);
+}
+
 // Applies every key present in `root` over `c`.
 void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (!root.raw().IsDefined() || root.raw().IsNull()) return;  // empty document: all defaults
-  if (!open_section(root, {"panorama", "features", "eskf", "frontend"})) return;
+  if (!open_section(root, {"panorama", "features", "eskf", "frontend", "health"})) return;
   if (root.has("panorama")) parse_panorama(root.child("panorama"), c.panorama);
   if (root.has("features")) parse_features(root.child("features"), c.features);
   if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
   if (root.has("frontend")) parse_frontend(root.child("frontend"), c.frontend);
+  if (root.has("health")) parse_health(root.child("health"), c.health);
 }
 
 }  // namespace
@@ -280,7 +287,8 @@ bool operator==(const PanoramaConfig& a, const PanoramaConfig& b) {
 }
 
 bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
-  return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf && a.frontend == b.frontend;
+  return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf && a.frontend == b.frontend &&
+         a.health == b.health;
 }
 
 std::string_view to_string(FrontendKind kind) { return kind == FrontendKind::klt ? "klt" : "hofa"; }
@@ -380,6 +388,9 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  klt_forward_backward_px: " << fmt(k.forward_backward_px) << "\n"
      << "  klt_ransac_angle_deg: " << fmt(k.ransac_angle_deg) << "\n"
      << "  klt_threads: " << k.threads << "\n";
+  os << "health:\n"
+     << "  min_observations: " << config.health.min_observations << "\n"
+     << "  lost_frames: " << config.health.lost_frames << "\n";
   return os.str();
 }
 

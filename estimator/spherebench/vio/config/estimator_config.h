@@ -17,6 +17,7 @@
 //              klt_max_iterations, klt_epsilon, klt_max_features_per_camera, klt_grid_cells,
 //              klt_fast_threshold, klt_min_distance_px, klt_forward_backward_px,
 //              klt_ransac_angle_deg, klt_threads
+//   health:    min_observations, lost_frames (tracking-loss detection on images, HealthConfig)
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
@@ -78,11 +79,22 @@ struct FrontendConfig {
   friend bool operator==(const FrontendConfig&, const FrontendConfig&) = default;
 };
 
+// The health section: tracking is lost when the front-end observes fewer than min_observations
+// points in lost_frames frames in a row; the front-end is then reset (new points from the next
+// frame) while the filter carries on with the IMU, and the event is recorded.
+struct HealthConfig {
+  int min_observations = 10;  // ≥ 0 (0: never lost)
+  int lost_frames = 5;        // ≥ 1
+
+  friend bool operator==(const HealthConfig&, const HealthConfig&) = default;
+};
+
 struct EstimatorConfig {
   PanoramaConfig panorama;
   FeatureConfig features;
   EskfConfig eskf;
   FrontendConfig frontend;
+  HealthConfig health;
 
   // The tracker's options: the frontend section with the features section as its detector.
   frontend::HofaOptions hofa_options() const;

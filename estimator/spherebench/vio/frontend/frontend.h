@@ -136,6 +136,9 @@ class Frontend {
   virtual void process(TimeNs t_ns, const std::vector<cv::Mat>& images, const Transform& T_world_body,
                        FrontendOutput* out) = 0;
   virtual const FrontendCounters& counters() const = 0;
+  // Forgets every point (tracking was lost): the next frame starts afresh with new points and new
+  // ids; the counters are kept.
+  virtual void reset() = 0;
   // The points alive after the last frame, ascending id; reuses `out`'s storage.
   virtual void point_states(std::vector<PointState>* out) const = 0;
 };

@@ -343,6 +343,11 @@ void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
   counters_.observations += out->tracked;
 }
 
+void HofaTracker::reset() {
+  points_.clear();
+  last_keyframe_.reset();
+}
+
 bool HofaTracker::need_keyframe(const Transform& T_world_pano, int tracked) const {
   if (!last_keyframe_ || tracked < options_.keyframe_min_tracked) return true;
   // Median change of the observed points' viewing angles since the last keyframe.

@@ -46,6 +46,7 @@ class HofaTracker final : public Frontend {
   void process(TimeNs t_ns, const std::vector<cv::Mat>& images, const Transform& T_world_body,
                FrontendOutput* out) override;
   const FrontendCounters& counters() const override { return counters_; }
+  void reset() override;
   void point_states(std::vector<PointState>* out) const override;
 
   // The last panorama (8-bit) and the tracker's geometry, for overlays and truth checks.

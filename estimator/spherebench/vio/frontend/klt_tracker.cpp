@@ -198,6 +198,14 @@ void KltTracker::process_camera(int cam, const cv::Mat& image) {
   c.have_image = true;
 }
 
+void KltTracker::reset() {
+  for (const std::unique_ptr<CameraTracker>& c : cameras_) {
+    c->have_image = false;
+    c->uv.clear();
+    c->ids.clear();
+  }
+}
+
 void KltTracker::process(TimeNs /*t_ns*/, const std::vector<cv::Mat>& images, const Transform& /*T_world_body*/,
                          FrontendOutput* out) {
   *out = FrontendOutput{};

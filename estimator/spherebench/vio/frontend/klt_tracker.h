@@ -41,6 +41,7 @@ class KltTracker final : public Frontend {
   void process(TimeNs t_ns, const std::vector<cv::Mat>& images, const Transform& T_world_body,
                FrontendOutput* out) override;
   const FrontendCounters& counters() const override { return counters_; }
+  void reset() override;
   // No seeds: KLT tracks pixels only.
   void point_states(std::vector<PointState>* out) const override;
 

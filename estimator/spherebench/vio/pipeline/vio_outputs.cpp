@@ -170,6 +170,14 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     for (int k = 0; k < frontend::kRejectionCount; ++k) {
       y << "    " << frontend::to_string(static_cast<frontend::Rejection>(k)) << ": " << c.rejected[k] << "\n";
     }
+    const std::vector<TrackingLossEvent> none;
+    const std::vector<TrackingLossEvent>& events = inputs.tracking_loss ? *inputs.tracking_loss : none;
+    y << "tracking_loss:   # the health section's test; the front-end is reset at each event\n"
+      << "  count: " << events.size() << "\n  events:" << (events.empty() ? " []\n" : "\n");
+    for (const TrackingLossEvent& e : events) {
+      y << "    - {t_ns: " << e.t_ns << ", recovered_t_ns: " << e.recovered_t_ns << ", reason: \"" << e.reason
+        << "\"}\n";
+    }
   } else {
     y << "# spherebench vio --truth-features\n"
       << "sequence: " << inputs.sequence << "\n"

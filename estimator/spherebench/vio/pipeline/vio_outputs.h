@@ -52,6 +52,14 @@ struct VioRunFigures {
 // the error figures are NaN).
 VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult* evaluation);
 
+// Tracking lost (the health section of the configuration): when, why, and when the front-end
+// observed enough points again (0: not before the end).
+struct TrackingLossEvent {
+  TimeNs t_ns = 0;
+  TimeNs recovered_t_ns = 0;
+  std::string reason;
+};
+
 // What vio.yaml echoes about the run's inputs.
 struct VioRunInputs {
   std::string sequence;
@@ -62,6 +70,7 @@ struct VioRunInputs {
   std::string rig_source;
   std::string cameras;           // the labels of the cameras used, "cam0, cam1"
   long images_missing = 0;       // listed in a camK/data.csv without a file
+  const std::vector<TrackingLossEvent>* tracking_loss = nullptr;  // image mode
   double pixel_sigma_px = 1.0;  // the noise added to the tracks
   std::uint64_t seed = 1;
   InitMode init = InitMode::truth;

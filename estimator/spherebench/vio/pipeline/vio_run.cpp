@@ -176,6 +176,9 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   const std::unique_ptr<frontend::Frontend> tracker = make_frontend(rig, result.config);
   std::vector<cv::Mat> images;
   frontend::FrontendOutput out;
+  const HealthConfig& health = result.config.health;
+  int starved = 0;    // frames in a row with fewer than min_observations
+  bool lost = false;  // since the last event, until enough points are observed again
   const ObservationSource front_end = [&](std::size_t i, TimeNs t, const eskf::ImuState& predicted,
                                           std::vector<PixelObservation>* observations) {
     frames.load(frame_index[i], images);
@@ -185,6 +188,24 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
     tracker->process(t, images, T_world_body, &out);
     *observations = out.observations;
     result.stages.push_back(out.seconds);
+    // Health: too few observations for too long is a loss; the front-end starts afresh.
+    const int n = static_cast<int>(out.observations.size());
+    starved = n < health.min_observations ? starved + 1 : 0;
+    if (lost && n >= health.min_observations) {
+      result.tracking_loss.back().recovered_t_ns = t;
+      lost = false;
+    }
+    if (!lost && starved >= health.lost_frames) {
+      result.tracking_loss.push_back({t, 0,
+                                      "fewer than " + std::to_string(health.min_observations) +
+                                          " observations in " + std::to_string(health.lost_frames) +
+                                          " frames in a row"});
+      warnings << "spherebench vio: warning: tracking lost at t_ns " << t << " ("
+               << result.tracking_loss.back().reason << "); the front-end is reset\n";
+      tracker->reset();
+      lost = true;
+      starved = 0;
+    }
   };
   const FilterInputs inputs{rig, imu_noise, imu.rows, gt.rows, imu_file.string(), gt_file.string()};
   VioRunOptions run_options;
@@ -210,13 +231,15 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   echo.init = options.init;
   echo.imu_read = imu.report;
   echo.ground_truth_read = gt.report;
+  echo.tracking_loss = &result.tracking_loss;
   write_vio_yaml(options.output_dir / "vio.yaml", echo, result.config, result.run.stats, result.figures,
                  result.run.has_truth);
   warn_gaps(result.run.stats, warnings);
   summary << "vio: " << echo.frontend_kind << " front-end: " << result.frontend.keyframes << " keyframes, "
           << result.frontend.seeds_converged << " of " << result.frontend.seeds_created << " seeds converged, "
           << std::round(result.figures.mean_observations) << " observations per frame, "
-          << std::round(result.figures.source_median_ms * 100) / 100 << " ms/frame median\n"
+          << std::round(result.figures.source_median_ms * 100) / 100 << " ms/frame median, "
+          << result.tracking_loss.size() << " tracking-loss events\n"
           << format_vio_summary(result.run.stats, result.figures, result.run.has_truth) << "vio: wrote "
           << options.output_dir.string()
           << (result.run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "

@@ -79,6 +79,7 @@ struct ImageVioResult {
   VioRunFigures figures;
   frontend::FrontendCounters frontend;
   std::vector<frontend::StageSeconds> stages;  // per filter frame
+  std::vector<TrackingLossEvent> tracking_loss;
 };
 
 ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& progress, std::ostream& summary,
