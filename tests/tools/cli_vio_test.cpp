@@ -334,6 +334,23 @@ TEST_F(CliVio, ImagesBlackForHalfASecondAreATrackingLossFromWhichTrackingResumes
   EXPECT_LT(ate, 0.03);
 }
 
+TEST_F(CliVio, ImagesWithoutImuNameTheMissingFile) {
+  const fs::path copy = test::temp_path("seq_without_imu");
+  fs::remove_all(copy);
+  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  fs::remove_all(copy / "mav0" / "imu0");
+  const test::ProgramRun r = vio({copy.string(), "--quiet", "-o", test::temp_path("x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("imu0/data.csv: missing (vio needs the IMU)"), std::string::npos) << r.err;
+}
+
+TEST_F(CliVio, ImagesShowProgressWithRateAndEta) {
+  const test::ProgramRun r = vio({sequence().string(), "--max-frames", "40", "-o", test::temp_path("out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("vio: frame 40/40, "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" frames/s, ETA 0 s"), std::string::npos) << r.err;
+}
+
 TEST_F(CliVio, TruthFeatureOptionsAreRefusedOnImages) {
   // Checked before anything is read: any folder name will do.
   const std::string none = test::temp_path("no_sequence").string(), out = test::temp_path("x").string();

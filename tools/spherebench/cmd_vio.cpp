@@ -2,6 +2,8 @@
 // filter) or, with --truth-features, on a simulated sequence's truth tracks (the back-end test path).
 #include <opencv2/core/utility.hpp>
 
+#include <chrono>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -54,11 +56,17 @@ struct VioCommandOptions {
   bool quiet = false;
 };
 
-// "\rvio: frame N/M" every 20 frames and at the last.
+// "\rvio: frame N/M, F frames/s, ETA S s" every 20 frames and at the last.
 vio::VioProgress progress_line(std::ostream& out) {
-  return [&out](std::size_t done, std::size_t total) {
+  const auto start = std::chrono::steady_clock::now();
+  return [&out, start](std::size_t done, std::size_t total) {
     if (done % 20 != 0 && done != total) return;
-    out << "\rvio: frame " << done << "/" << total << std::flush;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = s > 0.0 ? static_cast<double>(done) / s : 0.0;
+    char line[128];
+    std::snprintf(line, sizeof line, "\rvio: frame %zu/%zu, %.1f frames/s, ETA %.0f s  ", done, total, rate,
+                  rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0);
+    out << line << std::flush;
     if (done == total) out << "\n";
   };
 }
