@@ -66,6 +66,7 @@ sb_add_library(vio
   spherebench/vio/pipeline/pano_outputs.cpp
   spherebench/vio/pipeline/pano_run.cpp
   spherebench/vio/pipeline/track_run.cpp
+  spherebench/vio/pipeline/tracking_health.cpp
   spherebench/vio/pipeline/truth_feature_run.cpp
   spherebench/vio/pipeline/vio_outputs.cpp
   spherebench/vio/pipeline/vio_run.cpp

@@ -105,6 +105,8 @@ sb_add_test(euroc_images_test LABEL io
   SOURCES io/euroc_images_test.cpp LIBS sb::core)
 sb_add_test(estimator_config_test LABEL io
   SOURCES config/estimator_config_test.cpp LIBS sb::vio)
+sb_add_test(tracking_health_test LABEL unit
+  SOURCES pipeline/tracking_health_test.cpp LIBS sb::vio)
 sb_add_test(cross_camera_matcher_test LABEL unit
   SOURCES triangulation/cross_camera_matcher_test.cpp LIBS sb::vio)
 sb_add_test(cli_pano_test LABEL cli

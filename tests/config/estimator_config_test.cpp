@@ -322,7 +322,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"HealthZeroLostFrames", "health:\n  lost_frames: 0\n",
                 {"health.lost_frames", "expected an integer in [1, 1000000]", "'0'"}},
         BadCase{"HealthNegativeObservations", "health:\n  min_observations: -2\n",
-                {"health.min_observations", "expected an integer in [0, 1000000]", "'-2'"}}),
+                {"health.min_observations", "expected an integer in [0, 1000000]", "'-2'"}},
+        BadCase{"HealthZeroRejectedFraction", "health:\n  max_rejected_fraction: 0\n",
+                {"health.max_rejected_fraction", "expected a fraction in (0, 1]", "'0'"}}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 TEST(EstimatorConfig, EskfKeysParseAndRoundTrip) {
@@ -371,9 +373,12 @@ TEST(EstimatorConfig, FrontendKindAndKltKeysParseAndRoundTrip) {
 }
 
 TEST(EstimatorConfig, HealthKeysParseAndRoundTrip) {
-  EstimatorConfig c = parse("health:\n  min_observations: 25\n  lost_frames: 3\n");
+  EstimatorConfig c =
+      parse("health:\n  min_observations: 25\n  lost_frames: 3\n  max_rejected_fraction: 0.7\n  min_tested: 8\n");
   EXPECT_EQ(c.health.min_observations, 25);
   EXPECT_EQ(c.health.lost_frames, 3);
+  EXPECT_EQ(c.health.max_rejected_fraction, 0.7);
+  EXPECT_EQ(c.health.min_tested, 8);
   apply_override(c, "health.lost_frames=8");
   EXPECT_EQ(c.health.lost_frames, 8);
   EXPECT_TRUE(parse(format_estimator_config(c)) == c);

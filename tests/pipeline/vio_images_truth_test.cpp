@@ -69,11 +69,12 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
   EXPECT_LT(hofa.result.figures.mean_nees_position, 6.0);
 }
 
-TEST(VioImagesTruth, FourCamerasBeatTheirFrontStereoPair) {
+TEST(VioImagesTruth, OnTheDefaultSeedFourCamerasBeatTheirFrontStereoPair) {
   const ImageRun four = run_images("hofa_four", {});
   const ImageRun pair = run_images("hofa_cams01", {}, {0, 1});
-  // Measured 2.9 cm against 7.8 cm: the pair sees about half the sphere and loses its points at
-  // every turn.
+  // Measured 2.9 cm against 7.8 cm on the shipped seed. Not a general result yet: over seeds 1–4
+  // of the same scenario the four cameras gave 2.9, 8.1, 6.5, 3.3 cm and the pair 7.8, 3.3, 4.7,
+  // 6.9 cm (means 5.2 and 5.7).
   EXPECT_LT(four.result.figures.ate_rmse_m, 0.5 * pair.result.figures.ate_rmse_m);
   EXPECT_TRUE(pair.finite);
 }

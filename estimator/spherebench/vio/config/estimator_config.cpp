@@ -249,9 +249,16 @@ void parse_frontend(const YamlNode& node, FrontendConfig& config) {
 }
 
 void parse_health(const YamlNode& node, HealthConfig& c) {
-  if (!open_section(node, {"min_observations", "lost_frames"})) return;
+  if (!open_section(node, {"min_observations", "lost_frames", "max_rejected_fraction", "min_tested"})) return;
   if (node.has("min_observations")) c.min_observations = int_in(node.child("min_observations"), 0, 1'000'000);
   if (node.has("lost_frames")) c.lost_frames = int_in(node.child("lost_frames"), 1, 1'000'000);
+  if (node.has("max_rejected_fraction")) {
+    const YamlNode n = node.child("max_rejected_fraction");
+    const double v = n.as_double();
+    if (!(v > 0.0 && v <= 1.0)) n.fail("expected a fraction in (0, 1], got " + shown(n));
+    c.max_rejected_fraction = v;
+  }
+  if (node.has("min_tested")) c.min_tested = int_in(node.child("min_tested"), 1, 1'000'000);
 }
 
 // Applies every key present in `root` over `c`.
@@ -390,7 +397,9 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  klt_threads: " << k.threads << "\n";
   os << "health:\n"
      << "  min_observations: " << config.health.min_observations << "\n"
-     << "  lost_frames: " << config.health.lost_frames << "\n";
+     << "  lost_frames: " << config.health.lost_frames << "\n"
+     << "  max_rejected_fraction: " << fmt(config.health.max_rejected_fraction) << "\n"
+     << "  min_tested: " << config.health.min_tested << "\n";
   return os.str();
 }
 

@@ -17,7 +17,8 @@
 //              klt_max_iterations, klt_epsilon, klt_max_features_per_camera, klt_grid_cells,
 //              klt_fast_threshold, klt_min_distance_px, klt_forward_backward_px,
 //              klt_ransac_angle_deg, klt_threads
-//   health:    min_observations, lost_frames (tracking-loss detection on images, HealthConfig)
+//   health:    min_observations, lost_frames, max_rejected_fraction, min_tested (tracking-loss
+//              detection on images, HealthConfig)
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
@@ -79,12 +80,16 @@ struct FrontendConfig {
   friend bool operator==(const FrontendConfig&, const FrontendConfig&) = default;
 };
 
-// The health section: tracking is lost when the front-end observes fewer than min_observations
-// points in lost_frames frames in a row; the front-end is then reset (new points from the next
-// frame) while the filter carries on with the IMU, and the event is recorded.
+// The health section: tracking is lost when, in lost_frames frames in a row, the front-end
+// observes fewer than min_observations points, or the filter's χ² gate rejects more than
+// max_rejected_fraction of the landmarks it tests (at least min_tested of them: the estimate and
+// the images disagree); the front-end is then reset (new points from the next frame) while the
+// filter carries on with the IMU, and the event is recorded.
 struct HealthConfig {
-  int min_observations = 10;  // ≥ 0 (0: never lost)
-  int lost_frames = 5;        // ≥ 1
+  int min_observations = 10;          // ≥ 0 (0: never lost this way)
+  int lost_frames = 5;                // ≥ 1
+  double max_rejected_fraction = 0.5; // (0, 1]; 1: never lost this way
+  int min_tested = 5;                 // ≥ 1
 
   friend bool operator==(const HealthConfig&, const HealthConfig&) = default;
 };

@@ -34,7 +34,8 @@ eskf::ImuState truth_state_at(const std::vector<GroundTruthState>& gt, TimeNs t,
 
 VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame_t_ns,
                         const ObservationSource& source, const eskf::EskfOptions& filter_options,
-                        const VioRunOptions& run_options, const VioProgress& progress) {
+                        const VioRunOptions& run_options, const VioProgress& progress,
+                        const FrameObserver& on_frame) {
   using clock = std::chrono::steady_clock;
   const std::string& gt_source = in.gt_source;
   const std::string& imu_source = in.imu_source;
@@ -100,6 +101,7 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     if (!out.has_truth) {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       r.nees_theta = r.nees_pos = r.nees_full = r.err_pos_m = r.err_theta_rad = nan;
+      if (on_frame) on_frame(i, r);
       out.frames.push_back(std::move(r));
       if (progress) progress(i + 1, frame_t_ns.size());
       continue;
@@ -115,6 +117,7 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     r.nees_full = e.dot(r.P.ldlt().solve(e));
     r.err_pos_m = e.segment<3>(eskf::kPos).norm();
     r.err_theta_rad = e.segment<3>(eskf::kTheta).norm();
+    if (on_frame) on_frame(i, r);
     out.frames.push_back(std::move(r));
     if (progress) progress(i + 1, frame_t_ns.size());
   }

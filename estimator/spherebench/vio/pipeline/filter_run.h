@@ -68,11 +68,15 @@ struct FilterInputs {
 using ObservationSource = std::function<void(std::size_t frame, TimeNs t_ns, const eskf::ImuState& predicted,
                                              std::vector<PixelObservation>* observations)>;
 
+// Called after each frame's update with its record (the health checks of the image mode).
+using FrameObserver = std::function<void(std::size_t frame, const VioFrameRecord& record)>;
+
 // Runs the filter over the frames at `frame_t_ns` (IMU clock, increasing); stops early when the
 // IMU ends before a frame. An empty ground truth is allowed with static initialisation (a real
 // recording without it): nothing is compared then.
 VioRunResult run_filter(const FilterInputs& inputs, const std::vector<TimeNs>& frame_t_ns,
                         const ObservationSource& source, const eskf::EskfOptions& filter_options,
-                        const VioRunOptions& run_options, const VioProgress& progress = {});
+                        const VioRunOptions& run_options, const VioProgress& progress = {},
+                        const FrameObserver& on_frame = {});
 
 }  // namespace sb::vio

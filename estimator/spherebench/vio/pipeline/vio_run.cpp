@@ -14,6 +14,7 @@
 #include "spherebench/eval/pose_covariance.h"
 #include "spherebench/eval/trajectory.h"
 #include "spherebench/vio/config/make_frontend.h"
+#include "spherebench/vio/pipeline/tracking_health.h"
 
 namespace sb::vio {
 namespace {
@@ -176,9 +177,12 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   const std::unique_ptr<frontend::Frontend> tracker = make_frontend(rig, result.config);
   std::vector<cv::Mat> images;
   frontend::FrontendOutput out;
-  const HealthConfig& health = result.config.health;
-  int starved = 0;    // frames in a row with fewer than min_observations
-  bool lost = false;  // since the last event, until enough points are observed again
+  TrackingHealth health(result.config.health);
+  const auto warn_and_reset = [&] {
+    warnings << "spherebench vio: warning: tracking lost at t_ns " << health.events().back().t_ns << " ("
+             << health.events().back().reason << "); the front-end is reset\n";
+    tracker->reset();
+  };
   const ObservationSource front_end = [&](std::size_t i, TimeNs t, const eskf::ImuState& predicted,
                                           std::vector<PixelObservation>* observations) {
     frames.load(frame_index[i], images);
@@ -188,29 +192,16 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
     tracker->process(t, images, T_world_body, &out);
     *observations = out.observations;
     result.stages.push_back(out.seconds);
-    // Health: too few observations for too long is a loss; the front-end starts afresh.
-    const int n = static_cast<int>(out.observations.size());
-    starved = n < health.min_observations ? starved + 1 : 0;
-    if (lost && n >= health.min_observations) {
-      result.tracking_loss.back().recovered_t_ns = t;
-      lost = false;
-    }
-    if (!lost && starved >= health.lost_frames) {
-      result.tracking_loss.push_back({t, 0,
-                                      "fewer than " + std::to_string(health.min_observations) +
-                                          " observations in " + std::to_string(health.lost_frames) +
-                                          " frames in a row"});
-      warnings << "spherebench vio: warning: tracking lost at t_ns " << t << " ("
-               << result.tracking_loss.back().reason << "); the front-end is reset\n";
-      tracker->reset();
-      lost = true;
-      starved = 0;
-    }
+    if (health.observe_frontend(t, static_cast<int>(out.observations.size()))) warn_and_reset();
+  };
+  const FrameObserver innovation = [&](std::size_t, const VioFrameRecord& r) {
+    if (health.observe_update(r.t_ns, r.result)) warn_and_reset();
   };
   const FilterInputs inputs{rig, imu_noise, imu.rows, gt.rows, imu_file.string(), gt_file.string()};
   VioRunOptions run_options;
   run_options.init = options.init;
-  result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress);
+  result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress, innovation);
+  result.tracking_loss = health.events();
   if (result.run.frames.empty()) throw InputError(dataset + ": no frame could be processed");
   result.frontend = tracker->counters();
 

@@ -1,0 +1,69 @@
+// Tracking-loss detection: what counts as a loss, that one loss is one event until tracking
+// resumes, and the innovation (χ² gate) criterion beside the observation count.
+#include <gtest/gtest.h>
+
+#include "spherebench/vio/pipeline/tracking_health.h"
+
+namespace sb::vio {
+namespace {
+
+constexpr TimeNs kPeriod = 50'000'000;
+
+eskf::FrameResult gate(int used, int rejected) {
+  eskf::FrameResult r;
+  r.landmarks_used = used;
+  r.landmarks_rejected_chi2 = rejected;
+  return r;
+}
+
+TEST(TrackingHealth, FewObservationsForLostFramesInARowAreOneEventUntilTrackingResumes) {
+  TrackingHealth h(HealthConfig{});  // fewer than 10 in 5 frames
+  const int counts[] = {200, 3, 0, 0, 0, 0, 0, 0, 0, 150, 140};
+  int lost_at = -1;
+  for (int f = 0; f < 11; ++f) {
+    if (h.observe_frontend(f * kPeriod, counts[f])) lost_at = f;
+  }
+  ASSERT_EQ(h.events().size(), 1u);  // frames 6–8 are still the same loss
+  EXPECT_EQ(lost_at, 5);             // the fifth starved frame
+  EXPECT_EQ(h.events()[0].t_ns, 5 * kPeriod);
+  EXPECT_EQ(h.events()[0].recovered_t_ns, 9 * kPeriod);
+  EXPECT_NE(h.events()[0].reason.find("fewer than 10 observations in 5 frames in a row"), std::string::npos);
+}
+
+TEST(TrackingHealth, AShortDropIsNoLoss) {
+  TrackingHealth h(HealthConfig{});
+  for (int f = 0; f < 20; ++f) h.observe_frontend(f * kPeriod, f % 5 == 4 ? 200 : 0);  // 4 starved, 1 good
+  EXPECT_TRUE(h.events().empty());
+}
+
+TEST(TrackingHealth, TheGateRejectingMostLandmarksInLostFramesInARowIsALoss) {
+  TrackingHealth h(HealthConfig{});  // more than 50 % of at least 5 tested, 5 frames
+  for (int f = 0; f < 4; ++f) EXPECT_FALSE(h.observe_update(f * kPeriod, gate(4, 6)));
+  EXPECT_FALSE(h.observe_update(4 * kPeriod, gate(5, 5)));  // exactly half: not more, the count restarts
+  for (int f = 5; f < 9; ++f) EXPECT_FALSE(h.observe_update(f * kPeriod, gate(2, 8)));
+  EXPECT_TRUE(h.observe_update(9 * kPeriod, gate(2, 8)));
+  ASSERT_EQ(h.events().size(), 1u);
+  EXPECT_EQ(h.events()[0].t_ns, 9 * kPeriod);
+  EXPECT_NE(h.events()[0].reason.find("chi-square gate rejected more than 50 %"), std::string::npos);
+}
+
+TEST(TrackingHealth, FramesTestingTooFewLandmarksDoNotCount) {
+  TrackingHealth h(HealthConfig{});
+  for (int f = 0; f < 20; ++f) h.observe_update(f * kPeriod, gate(0, 4));  // all rejected, but only 4 tested
+  EXPECT_TRUE(h.events().empty());
+}
+
+TEST(TrackingHealth, ZeroMinObservationsAndAFractionOfOneNeverLose) {
+  HealthConfig c;
+  c.min_observations = 0;
+  c.max_rejected_fraction = 1.0;
+  TrackingHealth h(c);
+  for (int f = 0; f < 20; ++f) {
+    h.observe_frontend(f * kPeriod, 0);
+    h.observe_update(f * kPeriod, gate(0, 50));
+  }
+  EXPECT_TRUE(h.events().empty());
+}
+
+}  // namespace
+}  // namespace sb::vio
