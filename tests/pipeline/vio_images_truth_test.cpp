@@ -72,9 +72,9 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
 TEST(VioImagesTruth, OnTheDefaultSeedFourCamerasBeatTheirFrontStereoPair) {
   const ImageRun four = run_images("hofa_four", {});
   const ImageRun pair = run_images("hofa_cams01", {}, {0, 1});
-  // Measured 2.9 cm against 7.8 cm on the shipped seed. Not a general result yet: over seeds 1–4
-  // of the same scenario the four cameras gave 2.9, 8.1, 6.5, 3.3 cm and the pair 7.8, 3.3, 4.7,
-  // 6.9 cm (means 5.2 and 5.7).
+  // Measured 2.9 cm against 7.8 cm on the shipped seed. Not a general result yet: over seeds 1–5
+  // of the same scenario the four cameras gave 2.9, 8.1, 6.5, 3.3, 2.7 cm and the pair 7.8, 3.3,
+  // 4.7, 6.9, 5.2 cm (means 4.7 and 5.6, per-seed ratios 0.37–2.4, median 0.51).
   EXPECT_LT(four.result.figures.ate_rmse_m, 0.5 * pair.result.figures.ate_rmse_m);
   EXPECT_TRUE(pair.finite);
 }
