@@ -270,6 +270,26 @@ TEST_F(CliVio, RealEurocSliceRefusesStaticInitNamingTheStillnessTest) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("accelerometer standard deviation over the first 1 s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the start is not static"), std::string::npos) << r.err;
+  // init auto runs the same stillness test, and says there is nothing else to start from.
+  const test::ProgramRun a = vio({euroc.string(), "--quiet", "--init", "auto", "-o", test::temp_path("y").string()});
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_NE(a.err.find("accelerometer standard deviation over the first 1 s is 1.12"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("init auto: the stillness test failed and there is no dynamic initialiser"),
+            std::string::npos)
+      << a.err;
+}
+
+TEST_F(CliVio, ImagesInitAutoChoosesStaticAtRestAndSaysWhy) {
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r =
+      vio({sequence().string(), "--quiet", "--init", "auto", "--max-frames", "30", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("vio: init auto: static: at rest over the first 1 s (201 IMU samples"), std::string::npos)
+      << r.out;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["init"].as<std::string>(), "auto");
+  EXPECT_NE(y["init_choice"].as<std::string>().find("accelerometer sd"), std::string::npos);
 }
 
 TEST_F(CliVio, RealEurocSliceRunsFromTheTruthWithItsMissingImagesCounted) {
@@ -390,7 +410,7 @@ TEST_F(CliVio, BadFlagValuesAreErrors) {
   EXPECT_NE(r.err.find("--pixel-sigma"), std::string::npos) << r.err;
   r = vio({no_sequence, "--truth-features", "--init", "moving", "-o", out});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--init: expected truth or static"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--init: expected truth, static or auto"), std::string::npos) << r.err;
   r = vio({no_sequence, "--truth-features", "--set", "eskf.policy=sometimes", "-o", out});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("eskf.policy"), std::string::npos) << r.err;

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 
 namespace sb::vio {
 
@@ -53,11 +54,24 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     eskf::Vec15 sd;
     sd << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-3, 1e-3, 1e-3;
     filter.initialize(truth_state_at(in.ground_truth, t0, gt_source), sd.array().square().matrix().asDiagonal());
+    out.init_choice = "truth: the ground truth at the first frame";
   } else {
     eskf::StaticInitOptions o = run_options.static_init;
     o.gravity_mps2 = -filter_options.propagation.gravity_world.z();
-    const eskf::StaticInitResult init = eskf::static_initialize(imu, t0, in.imu_noise, o, imu_source);
+    eskf::StaticInitResult init;
+    try {
+      init = eskf::static_initialize(imu, t0, in.imu_noise, o, imu_source);
+    } catch (const InputError& e) {
+      if (run_options.init != InitMode::auto_select) throw;
+      throw InputError(std::string(e.what()) + " [init auto: the stillness test failed and there is no dynamic "
+                       "initialiser yet; use --init truth where the dataset has ground truth]");
+    }
     filter.initialize(init.state, init.P0);
+    out.init_choice = std::string(run_options.init == InitMode::auto_select ? "auto: " : "") +
+                      "static: at rest over the first " + format_shortest(o.window_s) + " s (" +
+                      std::to_string(init.samples) + " IMU samples, accelerometer sd " +
+                      format_shortest(init.accel_std_mps2) + " m/s^2, gyroscope sd " +
+                      format_shortest(init.gyro_std_radps) + " rad/s)";
     // Truth → filter world: the yaw and translation of the first pose (the gauge).
     if (out.has_truth) {
       const eskf::ImuState g0 = truth_state_at(in.ground_truth, t0, gt_source);

@@ -22,7 +22,9 @@
 
 namespace sb::vio {
 
-enum class InitMode { truth, static_start };
+// auto_select: the static initialisation when the IMU's stillness test passes over the first
+// second; otherwise an InputError giving the test's figures (there is no dynamic initialiser yet).
+enum class InitMode { truth, static_start, auto_select };
 
 struct VioRunOptions {
   InitMode init = InitMode::truth;
@@ -47,6 +49,7 @@ struct VioRunResult {
   eskf::EskfStats stats;
   Transform T_filter_truth = Transform::Identity();  // truth world → filter world (identity for truth init)
   bool has_truth = true;  // false without ground truth: the records' truth, NEES and errors are NaN
+  std::string init_choice;  // how the filter started and why (the stillness figures for static)
 };
 
 // The ground-truth state at any t inside the ground truth (linear, slerp); InputError outside.

@@ -49,12 +49,15 @@ eval::StampedPose stamped(TimeNs t_ns, const eskf::ImuState& state) {
 
 }  // namespace
 
-std::string_view to_string(InitMode mode) { return mode == InitMode::truth ? "truth" : "static"; }
+std::string_view to_string(InitMode mode) {
+  return mode == InitMode::truth ? "truth" : mode == InitMode::static_start ? "static" : "auto";
+}
 
 InitMode parse_init_mode(std::string_view text) {
   if (text == "truth") return InitMode::truth;
   if (text == "static") return InitMode::static_start;
-  throw InputError("expected truth or static, got '" + std::string(text) + "'");
+  if (text == "auto") return InitMode::auto_select;
+  throw InputError("expected truth, static or auto, got '" + std::string(text) + "'");
 }
 
 std::vector<eval::StampedPose> estimated_poses(const VioRunResult& run) {
@@ -159,7 +162,7 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     const frontend::FrontendCounters& c = *inputs.frontend;
     y << "# spherebench vio (images)\n"
       << "dataset: " << inputs.sequence << "\nrig: " << inputs.rig_source << "\ncameras: [" << inputs.cameras
-      << "]\ninit: " << to_string(inputs.init)
+      << "]\ninit: " << to_string(inputs.init) << "\ninit_choice: \"" << inputs.init_choice << "\""
       << "\nframes: " << f.frames << "\nimages_missing: " << inputs.images_missing
       << "\nmean_observations_per_frame: " << shortest(f.mean_observations) << "\n"
       << "frontend:\n  kind: " << inputs.frontend_kind << "\n  keyframes: " << c.keyframes

@@ -26,9 +26,9 @@
 
 namespace sb::vio {
 
-// The initialisation names used on the command line and in vio.yaml: "truth" and "static".
+// The initialisation names used on the command line and in vio.yaml: "truth", "static" and "auto".
 std::string_view to_string(InitMode mode);
-// InputError "expected truth or static, got '<text>'" for anything else.
+// InputError "expected truth, static or auto, got '<text>'" for anything else.
 InitMode parse_init_mode(std::string_view text);
 
 // The run's estimate and the truth (both in the filter's world) as the evaluation reads them.
@@ -74,6 +74,7 @@ struct VioRunInputs {
   double pixel_sigma_px = 1.0;  // the noise added to the tracks
   std::uint64_t seed = 1;
   InitMode init = InitMode::truth;
+  std::string init_choice;  // VioRunResult::init_choice
   long observations_in_tracks = 0;
   long observations_dropped_outside_image = 0;
   ReadReport imu_read;           // rows mav0/imu0/data.csv's reader skipped

@@ -220,13 +220,15 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   for (const RigCamera& c : rig.cameras) echo.cameras += (echo.cameras.empty() ? "" : ", ") + c.label;
   echo.images_missing = missing;
   echo.init = options.init;
+  echo.init_choice = result.run.init_choice;
   echo.imu_read = imu.report;
   echo.ground_truth_read = gt.report;
   echo.tracking_loss = &result.tracking_loss;
   write_vio_yaml(options.output_dir / "vio.yaml", echo, result.config, result.run.stats, result.figures,
                  result.run.has_truth);
   warn_gaps(result.run.stats, warnings);
-  summary << "vio: " << echo.frontend_kind << " front-end: " << result.frontend.keyframes << " keyframes, "
+  summary << "vio: init " << result.run.init_choice << "\n"
+          << "vio: " << echo.frontend_kind << " front-end: " << result.frontend.keyframes << " keyframes, "
           << result.frontend.seeds_converged << " of " << result.frontend.seeds_created << " seeds converged, "
           << std::round(result.figures.mean_observations) << " observations per frame, "
           << std::round(result.figures.source_median_ms * 100) / 100 << " ms/frame median, "
