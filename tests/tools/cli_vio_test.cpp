@@ -42,6 +42,13 @@ class CliVio : public ::testing::Test {
         "cli_vio", test::edited_scenario("seeker_omni4_room.yaml", {{"duration_s", "2.0"}, {"static_start_s", "1.2"}}));
     return dir;
   }
+  // A fresh copy of the sequence in this test's temporary folder, to edit.
+  static fs::path sequence_copy(const std::string& name) {
+    const fs::path copy = test::temp_path(name);
+    fs::remove_all(copy);
+    fs::copy(sequence(), copy, fs::copy_options::recursive);
+    return copy;
+  }
 };
 
 TEST_F(CliVio, HelpDescribesTheOutputs) {
@@ -221,9 +228,7 @@ TEST_F(CliVio, ImagesGiveTheSameBytesOnOneAndTwoThreads) {
 }
 
 TEST_F(CliVio, ImagesWithoutGroundTruthWriteTheEstimateWithoutErrors) {
-  const fs::path copy = test::temp_path("seq_without_truth");
-  fs::remove_all(copy);
-  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  const fs::path copy = sequence_copy("seq_without_truth");
   fs::remove_all(copy / "mav0" / "state_groundtruth_estimate0");
   const fs::path out = test::temp_path("out");
   fs::remove_all(out);
@@ -315,9 +320,7 @@ TEST_F(CliVio, RealEurocSliceRunsFromTheTruthWithItsMissingImagesCounted) {
 
 TEST_F(CliVio, ImagesBlackForHalfASecondAreATrackingLossFromWhichTrackingResumes) {
   // Frames 30–41 (1.5–2.05 s, moving) of every camera replaced by black images of the same size.
-  const fs::path copy = test::temp_path("seq_black");
-  fs::remove_all(copy);
-  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  const fs::path copy = sequence_copy("seq_black");
   for (int k = 0; k < 4; ++k) {
     std::vector<fs::path> files;
     for (const auto& e : fs::directory_iterator(copy / "mav0" / ("cam" + std::to_string(k)) / "data")) {
@@ -355,9 +358,7 @@ TEST_F(CliVio, ImagesBlackForHalfASecondAreATrackingLossFromWhichTrackingResumes
 }
 
 TEST_F(CliVio, ImagesWithoutImuNameTheMissingFile) {
-  const fs::path copy = test::temp_path("seq_without_imu");
-  fs::remove_all(copy);
-  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  const fs::path copy = sequence_copy("seq_without_imu");
   fs::remove_all(copy / "mav0" / "imu0");
   const test::ProgramRun r = vio({copy.string(), "--quiet", "-o", test::temp_path("x").string()});
   EXPECT_EQ(r.exit_code, 2);
@@ -386,10 +387,7 @@ TEST_F(CliVio, TruthFeatureOptionsAreRefusedOnImages) {
 }
 
 TEST_F(CliVio, MissingTracksNameTheFile) {
-  const fs::path copy = test::temp_path("seq_without_tracks");
-  fs::remove_all(copy);
-  fs::create_directories(copy);
-  fs::copy(sequence(), copy, fs::copy_options::recursive);
+  const fs::path copy = sequence_copy("seq_without_tracks");
   fs::remove(copy / "mav0" / "cam2" / "tracks.csv");
   const test::ProgramRun r = vio({copy.string(), "--truth-features", "-o", test::temp_path("x").string()});
   EXPECT_EQ(r.exit_code, 2);
