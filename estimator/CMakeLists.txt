@@ -48,6 +48,7 @@ sb_add_library(vio
   spherebench/vio/eskf/joint_update.cpp
   spherebench/vio/eskf/schur_update.cpp
   spherebench/vio/eskf/static_init.cpp
+  spherebench/vio/eskf/zero_velocity.cpp
   spherebench/vio/frontend/depth_filter.cpp
   spherebench/vio/frontend/essential_ransac.cpp
   spherebench/vio/frontend/frontend.cpp

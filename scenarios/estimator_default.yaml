@@ -57,6 +57,7 @@ frontend:              # the image front-end; HOFA's keys unprefixed (detector: 
   max_mean_sq_diff: 400            # grey^2, > 0: best ZMSSD per pixel accepted along the curve
   pixel_error: 1                   # panorama px, > 0: angular error of a seed measurement (its tau)
   clahe: false                     # true | false: CLAHE on each camera image before stitching
+  range_filter: true               # true | false: HOFA's adaptive inverse-depth range narrows the cross-camera search (false: the whole depth domain, the ablation)
   align_max_iterations: 10         # integer [1, 100]: patch alignment iterations per level (SVO: 10)
   align_converged_step_px: 0.03    # px, > 0: converged when a step is below this (SVO: 0.03)
   align_max_shift_px: 16           # px, > 0: farther from the prediction is rejected (SVO: 16)
@@ -80,3 +81,17 @@ health:                # tracking-loss detection on images (spherebench vio)
   lost_frames: 5                   # integer >= 1: ... in this many frames in a row; the front-end is then reset
   max_rejected_fraction: 0.5       # (0, 1]: ... or when the chi-square gate rejects more of the landmarks it tests (1: never) ...
   min_tested: 5                    # integer >= 1: ... counting frames that test at least this many landmarks
+
+init:                  # the static initialisation (spherebench vio --init static|auto)
+  window_s: 1                      # s, > 0: the first window of IMU data, at rest
+  block_s: 0.1                     # s, (0, window_s/4]: the stillness test compares the means of blocks this long (vibration averages out inside)
+  max_accel_std_mps2: 0.2          # m/s^2, > 0: limit on the spread of the block means (EuRoC V1_01 on the ground, motors on: 0.10; taking off: 1.1)
+  max_gyro_std_radps: 0.02         # rad/s, > 0: limit on the spread of the gyro's block means (EuRoC at rest 0.006; taking off 0.08)
+  accel_bias_prior_mps2: 0.05      # m/s^2, > 0: sigma of the unknown accelerometer bias (it tilts the gravity estimate)
+
+zupt:                  # the zero-velocity update when the images stand still
+  enabled: true                    # true | false
+  span_s: 0.25                     # s, > 0: each frame is compared with the newest frame at least this much older
+  max_disparity_deg: 0.05          # deg, > 0: still when the median bearing change of the common features is below (EuRoC at rest: 0.003-0.1)
+  min_features: 10                 # integer >= 1: common features needed to decide
+  sigma_mps: 0.01                  # m/s, > 0: the pseudo-measurement's sigma per axis (the simulated start's speed when first judged moving: 0.017)

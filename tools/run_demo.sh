@@ -6,8 +6,9 @@
 # the panorama and cross-camera triangulation (build/demo_pano/); with the real EuRoC slice in
 # ../shared a real frame does too. Then the estimator (the Sphere-VIO ESKF) runs on the sequence's
 # truth landmark tracks with 1 px noise (spherebench vio --truth-features, build/demo_vio/), and
-# on the sequence's images through the HOFA front-end (spherebench vio, build/demo_vio_images/);
-# each prints its errors against truth.
+# on the sequence's images through the HOFA front-end (spherebench vio, build/demo_vio_images/),
+# and, with ../shared there, on the real EuRoC slice's images (build/demo_vio_euroc/); each prints
+# its errors against truth.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 # The main job needs the program alone: tests and benchmarks are built by the test command.
@@ -47,3 +48,11 @@ echo
 echo "[demo] the whole estimator on the sequence's images (HOFA front-end + ESKF), against ground truth:"
 "$SB" vio "$SB_BUILD/demo_sequence" -o "$SB_BUILD/demo_vio_images" --quiet
 echo "[demo] see $SB_BUILD/demo_vio_images/vio.yaml, timing.csv and eval/*.png"
+
+if [ -d "$EUROC" ]; then
+  echo
+  echo "[demo] the whole estimator on the real EuRoC V1_01 slice (4.7 s on the ground, motors running;"
+  echo "       four cam1 images are listed but missing, and are counted):"
+  "$SB" vio "$EUROC" -o "$SB_BUILD/demo_vio_euroc" --quiet
+  echo "[demo] see $SB_BUILD/demo_vio_euroc/vio.yaml, zero_velocity.csv and eval/*.png"
+fi

@@ -324,7 +324,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"HealthNegativeObservations", "health:\n  min_observations: -2\n",
                 {"health.min_observations", "expected an integer in [0, 1000000]", "'-2'"}},
         BadCase{"HealthZeroRejectedFraction", "health:\n  max_rejected_fraction: 0\n",
-                {"health.max_rejected_fraction", "expected a fraction in (0, 1]", "'0'"}}),
+                {"health.max_rejected_fraction", "expected a fraction in (0, 1]", "'0'"}},
+        BadCase{"InitBlockLongerThanAQuarterWindow", "init:\n  block_s: 0.5\n",
+                {"init", "block_s 0.5 must be at most a quarter of window_s 1"}},
+        BadCase{"InitNegativeAccelLimit", "init:\n  max_accel_std_mps2: -0.2\n",
+                {"init.max_accel_std_mps2", "> 0", "'-0.2'"}},
+        BadCase{"ZuptZeroSigma", "zupt:\n  sigma_mps: 0\n", {"zupt.sigma_mps", "> 0", "'0'"}},
+        BadCase{"ZuptNotABoolean", "zupt:\n  enabled: maybe\n", {"zupt.enabled", "'maybe'"}},
+        BadCase{"ZuptUnknownKey", "zupt:\n  max_disparity_px: 0.5\n", {"zupt: unknown field 'max_disparity_px'"}}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) { return std::string(param_info.param.name); });
 
 TEST(EstimatorConfig, EskfKeysParseAndRoundTrip) {
@@ -381,6 +388,26 @@ TEST(EstimatorConfig, HealthKeysParseAndRoundTrip) {
   EXPECT_EQ(c.health.min_tested, 8);
   apply_override(c, "health.lost_frames=8");
   EXPECT_EQ(c.health.lost_frames, 8);
+  EXPECT_TRUE(parse(format_estimator_config(c)) == c);
+}
+
+TEST(EstimatorConfig, InitAndZuptKeysParseAndRoundTrip) {
+  EstimatorConfig c = parse(
+      "init:\n  window_s: 2\n  block_s: 0.25\n  max_accel_std_mps2: 0.4\n  max_gyro_std_radps: 0.05\n"
+      "  accel_bias_prior_mps2: 0.1\nzupt:\n  enabled: false\n  span_s: 0.5\n  max_disparity_deg: 0.1\n"
+      "  min_features: 20\n  sigma_mps: 0.02\n");
+  EXPECT_EQ(c.init.window_s, 2.0);
+  EXPECT_EQ(c.init.block_s, 0.25);
+  EXPECT_EQ(c.init.max_accel_std_mps2, 0.4);
+  EXPECT_EQ(c.init.max_gyro_std_radps, 0.05);
+  EXPECT_EQ(c.init.accel_bias_prior_mps2, 0.1);
+  EXPECT_FALSE(c.zupt.enabled);
+  EXPECT_EQ(c.zupt.span_s, 0.5);
+  EXPECT_EQ(c.zupt.max_disparity_deg, 0.1);
+  EXPECT_EQ(c.zupt.min_features, 20);
+  EXPECT_EQ(c.zupt.sigma_mps, 0.02);
+  apply_override(c, "zupt.enabled=true");
+  EXPECT_TRUE(c.zupt.enabled);
   EXPECT_TRUE(parse(format_estimator_config(c)) == c);
 }
 

@@ -266,19 +266,61 @@ TEST_F(CliVio, ImagesOnACameraSubsetRunTheRigAsAStereoPair) {
   EXPECT_NE(bad.err.find("has 4 camera folders"), std::string::npos) << bad.err;
 }
 
-// The real EuRoC V1_01 slice (../shared): 4.7 s nearly at rest with the motors' vibration, four
-// cam1 images listed but missing.
-TEST_F(CliVio, RealEurocSliceRefusesStaticInitNamingTheStillnessTest) {
+// The real EuRoC V1_01 slice (../shared): 4.7 s on the ground with the motors running (the ground
+// truth moves 2 mm), four cam1 images listed but missing. The IMU shakes (raw accelerometer sd
+// 1.12 m/s²) but its 0.1 s means stand still, so the default static initialisation takes it; with
+// no parallax nothing triangulates, and the images hold the estimate through the zero-velocity
+// update instead.
+TEST_F(CliVio, RealEurocSliceStartsAtRestDespiteMotorVibrationAndHoldsWithinCentimetres) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
   const fs::path euroc = test::shared_dir() / "data" / "euroc_v101_micro";
-  const test::ProgramRun r = vio({euroc.string(), "--quiet", "-o", test::temp_path("x").string()});
+  const fs::path out = test::temp_path("out");
+  fs::remove_all(out);
+  const test::ProgramRun r = vio({euroc.string(), "--quiet", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("vio: init static: at rest over the first 1 s (201 IMU samples"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("raw sd 1.12 m/s^2"), std::string::npos) << r.out;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["images_missing"].as<int>(), 4);
+  EXPECT_EQ(y["frames"].as<int>(), 95);
+  EXPECT_EQ(y["tracking_loss"]["count"].as<int>(), 0);
+  const double ate = y["ate_rmse_m"].as<double>();
+  const int zupts = y["stats"]["zero_velocity_updates"].as<int>();
+  // Without the zero-velocity update the same run drifts on the IMU alone.
+  const fs::path off = test::temp_path("off");
+  ASSERT_EQ(vio({euroc.string(), "--quiet", "--set", "zupt.enabled=false", "-o", off.string()}).exit_code, 0);
+  const double ate_off = YAML::LoadFile((off / "vio.yaml").string())["ate_rmse_m"].as<double>();
+  std::printf("[ figures ] EuRoC V1_01 slice from images, init static: ATE %.4f m with %d zero-velocity updates in "
+              "95 frames, %.4f m without them\n",
+              ate, zupts, ate_off);
+  // The target: 2 cm (measured 0.34 cm). The update fires in 70 of the 90 frames that have a frame
+  // 0.25 s back (median bearing change 0.003–0.1° at rest, limit 0.05°); without it the IMU drifts
+  // (measured 9.4 cm).
+  EXPECT_LT(ate, 0.02);
+  EXPECT_GT(zupts, 45);
+  EXPECT_GT(ate_off, 3.0 * ate);
+}
+
+// The test sequence with its IMU cut to start 1.8 s in, 0.6 s into the motion.
+TEST_F(CliVio, MovingStartIsRefusedByStaticAndAutoNamingTheStillnessTest) {
+  const fs::path copy = sequence_copy("moving");
+  const fs::path imu = copy / "mav0" / "imu0" / "data.csv";
+  std::ifstream in(imu);
+  std::string kept, line;
+  const long long cut_ns = 1'800'000'000;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || std::stoll(line.substr(0, line.find(','))) >= cut_ns) kept += line + "\n";
+  }
+  in.close();
+  std::ofstream(imu) << kept;
+  const test::ProgramRun r = vio({copy.string(), "--quiet", "--init", "static", "-o", test::temp_path("x").string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("accelerometer standard deviation over the first 1 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("imu0/data.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("standard deviation of the 0.1 s means over the first 1 s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the start is not static"), std::string::npos) << r.err;
   // init auto runs the same stillness test, and says there is nothing else to start from.
-  const test::ProgramRun a = vio({euroc.string(), "--quiet", "--init", "auto", "-o", test::temp_path("y").string()});
+  const test::ProgramRun a = vio({copy.string(), "--quiet", "--init", "auto", "-o", test::temp_path("y").string()});
   EXPECT_EQ(a.exit_code, 2);
-  EXPECT_NE(a.err.find("accelerometer standard deviation over the first 1 s is 1.12"), std::string::npos) << a.err;
   EXPECT_NE(a.err.find("init auto: the stillness test failed and there is no dynamic initialiser"),
             std::string::npos)
       << a.err;
@@ -294,7 +336,7 @@ TEST_F(CliVio, ImagesInitAutoChoosesStaticAtRestAndSaysWhy) {
       << r.out;
   const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
   EXPECT_EQ(y["init"].as<std::string>(), "auto");
-  EXPECT_NE(y["init_choice"].as<std::string>().find("accelerometer sd"), std::string::npos);
+  EXPECT_NE(y["init_choice"].as<std::string>().find("s means spread by"), std::string::npos);
 }
 
 TEST_F(CliVio, RealEurocSliceRunsFromTheTruthWithItsMissingImagesCounted) {
@@ -309,13 +351,11 @@ TEST_F(CliVio, RealEurocSliceRunsFromTheTruthWithItsMissingImagesCounted) {
   EXPECT_EQ(y["images_missing"].as<int>(), 4);
   EXPECT_EQ(y["frames"].as<int>(), 95);  // the frames both cameras have
   const double ate = y["ate_rmse_m"].as<double>();
-  std::printf("[ figures ] EuRoC V1_01 slice from images, init truth: ATE %.4f m, %d updates, %.0f observations "
-              "per frame\n",
-              ate, y["stats"]["updates"].as<int>(), y["mean_observations_per_frame"].as<double>());
-  // Nearly at rest the landmarks have almost no parallax (measured 5 updates in 95 frames): the
-  // estimate is the IMU's, measured 0.28 m of drift in 4.7 s; the 2 cm target needs cross-camera
-  // observations in the filter or a stationary update, not there yet.
-  EXPECT_LT(ate, 1.0);
+  std::printf("[ figures ] EuRoC V1_01 slice from images, init truth: ATE %.4f m, %d zero-velocity updates, %.0f "
+              "observations per frame\n",
+              ate, y["stats"]["zero_velocity_updates"].as<int>(), y["mean_observations_per_frame"].as<double>());
+  // The target, 2 cm (measured 0.33 cm, held by the zero-velocity update as with init static).
+  EXPECT_LT(ate, 0.02);
 }
 
 TEST_F(CliVio, ImagesBlackForHalfASecondAreATrackingLossFromWhichTrackingResumes) {

@@ -35,7 +35,7 @@ struct Run {
   std::vector<FeatureMatch> matches;
 };
 
-std::unique_ptr<Run> run(const std::string& preset) {
+std::unique_ptr<Run> run(const std::string& preset, bool range_filter = true) {
   auto r = std::make_unique<Run>();
   r->rig = load_kalibr_camchain(rig_preset_camchain(test::rigs_dir(), preset));
   PanoramaSpec spec;
@@ -52,7 +52,9 @@ std::unique_ptr<Run> run(const std::string& preset) {
   stitcher.stitch(r->images, pano);
   detect_pano_features(pano, stitcher.mask(), stitcher.source_camera(), *r->uspm, r->rig, FeatureOptions{},
                        &r->features);
-  r->matcher = std::make_unique<CrossCameraMatcher>(r->rig, *r->uspm);
+  MatcherOptions mo;
+  mo.range_filter = range_filter;
+  r->matcher = std::make_unique<CrossCameraMatcher>(r->rig, *r->uspm, mo);
   r->matcher->set_images(r->images);
   r->matcher->match(r->features, &r->tri, &r->matches);
   return r;
@@ -101,6 +103,34 @@ TEST(CrossCameraMatcher, FisheyeRingDepthsAgreeWithTheSphereThroughCylindricalRe
   // 210° lenses facing away from each other overlap at the sides.
   EXPECT_EQ(r->matcher->rectified_pairs().size(), 6u);
   check_against_truth(*r, "seeker_omni4", false);
+}
+
+// HOFA's range is a necessary condition (the true point must lie in camera j's field of view), so
+// switching it off (the ablation) must not find true correspondences the range would exclude: it
+// only searches more. Both agree with the sphere, and the range keeps every correct depth.
+TEST(CrossCameraMatcher, TheRangeFilterNeverExcludesACorrectDepth) {
+  const auto on = run("seeker_omni4", true);
+  const auto off = run("seeker_omni4", false);
+  check_against_truth(*on, "range on", false);
+  check_against_truth(*off, "range off", false);
+  // The features triangulated within 3σ of the truth without the range, by feature index: each is
+  // triangulated with it too (the same reference ray; at most its matches differ).
+  std::vector<char> good_on(on->features.features.size(), 0);
+  for (const TriangulatedFeature& t : on->tri) {
+    if (t.result.ok()) good_on[static_cast<std::size_t>(t.feature)] = 1;
+  }
+  int good_off = 0, missed = 0;
+  for (const TriangulatedFeature& t : off->tri) {
+    if (!t.result.ok() || std::abs(t.result.inverse_depth - 1.0 / true_depth(*off, t)) > 3.0 * t.result.inverse_depth_sigma) {
+      continue;
+    }
+    ++good_off;
+    missed += !good_on[static_cast<std::size_t>(t.feature)];
+  }
+  std::printf("[ figures  ] range off: %d correct depths, %d of them not triangulated with the range\n", good_off,
+              missed);
+  EXPECT_GT(good_off, 30);
+  EXPECT_EQ(missed, 0);
 }
 
 TEST(CrossCameraMatcher, ParallelPinholeStereoSearchesTheRawImages) {

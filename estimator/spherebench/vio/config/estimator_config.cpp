@@ -186,7 +186,7 @@ void parse_frontend(const YamlNode& node, FrontendConfig& config) {
   if (!open_section(node, {"kind", "pyramid_levels", "cell_px", "max_features", "max_failures",
                            "max_elevation_deg", "keyframe_min_tracked", "keyframe_min_angle_deg", "min_depth_m",
                            "max_depth_m", "epipolar_step_px", "epipolar_max_steps", "max_mean_sq_diff",
-                           "pixel_error", "clahe", "align_max_iterations", "align_converged_step_px",
+                           "pixel_error", "clahe", "range_filter", "align_max_iterations", "align_converged_step_px",
                            "align_max_shift_px", "align_estimate_gain", "align_coarse_levels",
                            "seed_convergence_fraction", "klt_window_px", "klt_pyramid_levels",
                            "klt_max_iterations", "klt_epsilon", "klt_max_features_per_camera", "klt_grid_cells",
@@ -232,6 +232,7 @@ void parse_frontend(const YamlNode& node, FrontendConfig& config) {
   }
   if (node.has("pixel_error")) c.pixel_error = positive(node.child("pixel_error"), "a pixel error");
   if (node.has("clahe")) c.clahe = boolean(node.child("clahe"));
+  if (node.has("range_filter")) c.range_filter = boolean(node.child("range_filter"));
   if (node.has("align_max_iterations")) c.align.max_iterations = int_in(node.child("align_max_iterations"), 1, 100);
   if (node.has("align_converged_step_px")) {
     c.align.converged_step_px = positive(node.child("align_converged_step_px"), "a step");
@@ -261,15 +262,47 @@ void parse_health(const YamlNode& node, HealthConfig& c) {
   if (node.has("min_tested")) c.min_tested = int_in(node.child("min_tested"), 1, 1'000'000);
 }
 
+void parse_init(const YamlNode& node, eskf::StaticInitOptions& c) {
+  if (!open_section(node, {"window_s", "block_s", "max_accel_std_mps2", "max_gyro_std_radps", "accel_bias_prior_mps2"})) {
+    return;
+  }
+  if (node.has("window_s")) c.window_s = positive(node.child("window_s"), "a duration (s)");
+  if (node.has("block_s")) c.block_s = positive(node.child("block_s"), "a duration (s)");
+  if (node.has("max_accel_std_mps2")) {
+    c.max_accel_std_mps2 = positive(node.child("max_accel_std_mps2"), "a standard deviation (m/s^2)");
+  }
+  if (node.has("max_gyro_std_radps")) {
+    c.max_gyro_std_radps = positive(node.child("max_gyro_std_radps"), "a standard deviation (rad/s)");
+  }
+  if (node.has("accel_bias_prior_mps2")) {
+    c.accel_bias_prior_mps2 = positive(node.child("accel_bias_prior_mps2"), "a standard deviation (m/s^2)");
+  }
+  if (c.block_s * 4.0 > c.window_s) {
+    node.fail("block_s " + format_shortest(c.block_s) + " must be at most a quarter of window_s " +
+              format_shortest(c.window_s));
+  }
+}
+
+void parse_zupt(const YamlNode& node, eskf::ZeroVelocityOptions& c) {
+  if (!open_section(node, {"enabled", "span_s", "max_disparity_deg", "min_features", "sigma_mps"})) return;
+  if (node.has("enabled")) c.enabled = boolean(node.child("enabled"));
+  if (node.has("span_s")) c.span_s = positive(node.child("span_s"), "a duration (s)");
+  if (node.has("max_disparity_deg")) c.max_disparity_deg = positive(node.child("max_disparity_deg"), "an angle (deg)");
+  if (node.has("min_features")) c.min_features = int_in(node.child("min_features"), 1, 1'000'000);
+  if (node.has("sigma_mps")) c.sigma_mps = positive(node.child("sigma_mps"), "a velocity (m/s)");
+}
+
 // Applies every key present in `root` over `c`.
 void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (!root.raw().IsDefined() || root.raw().IsNull()) return;  // empty document: all defaults
-  if (!open_section(root, {"panorama", "features", "eskf", "frontend", "health"})) return;
+  if (!open_section(root, {"panorama", "features", "eskf", "frontend", "health", "init", "zupt"})) return;
   if (root.has("panorama")) parse_panorama(root.child("panorama"), c.panorama);
   if (root.has("features")) parse_features(root.child("features"), c.features);
   if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
   if (root.has("frontend")) parse_frontend(root.child("frontend"), c.frontend);
   if (root.has("health")) parse_health(root.child("health"), c.health);
+  if (root.has("init")) parse_init(root.child("init"), c.init);
+  if (root.has("zupt")) parse_zupt(root.child("zupt"), c.zupt);
 }
 
 }  // namespace
@@ -295,7 +328,7 @@ bool operator==(const PanoramaConfig& a, const PanoramaConfig& b) {
 
 bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
   return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf && a.frontend == b.frontend &&
-         a.health == b.health;
+         a.health == b.health && a.init == b.init && a.zupt == b.zupt;
 }
 
 std::string_view to_string(FrontendKind kind) { return kind == FrontendKind::klt ? "klt" : "hofa"; }
@@ -377,6 +410,7 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  max_mean_sq_diff: " << fmt(h.max_mean_sq_diff) << "\n"
      << "  pixel_error: " << fmt(h.pixel_error) << "\n"
      << "  clahe: " << (h.clahe ? "true" : "false") << "\n"
+     << "  range_filter: " << (h.range_filter ? "true" : "false") << "\n"
      << "  align_max_iterations: " << h.align.max_iterations << "\n"
      << "  align_converged_step_px: " << fmt(h.align.converged_step_px) << "\n"
      << "  align_max_shift_px: " << fmt(h.align.max_shift_px) << "\n"
@@ -400,6 +434,20 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  lost_frames: " << config.health.lost_frames << "\n"
      << "  max_rejected_fraction: " << fmt(config.health.max_rejected_fraction) << "\n"
      << "  min_tested: " << config.health.min_tested << "\n";
+  const eskf::StaticInitOptions& in = config.init;
+  os << "init:\n"
+     << "  window_s: " << fmt(in.window_s) << "\n"
+     << "  block_s: " << fmt(in.block_s) << "\n"
+     << "  max_accel_std_mps2: " << fmt(in.max_accel_std_mps2) << "\n"
+     << "  max_gyro_std_radps: " << fmt(in.max_gyro_std_radps) << "\n"
+     << "  accel_bias_prior_mps2: " << fmt(in.accel_bias_prior_mps2) << "\n";
+  const eskf::ZeroVelocityOptions& z = config.zupt;
+  os << "zupt:\n"
+     << "  enabled: " << (z.enabled ? "true" : "false") << "\n"
+     << "  span_s: " << fmt(z.span_s) << "\n"
+     << "  max_disparity_deg: " << fmt(z.max_disparity_deg) << "\n"
+     << "  min_features: " << z.min_features << "\n"
+     << "  sigma_mps: " << fmt(z.sigma_mps) << "\n";
   return os.str();
 }
 

@@ -11,7 +11,7 @@
 //              HOFA's: pyramid_levels, cell_px, max_features, max_failures, max_elevation_deg,
 //              keyframe_min_tracked, keyframe_min_angle_deg, min_depth_m,
 //              max_depth_m, epipolar_step_px, epipolar_max_steps, max_mean_sq_diff, pixel_error,
-//              clahe, align_max_iterations, align_converged_step_px, align_max_shift_px,
+//              clahe, range_filter, align_max_iterations, align_converged_step_px, align_max_shift_px,
 //              align_estimate_gain, align_coarse_levels, seed_convergence_fraction;
 //              KLT's (frontend/klt_tracker.h): klt_window_px, klt_pyramid_levels,
 //              klt_max_iterations, klt_epsilon, klt_max_features_per_camera, klt_grid_cells,
@@ -19,6 +19,10 @@
 //              klt_ransac_angle_deg, klt_threads
 //   health:    min_observations, lost_frames, max_rejected_fraction, min_tested (tracking-loss
 //              detection on images, HealthConfig)
+//   init:      window_s, block_s, max_accel_std_mps2, max_gyro_std_radps, accel_bias_prior_mps2
+//              (the static initialisation's stillness test and prior, eskf/static_init.h)
+//   zupt:      enabled, span_s, max_disparity_deg, min_features, sigma_mps (the zero-velocity
+//              update, eskf/zero_velocity.h)
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
@@ -40,6 +44,8 @@
 
 #include "spherebench/core/common/types.h"
 #include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/vio/eskf/static_init.h"
+#include "spherebench/vio/eskf/zero_velocity.h"
 #include "spherebench/vio/frontend/frontend.h"
 #include "spherebench/vio/frontend/pano_features.h"
 #include "spherebench/vio/panorama/uspm.h"
@@ -100,6 +106,8 @@ struct EstimatorConfig {
   EskfConfig eskf;
   FrontendConfig frontend;
   HealthConfig health;
+  eskf::StaticInitOptions init;  // gravity_mps2 is not read: the filter's eskf.gravity_mps2 is used
+  eskf::ZeroVelocityOptions zupt;
 
   // The tracker's options: the frontend section with the features section as its detector.
   frontend::HofaOptions hofa_options() const;

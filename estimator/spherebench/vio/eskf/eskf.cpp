@@ -147,6 +147,37 @@ FrameResult Eskf::process_frame(TimeNs t_ns, const std::vector<PixelObservation>
   return result;
 }
 
+bool Eskf::update_zero_velocity(double sigma_mps, double* chi2_out) {
+  if (!initialized_) throw std::logic_error("Eskf::update_zero_velocity before initialize");
+  if (!(sigma_mps > 0.0)) throw InputError("eskf: the zero-velocity update needs a positive sigma");
+  const Eigen::Index n = P_.rows();
+  const Vec3 r = -x_.v_world;  // z − h(x) with z = 0
+  const Mat3 S = P_.block<3, 3>(kVel, kVel) + sigma_mps * sigma_mps * Mat3::Identity();
+  const Eigen::LDLT<Mat3> S_ldlt(S);
+  const double chi2 = r.dot(S_ldlt.solve(r));
+  if (chi2_out) *chi2_out = chi2;
+  if (chi2_threshold_.size() <= 3) {
+    for (std::size_t d = chi2_threshold_.size(); d <= 3; ++d) {
+      chi2_threshold_.push_back(d == 0 ? 0.0 : chi2_quantile(options_.chi2_probability, static_cast<double>(d)));
+    }
+  }
+  if (chi2 > chi2_threshold_[3]) {
+    ++stats_.zero_velocity_rejected;
+    return false;
+  }
+  const MatX PHt = P_.middleCols<3>(kVel);                       // P Hᵀ (n × 3)
+  const MatX K = S_ldlt.solve(PHt.transpose()).transpose();       // P Hᵀ S⁻¹
+  VecX dx = K * r;
+  // Joseph form, (I − KH) P (I − KH)ᵀ + K R Kᵀ, with H selecting the velocity columns.
+  MatX IKH = MatX::Identity(n, n);
+  IKH.middleCols<3>(kVel) -= K;
+  P_ = IKH * P_ * IKH.transpose() + (sigma_mps * sigma_mps) * K * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  inject(dx);
+  ++stats_.zero_velocity_updates;
+  return true;
+}
+
 void Eskf::check_frame_time(TimeNs t_ns) const {
   if (!initialized_) throw std::logic_error("Eskf::process_frame before initialize");
   if (t_ns < x_.t_ns) {

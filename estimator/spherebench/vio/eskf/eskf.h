@@ -83,6 +83,8 @@ struct EskfStats {
   long landmarks_rejected_chi2 = 0;
   long observations_rejected = 0;   // all outlier observations (see FrameResult::rejected)
   long pixels_not_lifted = 0;       // observations outside the camera model's domain
+  long zero_velocity_updates = 0;   // zero-velocity pseudo-measurements applied …
+  long zero_velocity_rejected = 0;  // … and refused by the χ² gate (the filter is sure it moves)
   PropagationStats propagation;
 };
 
@@ -107,6 +109,12 @@ class Eskf {
   const ImuState& predict(TimeNs t_ns);
   // Processes a frame at t_ns (cameras synchronised); needs IMU samples up to t_ns.
   FrameResult process_frame(TimeNs t_ns, const std::vector<PixelObservation>& observations);
+
+  // The zero-velocity pseudo-measurement v_world = 0 with σ sigma_mps per axis (zero_velocity.h
+  // decides when), after process_frame at the same time. H = ∂v/∂δx selects the velocity block
+  // (v ⊞ δv = v + δv); χ² gated at chi2_probability with 3 dof against P_vv + σ²I, Joseph update.
+  // Returns whether it was applied; fills chi2 when given.
+  bool update_zero_velocity(double sigma_mps, double* chi2 = nullptr);
 
   const ImuState& state() const { return x_; }
   const MatX& covariance() const { return P_; }

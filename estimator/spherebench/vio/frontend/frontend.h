@@ -89,6 +89,7 @@ struct HofaOptions {
   double max_mean_sq_diff = 400.0;  // gray² per pixel (20 gray RMS)
   double pixel_error = 1.0;         // px of the panorama, τ of a seed measurement
   bool clahe = false;               // contrast-limited histogram equalisation of each camera image
+  bool range_filter = true;         // HOFA's adaptive inverse-depth range in the cross-camera search (MatcherOptions)
   AlignOptions align;
   DepthFilterOptions depth_filter;
   FeatureOptions detector;          // FAST on the panorama (the `features` section)

@@ -65,6 +65,7 @@ HofaTracker::HofaTracker(const Rig& rig, const PanoramaSpec& panorama, const Hof
         MatcherOptions m;
         m.min_depth_m = options.min_depth_m;
         m.max_depth_m = options.max_depth_m;
+        m.range_filter = options.range_filter;
         return m;
       }()) {
   geometry_ = std::make_unique<PanoGeometry>(rig_, uspm_, stitcher_.source_camera());

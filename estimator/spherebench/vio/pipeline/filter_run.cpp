@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <Eigen/Cholesky>
@@ -11,6 +12,16 @@
 #include "spherebench/core/io/number_text.h"
 
 namespace sb::vio {
+namespace {
+
+// Three significant digits, for figures in messages.
+std::string sig3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", v);
+  return buf;
+}
+
+}  // namespace
 
 eskf::ImuState truth_state_at(const std::vector<GroundTruthState>& gt, TimeNs t, const std::string& source) {
   if (gt.empty() || t < gt.front().t_ns || t > gt.back().t_ns) {
@@ -69,9 +80,11 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     filter.initialize(init.state, init.P0);
     out.init_choice = std::string(run_options.init == InitMode::auto_select ? "auto: " : "") +
                       "static: at rest over the first " + format_shortest(o.window_s) + " s (" +
-                      std::to_string(init.samples) + " IMU samples, accelerometer sd " +
-                      format_shortest(init.accel_std_mps2) + " m/s^2, gyroscope sd " +
-                      format_shortest(init.gyro_std_radps) + " rad/s)";
+                      std::to_string(init.samples) + " IMU samples; the " + format_shortest(o.block_s) +
+                      " s means spread by " + sig3(init.accel_std_mps2) + " m/s^2 and " + sig3(init.gyro_std_radps) +
+                      " rad/s, limits " + format_shortest(o.max_accel_std_mps2) + " and " +
+                      format_shortest(o.max_gyro_std_radps) + "; raw sd " + sig3(init.accel_raw_std_mps2) +
+                      " m/s^2 and " + sig3(init.gyro_raw_std_radps) + " rad/s)";
     // Truth → filter world: the yaw and translation of the first pose (the gauge).
     if (out.has_truth) {
       const eskf::ImuState g0 = truth_state_at(in.ground_truth, t0, gt_source);
@@ -86,6 +99,7 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
   if (imu.size() > 2) period = imu[imu.size() / 2 + 1].t_ns - imu[imu.size() / 2].t_ns;
   std::size_t next = 0;
   std::vector<PixelObservation> observations;
+  eskf::ZeroVelocityDetector stillness(in.rig, run_options.zero_velocity);
   for (std::size_t i = 0; i < frame_t_ns.size(); ++i) {
     const TimeNs t = frame_t_ns[i];
     // Two samples past the frame time for the cubic interpolation: normally within two periods,
@@ -109,6 +123,12 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     r.observations = static_cast<int>(observations.size());
     a = clock::now();
     r.result = filter.process_frame(t, observations);
+    if (run_options.zero_velocity.enabled) {
+      r.stillness = stillness.observe(t, observations);
+      if (r.stillness.still) {
+        r.zero_velocity = filter.update_zero_velocity(run_options.zero_velocity.sigma_mps, &r.zero_velocity_chi2);
+      }
+    }
     r.seconds += std::chrono::duration<double>(clock::now() - a).count();
     r.state = filter.state();
     r.P = filter.imu_covariance();

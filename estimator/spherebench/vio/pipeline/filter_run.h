@@ -19,6 +19,7 @@
 #include "spherebench/core/rig/rig.h"
 #include "spherebench/vio/eskf/eskf.h"
 #include "spherebench/vio/eskf/static_init.h"
+#include "spherebench/vio/eskf/zero_velocity.h"
 
 namespace sb::vio {
 
@@ -29,6 +30,7 @@ enum class InitMode { truth, static_start, auto_select };
 struct VioRunOptions {
   InitMode init = InitMode::truth;
   eskf::StaticInitOptions static_init;
+  eskf::ZeroVelocityOptions zero_velocity;  // the images' stillness test and the update after it
 };
 
 struct VioFrameRecord {
@@ -42,6 +44,9 @@ struct VioFrameRecord {
   double source_seconds = 0.0;          // the observation source's (the front-end's) wall time
   int observations = 0;                 // handed to the filter
   eskf::FrameResult result;
+  eskf::StillnessDecision stillness;    // the zero-velocity test on this frame's observations
+  bool zero_velocity = false;           // the zero-velocity update was applied
+  double zero_velocity_chi2 = 0.0;      // its χ² (when the test said still)
 };
 
 struct VioRunResult {

@@ -145,6 +145,20 @@ void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run) 
   }
 }
 
+void write_zero_velocity_csv(const std::filesystem::path& file, const VioRunResult& run) {
+  std::ofstream out = open_out(file);
+  out << "# t_ns, common_features, median_disparity_deg, still, applied, chi2 (the zero-velocity test of each "
+         "frame; disparity NaN before span_s of history)\n";
+  for (const VioFrameRecord& r : run.frames) {
+    std::string line = std::to_string(r.t_ns) + ',' + std::to_string(r.stillness.common_features) + ',';
+    append_shortest(line, r.stillness.median_disparity_deg);
+    line += r.stillness.still ? ",1," : ",0,";
+    line += r.zero_velocity ? "1," : "0,";
+    append_shortest(line, r.zero_velocity_chi2);
+    out << line << '\n';
+  }
+}
+
 namespace {
 
 double longest_gap_s(const eskf::PropagationStats& p) {
@@ -196,7 +210,10 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     << "\n  imu_repeated_stamps_skipped: " << inputs.imu_read.repeated_stamps_skipped + st.propagation.duplicates_skipped
     << "\n  imu_nonfinite_rows_skipped: " << inputs.imu_read.nonfinite_rows_skipped + st.propagation.non_finite_skipped
     << "\n  ground_truth_repeated_stamps_skipped: " << inputs.ground_truth_read.repeated_stamps_skipped
-    << "\n  imu_gaps_substepped: " << st.propagation.gaps_substepped << "\n"
+    << "\n  imu_gaps_substepped: " << st.propagation.gaps_substepped
+    << "\n  zero_velocity_updates: " << st.zero_velocity_updates
+    << "   # frames the images showed still (zupt section) and the update was applied"
+    << "\n  zero_velocity_rejected: " << st.zero_velocity_rejected << "   # still, but refused by the chi-square gate\n"
     << "imu_gaps:   # sample intervals longer than eskf.max_imu_gap_s (covariance grown over them)\n"
     << "  count: " << st.propagation.gaps.size() << "\n  longest_s: " << shortest(longest_gap_s(st.propagation))
     << "\n  events:" << (st.propagation.gaps.empty() ? " []\n" : "\n");
@@ -231,8 +248,11 @@ std::string format_vio_summary(const eskf::EskfStats& st, const VioRunFigures& f
   s << "vio: " << f.frames << " frames, " << st.updates << " updates, " << st.landmarks_used
     << " landmark updates, " << st.observations_rejected << " outlier observations rejected; "
     << fixed(f.time_median_ms, "%.2f") << " ms/frame median in the filter, " << fixed(f.total_median_ms, "%.2f")
-    << " in all\n"
-    ;
+    << " in all\n";
+  if (st.zero_velocity_updates + st.zero_velocity_rejected > 0) {
+    s << "vio: " << st.zero_velocity_updates << " zero-velocity updates (the images still), "
+      << st.zero_velocity_rejected << " refused by the chi-square gate\n";
+  }
   if (!has_truth) {
     s << "vio: no ground truth in the dataset: no errors or NEES\n";
     return s.str();

@@ -108,6 +108,8 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
 
   VioRunOptions run_options;
   run_options.init = options.init;
+  run_options.static_init = result.config.init;
+  run_options.zero_velocity = result.config.zupt;
   result.run = run_truth_features(seq, frames, result.config.eskf, run_options, progress);
   if (result.run.frames.empty()) throw InputError(inputs.sequence + ": no frame could be processed");
 
@@ -115,13 +117,14 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   write_estimate(options.output_dir, result.run);
   write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
   write_nees_csv(options.output_dir / "nees.csv", result.run);
+  write_zero_velocity_csv(options.output_dir / "zero_velocity.csv", result.run);
   result.evaluation = evaluate_run(options.sequence_dir, options.output_dir, result.run);
   result.figures = vio_run_figures(result.run, &result.evaluation);
   write_vio_yaml(options.output_dir / "vio.yaml", inputs, result.config, result.run.stats, result.figures);
   warn_gaps(result.run.stats, warnings);
 
   summary << format_vio_summary(result.run.stats, result.figures) << "vio: wrote " << options.output_dir.string()
-          << "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, vio.yaml, eval/}\n";
+          << "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, zero_velocity.csv, vio.yaml, eval/}\n";
   return result;
 }
 
@@ -200,6 +203,8 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   const FilterInputs inputs{rig, imu_noise, imu.rows, gt.rows, imu_file.string(), gt_file.string()};
   VioRunOptions run_options;
   run_options.init = options.init;
+  run_options.static_init = result.config.init;
+  run_options.zero_velocity = result.config.zupt;
   result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress, innovation);
   result.tracking_loss = health.events();
   if (result.run.frames.empty()) throw InputError(dataset + ": no frame could be processed");
@@ -210,6 +215,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
   if (result.run.has_truth) write_nees_csv(options.output_dir / "nees.csv", result.run);
   write_timing_csv(options.output_dir / "timing.csv", result.run, result.stages);
+  write_zero_velocity_csv(options.output_dir / "zero_velocity.csv", result.run);
   if (result.run.has_truth) result.evaluation = evaluate_run(options.dataset_dir, options.output_dir, result.run);
   result.figures = vio_run_figures(result.run, result.run.has_truth ? &result.evaluation : nullptr);
   VioRunInputs echo;
@@ -236,8 +242,8 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
           << format_vio_summary(result.run.stats, result.figures, result.run.has_truth) << "vio: wrote "
           << options.output_dir.string()
           << (result.run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "
-                                     "vio.yaml, eval/}\n"
-                                   : "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, timing.csv, vio.yaml}\n");
+                                     "zero_velocity.csv, vio.yaml, eval/}\n"
+                                   : "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, timing.csv, zero_velocity.csv, vio.yaml}\n");
   return result;
 }
 

@@ -330,16 +330,18 @@ void CrossCameraMatcher::match(const PanoFeatureSet& features, std::vector<Trian
         const int j = features.views[f.first_view + v].cam;
         if (j == k) continue;
         double lo = rho_lo, hi = rho_hi;
-        try {
-          const AzimuthArc arc = azimuth_arc_of_camera(uspm_.T_pano_cam(j).linear(),
-                                                       rig_.cameras[j].camera.fov().horizontal_rad);
-          const auto range_j = inverse_depth_hull_in_arc(b_pano, uspm_.T_pano_cam(k).translation(),
-                                                         uspm_.T_pano_cam(j).translation(), arc, rho_lo, rho_hi);
-          if (!range_j) continue;
-          lo = range_j->min;
-          hi = range_j->max;
-        } catch (const std::invalid_argument&) {
-          // Optical axis vertical in P: no azimuth arc, search the whole domain.
+        if (options_.range_filter) {
+          try {
+            const AzimuthArc arc = azimuth_arc_of_camera(uspm_.T_pano_cam(j).linear(),
+                                                         rig_.cameras[j].camera.fov().horizontal_rad);
+            const auto range_j = inverse_depth_hull_in_arc(b_pano, uspm_.T_pano_cam(k).translation(),
+                                                           uspm_.T_pano_cam(j).translation(), arc, rho_lo, rho_hi);
+            if (!range_j) continue;
+            lo = range_j->min;
+            hi = range_j->max;
+          } catch (const std::invalid_argument&) {
+            // Optical axis vertical in P: no azimuth arc, search the whole domain.
+          }
         }
         FeatureMatch m;
         const int pi = rectified_pair_index(k, j);

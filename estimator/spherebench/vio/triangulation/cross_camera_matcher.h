@@ -45,6 +45,10 @@ struct MatcherOptions {
   // 1 and 0 disable them.
   double max_score_ratio = 0.8;
   double forward_backward_px = 1.0;
+  // HOFA's adaptive range (inverse_depth_range.h): search camera j only over the inverse depths
+  // that keep the point inside j's horizontal field of view, and skip j when there are none.
+  // false searches every other camera over the whole domain (the ablation).
+  bool range_filter = true;
   TriangulationOptions triangulation;
 };
 
