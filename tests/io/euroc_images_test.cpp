@@ -370,10 +370,31 @@ TEST(EurocImagesTemp, EmptyImageFileNamesTheFile) {
                                              "expected an 8-bit grayscale image"}));
 }
 
-TEST(EurocImagesTemp, SixteenBitImageIsRejected) {
+// TUM-VI's `_16` exports: 16-bit grayscale PNGs, read by their high byte with one warning.
+TEST(EurocImagesTemp, SixteenBitImageIsScaledToEightBitsWithOneWarningPerCamera) {
+  TempDataset d;
+  d.write_camera(0, {1, 2});
+  cv::Mat sixteen(12, 16, CV_16UC1, cv::Scalar(1000));
+  sixteen.at<std::uint16_t>(3, 4) = 65535;
+  sixteen.at<std::uint16_t>(5, 6) = 200 * 257;  // an 8-bit 200 stored as v·257 comes back exactly
+  d.write_png(0, "1.png", sixteen);
+  d.write_png(0, "2.png", sixteen);
+  EurocFrames frames(d.root, rig_of(1, 16, 12));
+  std::vector<cv::Mat> images;
+  frames.load(0, images);
+  ASSERT_EQ(images[0].type(), CV_8UC1);
+  EXPECT_EQ(images[0].at<std::uint8_t>(0, 0), 3);  // 1000 >> 8
+  EXPECT_EQ(images[0].at<std::uint8_t>(3, 4), 255);
+  EXPECT_EQ(images[0].at<std::uint8_t>(5, 6), 200);
+  frames.load(1, images);
+  ASSERT_EQ(frames.warnings().size(), 1u);
+  EXPECT_NE(frames.warnings()[0].find("image is 16-bit; scaled to 8 bits"), std::string::npos) << frames.warnings()[0];
+}
+
+TEST(EurocImagesTemp, SixteenBitColourImageIsRejected) {
   TempDataset d;
   d.write_camera(0, {1});
-  d.write_png(0, "1.png", cv::Mat(12, 16, CV_16UC1, cv::Scalar(1000)));
+  d.write_png(0, "1.png", cv::Mat(12, 16, CV_16UC3, cv::Scalar(1000, 1000, 1000)));
   EurocFrames frames(d.root, rig_of(1, 16, 12));
   std::vector<cv::Mat> images;
   EXPECT_TRUE(throws_input_error_containing([&] { frames.load(0, images); },

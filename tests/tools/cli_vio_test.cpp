@@ -326,6 +326,58 @@ TEST_F(CliVio, MovingStartIsRefusedByStaticAndAutoNamingTheStillnessTest) {
       << a.err;
 }
 
+// The test sequence rewritten as TUM-VI exports it: 16-bit PNGs (each 8-bit value v stored as
+// v·257) and mocap0/data.csv (t_ns, p xyz, q wxyz) in place of the 17-column ground truth.
+TEST_F(CliVio, TumViLayoutWithSixteenBitImagesAndMocapGroundTruthGivesTheSameEstimate) {
+  const fs::path copy = sequence_copy("tumvi");
+  const fs::path mav0 = copy / "mav0";
+  for (int k = 0; k < 4; ++k) {
+    for (const auto& e : fs::directory_iterator(mav0 / ("cam" + std::to_string(k)) / "data")) {
+      const cv::Mat eight = cv::imread(e.path().string(), cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(eight.type(), CV_8UC1);
+      cv::Mat sixteen;
+      eight.convertTo(sixteen, CV_16UC1, 257.0);
+      ASSERT_TRUE(cv::imwrite(e.path().string(), sixteen));
+    }
+  }
+  const fs::path gt = mav0 / "state_groundtruth_estimate0" / "data.csv";
+  std::ifstream in(gt);
+  fs::create_directories(mav0 / "mocap0");
+  std::ofstream mocap(mav0 / "mocap0" / "data.csv");
+  mocap << "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n";
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::size_t cut = 0;  // the first 8 fields: t, p, q
+    for (int f = 0; f < 8; ++f) cut = line.find(',', cut) + 1;
+    mocap << line.substr(0, cut - 1) << "\n";
+  }
+  mocap.close();
+  in.close();
+  fs::remove_all(mav0 / "state_groundtruth_estimate0");
+
+  const fs::path a = test::temp_path("euroc_layout"), b = test::temp_path("tumvi_layout");
+  ASSERT_EQ(vio({sequence().string(), "--quiet", "-o", a.string()}).exit_code, 0);
+  const test::ProgramRun r = vio({copy.string(), "--quiet", "-o", b.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("image is 16-bit; scaled to 8 bits"), std::string::npos) << r.err;
+  // The same pixels and poses: the same estimate, byte for byte, and the same pose errors.
+  test::expect_same_text(a / "trajectory.tum", b / "trajectory.tum");
+  const YAML::Node ya = YAML::LoadFile((a / "vio.yaml").string()), yb = YAML::LoadFile((b / "vio.yaml").string());
+  EXPECT_NE(yb["ground_truth"].as<std::string>().find("mocap0 (poses only"), std::string::npos);
+  EXPECT_EQ(ya["ate_rmse_m"].as<double>(), yb["ate_rmse_m"].as<double>());
+  // The mocap attitude goes through a rotation matrix and back (the trajectory reader): the NEES
+  // agree to rounding, 1e-15 relative; 1e-9 leaves room and still catches any real difference.
+  const double nees_o = ya["mean_nees"]["orientation"].as<double>(), nees_p = ya["mean_nees"]["position"].as<double>();
+  EXPECT_NEAR(yb["mean_nees"]["orientation"].as<double>(), nees_o, 1e-9 * nees_o);
+  EXPECT_NEAR(yb["mean_nees"]["position"].as<double>(), nees_p, 1e-9 * nees_p);
+  EXPECT_NE(r.out.find("full n/a (the ground truth has no velocities or biases)"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_regular_file(b / "eval" / "eval.yaml"));
+  // Poses alone cannot start the filter from the truth.
+  const test::ProgramRun t = vio({copy.string(), "--quiet", "--init", "truth", "-o", test::temp_path("t").string()});
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("mocap0/data.csv: the ground truth has poses only"), std::string::npos) << t.err;
+}
+
 TEST_F(CliVio, ImagesInitAutoChoosesStaticAtRestAndSaysWhy) {
   const fs::path out = test::temp_path("out");
   fs::remove_all(out);

@@ -1,5 +1,7 @@
 #include "spherebench/core/io/euroc_images.h"
 
+#include <cstdint>
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -185,11 +187,13 @@ void EurocFrames::load(std::size_t frame, std::vector<cv::Mat>& images) {
   }
   for (std::size_t k = 0; k < n; ++k) {
     CameraInfo& cam = cameras_[k];
-    if (converted_[k] == 0 || cam.warned_color) continue;
-    warnings_.push_back(files_[frame * n + k].string() + ": " + cam.label + ": image has " +
-                        std::to_string(converted_[k]) + " channels; converted to gray (further images of " +
+    if (converted_[k] == 0 || cam.warned_conversion) continue;
+    const std::string what = converted_[k] == kSixteenBit
+                                 ? "image is 16-bit; scaled to 8 bits (value >> 8)"
+                                 : "image has " + std::to_string(converted_[k]) + " channels; converted to gray";
+    warnings_.push_back(files_[frame * n + k].string() + ": " + cam.label + ": " + what + " (further images of " +
                         cam.label + " are converted without a warning)");
-    cam.warned_color = true;
+    cam.warned_conversion = true;
   }
 }
 
@@ -221,9 +225,11 @@ int EurocFrames::decode(const std::filesystem::path& file, const CameraInfo& cam
     throw InputError(where + "cannot decode image: corrupt or not an image file (expected a readable "
                              "8-bit grayscale image, e.g. PNG)");
   }
-  if (decoded.depth() != CV_8U) {
+  const bool sixteen_bit_gray = decoded.depth() == CV_16U && decoded.channels() == 1;
+  if (decoded.depth() != CV_8U && !sixteen_bit_gray) {
     throw InputError(where + "image is " + depth_name(decoded.depth()) + " with " +
-                     std::to_string(decoded.channels()) + " channel(s), expected 8-bit grayscale");
+                     std::to_string(decoded.channels()) + " channel(s), expected 8-bit grayscale (or 16-bit "
+                     "grayscale, scaled to 8 bits)");
   }
   if (decoded.channels() != 1 && decoded.channels() != 3 && decoded.channels() != 4) {
     throw InputError(where + "image has " + std::to_string(decoded.channels()) +
@@ -235,7 +241,16 @@ int EurocFrames::decode(const std::filesystem::path& file, const CameraInfo& cam
        << cam.height_px << " (the rig's " << cam.label << " resolution)";
     throw InputError(os.str());
   }
-  // Into the caller's Mat: copyTo / cvtColor reuse its buffer when size and type match.
+  // Into the caller's Mat: create / copyTo / cvtColor reuse its buffer when size and type match.
+  if (sixteen_bit_gray) {
+    image.create(decoded.rows, decoded.cols, CV_8UC1);
+    for (int r = 0; r < decoded.rows; ++r) {
+      const auto* src = decoded.ptr<std::uint16_t>(r);
+      auto* dst = image.ptr<std::uint8_t>(r);
+      for (int c = 0; c < decoded.cols; ++c) dst[c] = static_cast<std::uint8_t>(src[c] >> 8);
+    }
+    return kSixteenBit;
+  }
   if (decoded.channels() == 1) {
     decoded.copyTo(image);
     return 0;

@@ -19,7 +19,9 @@
 // cv::imdecode into a fresh Mat — decoding straight into an existing Mat cannot report a corrupt
 // file, OpenCV then leaves the old pixels in place — then copied into the caller's Mat, whose
 // buffer is reused). Accepted: 8-bit 1-channel. 8-bit 3-channel (BGR) or 4-channel (BGRA) images
-// are converted to gray and recorded as one warning per camera (the first time it happens);
+// are converted to gray, and 16-bit 1-channel images (TUM-VI's `_16` exports) scaled to 8 bits by
+// their high byte (value >> 8, as Basalt reads them; an 8-bit image stored as v·257 comes back
+// exactly), each recorded as one warning per camera (the first time it happens);
 // any other depth or channel count, an unreadable or corrupt file, or a size other than the rig
 // camera's resolution is an InputError naming the camera, the file and what was expected.
 #pragma once
@@ -111,7 +113,7 @@ class EurocFrames {
   struct CameraInfo {
     std::string label;  // camK
     int width_px = 0, height_px = 0;
-    bool warned_color = false;
+    bool warned_conversion = false;
   };
   std::vector<EurocCameraStream> streams_;
   std::vector<CameraInfo> cameras_;
@@ -120,8 +122,9 @@ class EurocFrames {
   std::vector<std::filesystem::path> files_;
   std::vector<std::size_t> unmatched_;
   std::vector<std::string> warnings_;
-  // Reads and decodes one image into `image` (gray); the channel count when it was converted from
-  // colour, else 0. InputError naming the file and camera.
+  static constexpr int kSixteenBit = 16;  // decode's code for an image scaled from 16 bits
+  // Reads and decodes one image into `image` (8-bit gray); the channel count when it was converted
+  // from colour, kSixteenBit when scaled from 16 bits, else 0. InputError naming the file and camera.
   static int decode(const std::filesystem::path& file, const CameraInfo& cam, std::vector<unsigned char>& buffer,
                     cv::Mat& image);
   std::vector<std::vector<unsigned char>> buffers_;  // file bytes per camera, reused across loads

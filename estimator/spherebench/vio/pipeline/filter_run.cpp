@@ -62,6 +62,11 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
                      "(use init static)");
   }
   if (run_options.init == InitMode::truth) {
+    const eskf::ImuState g0 = truth_state_at(in.ground_truth, t0, gt_source);
+    if (!g0.v_world.allFinite() || !g0.gyro_bias.allFinite() || !g0.accel_bias.allFinite()) {
+      throw InputError(gt_source + ": the ground truth has poses only (no velocities or biases), and init truth "
+                       "starts the filter from the whole state; use init static or auto");
+    }
     eskf::Vec15 sd;
     sd << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-3, 1e-3, 1e-3;
     filter.initialize(truth_state_at(in.ground_truth, t0, gt_source), sd.array().square().matrix().asDiagonal());

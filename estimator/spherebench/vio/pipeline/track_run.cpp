@@ -138,6 +138,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   const fs::path mav0 = resolve_mav0(options.dataset_dir);
   EurocFrames frames(options.dataset_dir, rig, options.repeats);
   for (const std::string& w : frames.warnings()) warnings << "spherebench track: warning: " << w << "\n";
+  const std::size_t warnings_before_decoding = frames.warnings().size();
   const fs::path gt_file = mav0 / "state_groundtruth_estimate0" / "data.csv";
   if (!fs::is_regular_file(gt_file)) {
     throw InputError(gt_file.string() + ": missing (--poses truth reads the dataset's ground truth)");
@@ -289,6 +290,10 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
                     first_frame, f);
     }
     if (progress) progress(f + 1, total);
+  }
+  // What decoding found (colour or 16-bit images converted), once per camera.
+  for (std::size_t w = warnings_before_decoding; w < frames.warnings().size(); ++w) {
+    warnings << "spherebench track: warning: " << frames.warnings()[w] << "\n";
   }
   if (frames_without_truth > 0) {
     warnings << "spherebench track: warning: " << frames_without_truth

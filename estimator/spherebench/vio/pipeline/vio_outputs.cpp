@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cmath>
 #include <fstream>
 #include <numbers>
 #include <limits>
@@ -231,6 +232,7 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
   if (!has_truth) {
     y << "ground_truth: false   # no errors, NEES or eval/\n";
   } else {
+    if (!inputs.ground_truth.empty()) y << "ground_truth: \"" << inputs.ground_truth << "\"\n";
     y << "mean_nees:\n  orientation: " << shortest(f.mean_nees_orientation)
     << "   # 3 dof: 3 when consistent\n  position: " << shortest(f.mean_nees_position)
     << "   # 3 dof\n  full: " << shortest(f.mean_nees_full) << "   # 15 dof\n"
@@ -261,8 +263,12 @@ std::string format_vio_summary(const eskf::EskfStats& st, const VioRunFigures& f
     << fixed(f.final_position_error_m, "%.4f") << " m, final orientation "
     << fixed(f.final_orientation_error_deg, "%.3f") << " deg\n"
     << "vio: mean NEES orientation " << fixed(f.mean_nees_orientation, "%.2f") << " (3 dof), position "
-    << fixed(f.mean_nees_position, "%.2f") << " (3 dof), full " << fixed(f.mean_nees_full, "%.2f")
-    << " (15 dof)\n";
+    << fixed(f.mean_nees_position, "%.2f") << " (3 dof), full ";
+  if (std::isfinite(f.mean_nees_full)) {
+    s << fixed(f.mean_nees_full, "%.2f") << " (15 dof)\n";
+  } else {
+    s << "n/a (the ground truth has no velocities or biases)\n";
+  }
   return s.str();
 }
 

@@ -81,6 +81,7 @@ struct VioRunInputs {
   long observations_dropped_outside_image = 0;
   ReadReport imu_read;           // rows mav0/imu0/data.csv's reader skipped
   ReadReport ground_truth_read;  // rows the ground truth's reader skipped
+  std::string ground_truth;      // image mode: which ground truth was read (empty: not echoed)
 };
 
 void write_covariance_diag_csv(const std::filesystem::path& file, const VioRunResult& run);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <ostream>
 
 #include "spherebench/core/common/error.h"
@@ -44,19 +45,56 @@ void write_estimate(const fs::path& out, const VioRunResult& run) {
 }
 
 // The evaluation against the truth already brought into the filter's world, written to out/eval.
-eval::EvalResult evaluate_run(const fs::path& dataset_dir, const fs::path& output_dir, const VioRunResult& run) {
+eval::EvalResult evaluate_run(const fs::path& gt_path, const fs::path& output_dir, const VioRunResult& run) {
   const std::vector<eval::StampedPose> est = estimated_poses(run), gt = truth_poses(run);
   const std::vector<eval::PoseCovariance> covariances = pose_covariances(run);
   eval::EvalOptions eo;
   eo.align = eval::AlignMode::none;
   const eval::EvalResult result = eval::evaluate(est, gt, &covariances, eo);
   eval::EvalInputs inputs;
-  inputs.gt_path = (resolve_mav0(dataset_dir) / "state_groundtruth_estimate0" / "data.csv").string();
+  inputs.gt_path = gt_path.string();
   inputs.est_path = (output_dir / "trajectory.tum").string();
   inputs.covariance_path = (output_dir / "pose_covariance.csv").string();
   inputs.options = eo;
   eval::write_eval_outputs(output_dir / "eval", inputs, gt, result);
   return result;
+}
+
+// The dataset's ground truth: the EuRoC 17-column state (poses, velocities, biases), else TUM-VI's
+// mav0/mocap0 poses (velocities and biases NaN: only the pose is compared), else none (empty file).
+struct GroundTruthFile {
+  fs::path file;
+  ReadRows<GroundTruthState> rows;
+  std::string description;
+};
+
+GroundTruthFile read_dataset_ground_truth(const fs::path& mav0, RepeatedStamps repeats) {
+  GroundTruthFile out;
+  const fs::path state = mav0 / "state_groundtruth_estimate0" / "data.csv", mocap = mav0 / "mocap0" / "data.csv";
+  if (fs::is_regular_file(state)) {
+    out.file = state;
+    out.rows = read_ground_truth_csv(state, repeats);
+    out.description = "state_groundtruth_estimate0 (poses, velocities and biases)";
+  } else if (fs::is_regular_file(mocap)) {
+    out.file = mocap;
+    const eval::TrajectoryRead read = eval::read_trajectory(mocap, repeats);
+    if (read.format != eval::TrajectoryFormat::tumvi_mocap) {
+      throw InputError(mocap.string() + ": expected the TUM-VI mocap layout (8 comma-separated columns t_ns, p xyz, "
+                       "q wxyz)");
+    }
+    out.rows.report = read.report;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const eval::StampedPose& p : read.poses) {
+      GroundTruthState g;
+      g.t_ns = p.t_ns;
+      g.p_world = p.T_world_body.translation();
+      g.q_world_body = Eigen::Quaterniond(p.T_world_body.linear());
+      g.v_world = g.gyro_bias = g.accel_bias = Vec3::Constant(nan);
+      out.rows.rows.push_back(g);
+    }
+    out.description = "mocap0 (poses only: no velocity or biases, so no full NEES)";
+  }
+  return out;
 }
 
 void warn_gaps(const eskf::EskfStats& stats, std::ostream& warnings) {
@@ -118,7 +156,8 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
   write_nees_csv(options.output_dir / "nees.csv", result.run);
   write_zero_velocity_csv(options.output_dir / "zero_velocity.csv", result.run);
-  result.evaluation = evaluate_run(options.sequence_dir, options.output_dir, result.run);
+  result.evaluation = evaluate_run(resolve_mav0(options.sequence_dir) / "state_groundtruth_estimate0" / "data.csv",
+                                   options.output_dir, result.run);
   result.figures = vio_run_figures(result.run, &result.evaluation);
   write_vio_yaml(options.output_dir / "vio.yaml", inputs, result.config, result.run.stats, result.figures);
   warn_gaps(result.run.stats, warnings);
@@ -144,19 +183,21 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   const fs::path imu_file = mav0 / "imu0" / "data.csv";
   if (!fs::is_regular_file(imu_file)) throw InputError(imu_file.string() + ": missing (vio needs the IMU)");
   const ReadRows<ImuSample> imu = read_imu_csv(imu_file, options.repeats);
-  const fs::path gt_file = mav0 / "state_groundtruth_estimate0" / "data.csv";
-  const bool have_truth = fs::is_regular_file(gt_file);
-  const ReadRows<GroundTruthState> gt =
-      have_truth ? read_ground_truth_csv(gt_file, options.repeats) : ReadRows<GroundTruthState>{};
+  const GroundTruthFile truth = read_dataset_ground_truth(mav0, options.repeats);
+  const bool have_truth = !truth.file.empty();
+  const fs::path gt_file = have_truth ? truth.file : mav0 / "state_groundtruth_estimate0" / "data.csv";
+  const ReadRows<GroundTruthState>& gt = truth.rows;
   if (!have_truth) {
-    warnings << "spherebench vio: warning: " << gt_file.string()
-             << " missing: the estimate is written without errors, NEES or eval/\n";
+    warnings << "spherebench vio: warning: " << gt_file.string() << " missing (and no "
+             << (mav0 / "mocap0" / "data.csv").string()
+             << "): the estimate is written without errors, NEES or eval/\n";
   }
   EurocFrames frames(options.dataset_dir, rig, options.repeats);
   for (const ReadReport* r : {&imu.report, &gt.report}) {
     for (const std::string& w : read_warnings(*r)) warnings << "spherebench vio: warning: " << w << "\n";
   }
   for (const std::string& w : frames.warnings()) warnings << "spherebench vio: warning: " << w << "\n";
+  const std::size_t warnings_before_decoding = frames.warnings().size();
 
   // The frames inside both the IMU stream and the ground truth, on the IMU clock.
   const auto shift_ns = static_cast<TimeNs>(std::llround(rig.cameras[0].timeshift_cam_imu_s * 1e9));
@@ -207,6 +248,10 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   run_options.zero_velocity = result.config.zupt;
   result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress, innovation);
   result.tracking_loss = health.events();
+  // What decoding found (colour or 16-bit images converted), once per camera.
+  for (std::size_t w = warnings_before_decoding; w < frames.warnings().size(); ++w) {
+    warnings << "spherebench vio: warning: " << frames.warnings()[w] << "\n";
+  }
   if (result.run.frames.empty()) throw InputError(dataset + ": no frame could be processed");
   result.frontend = tracker->counters();
 
@@ -216,7 +261,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   if (result.run.has_truth) write_nees_csv(options.output_dir / "nees.csv", result.run);
   write_timing_csv(options.output_dir / "timing.csv", result.run, result.stages);
   write_zero_velocity_csv(options.output_dir / "zero_velocity.csv", result.run);
-  if (result.run.has_truth) result.evaluation = evaluate_run(options.dataset_dir, options.output_dir, result.run);
+  if (result.run.has_truth) result.evaluation = evaluate_run(gt_file, options.output_dir, result.run);
   result.figures = vio_run_figures(result.run, result.run.has_truth ? &result.evaluation : nullptr);
   VioRunInputs echo;
   echo.sequence = dataset;
@@ -229,6 +274,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   echo.init_choice = result.run.init_choice;
   echo.imu_read = imu.report;
   echo.ground_truth_read = gt.report;
+  echo.ground_truth = truth.description;
   echo.tracking_loss = &result.tracking_loss;
   write_vio_yaml(options.output_dir / "vio.yaml", echo, result.config, result.run.stats, result.figures,
                  result.run.has_truth);
