@@ -79,7 +79,7 @@ frontend:              # the image front-end; HOFA's keys unprefixed (detector: 
 health:                # tracking-loss detection on images (spherebench vio)
   min_observations: 10             # integer >= 0: tracking is lost when fewer points are observed ... (0: never)
   lost_frames: 5                   # integer >= 1: ... in this many frames in a row; the front-end is then reset
-  max_rejected_fraction: 0.5       # (0, 1]: ... or when the chi-square gate rejects more of the landmarks it tests (1: never) ...
+  max_rejected_fraction: 0.25      # (0, 1]: ... or when the chi-square gate rejects more of the landmarks tested over the last lost_frames frames, pooled (healthy runs: at most 0.074 per frame; 1: never) ...
   min_tested: 5                    # integer >= 1: ... counting frames that test at least this many landmarks
 
 init:                  # the static initialisation (spherebench vio --init static|auto)

@@ -54,5 +54,5 @@ if [ -d "$EUROC" ]; then
   echo "[demo] the whole estimator on the real EuRoC V1_01 slice (4.7 s on the ground, motors running;"
   echo "       four cam1 images are listed but missing, and are counted):"
   "$SB" vio "$EUROC" -o "$SB_BUILD/demo_vio_euroc" --quiet
-  echo "[demo] see $SB_BUILD/demo_vio_euroc/vio.yaml, zero_velocity.csv and eval/*.png"
+  echo "[demo] see $SB_BUILD/demo_vio_euroc/vio.yaml, updates.csv and eval/*.png"
 fi

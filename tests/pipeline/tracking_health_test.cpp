@@ -36,15 +36,26 @@ TEST(TrackingHealth, AShortDropIsNoLoss) {
   EXPECT_TRUE(h.events().empty());
 }
 
-TEST(TrackingHealth, TheGateRejectingMostLandmarksInLostFramesInARowIsALoss) {
-  TrackingHealth h(HealthConfig{});  // more than 50 % of at least 5 tested, 5 frames
-  for (int f = 0; f < 4; ++f) EXPECT_FALSE(h.observe_update(f * kPeriod, gate(4, 6)));
-  EXPECT_FALSE(h.observe_update(4 * kPeriod, gate(5, 5)));  // exactly half: not more, the count restarts
-  for (int f = 5; f < 9; ++f) EXPECT_FALSE(h.observe_update(f * kPeriod, gate(2, 8)));
-  EXPECT_TRUE(h.observe_update(9 * kPeriod, gate(2, 8)));
+TEST(TrackingHealth, TheGateRejectingAQuarterOfTheLandmarksOverLostFramesIsALoss) {
+  TrackingHealth h(HealthConfig{});  // more than 25 % of the landmarks tested over the last 5 frames
+  for (int f = 0; f < 10; ++f) EXPECT_FALSE(h.observe_update(f * kPeriod, gate(8, 2)));  // 20 %: healthy
+  // A fault: 40 % rejected, dipping to 10 % once. Pooled over 5 frames: 2+2+2+2+4 = 12 of 50, then
+  // 2+2+2+4+1 = 11 (the dip), then 2+2+4+1+4 = 13 of 50, over a quarter.
+  EXPECT_FALSE(h.observe_update(10 * kPeriod, gate(6, 4)));  // 12 of 50
+  EXPECT_FALSE(h.observe_update(11 * kPeriod, gate(9, 1)));  // the dip: 11 of 50
+  EXPECT_TRUE(h.observe_update(12 * kPeriod, gate(6, 4)));   // 13 of 50 = 26 %
   ASSERT_EQ(h.events().size(), 1u);
-  EXPECT_EQ(h.events()[0].t_ns, 9 * kPeriod);
-  EXPECT_NE(h.events()[0].reason.find("chi-square gate rejected more than 50 %"), std::string::npos);
+  EXPECT_EQ(h.events()[0].t_ns, 12 * kPeriod);
+  EXPECT_NE(h.events()[0].reason.find("the chi-square gate rejected 13 of the 50 landmarks tested in the last 5 "
+                                      "frames (more than 25 %)"),
+            std::string::npos)
+      << h.events()[0].reason;
+}
+
+TEST(TrackingHealth, OneBadFrameAmongGoodOnesIsNoLoss) {
+  TrackingHealth h(HealthConfig{});
+  for (int f = 0; f < 20; ++f) h.observe_update(f * kPeriod, f == 10 ? gate(0, 10) : gate(10, 0));  // 10 of 50
+  EXPECT_TRUE(h.events().empty());
 }
 
 TEST(TrackingHealth, FramesTestingTooFewLandmarksDoNotCount) {

@@ -8,7 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "spherebench/vio/pipeline/vio_run.h"
 #include "support/generated_sequence.h"
@@ -30,9 +33,10 @@ struct ImageRun {
   bool finite = true;  // every estimated pose
 };
 
-ImageRun run_images(const std::string& name, const std::vector<std::string>& overrides, const std::vector<int>& cameras = {}) {
+ImageRun run_images(const std::string& name, const std::vector<std::string>& overrides, const std::vector<int>& cameras = {},
+                    const fs::path& dataset = default_sequence()) {
   ImageVioOptions o;
-  o.dataset_dir = default_sequence();
+  o.dataset_dir = dataset;
   o.output_dir = test::temp_path(name);
   o.overrides = overrides;
   o.cameras = cameras;
@@ -55,6 +59,8 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
   const ImageRun klt = run_images("klt", {"frontend.kind=klt"});
   ASSERT_EQ(hofa.result.run.frames.size(), 401u);
   EXPECT_TRUE(hofa.finite && klt.finite);
+  EXPECT_TRUE(hofa.result.tracking_loss.empty());
+  EXPECT_TRUE(klt.result.tracking_loss.empty());
   // The target is 2 cm; measured 2.30 cm (HOFA) and 1.99 cm (KLT), against 0.7 cm from the truth
   // tracks: HOFA's observations are 30× fewer than the truth tracks' (about 170 per frame), KLT's
   // 4× more than HOFA's but noisier. The zero-velocity update over the 2 s static start took both
@@ -79,6 +85,51 @@ TEST(VioImagesTruth, OnTheDefaultSeedFourCamerasBeatTheirFrontStereoPair) {
   // README's figures over seeds 1–5).
   EXPECT_LT(four.result.figures.ate_rmse_m, 0.68 * pair.result.figures.ate_rmse_m);
   EXPECT_TRUE(pair.finite);
+}
+
+// The default sequence with a gyroscope fault: 1 rad/s added to the z rate for 0.5 s from 8 s (the
+// images and the rest linked, the IMU rewritten). The IMU prediction turns 29° away from the
+// images; the χ² gate then rejects 13–58 % of the landmarks per frame, and tracking must be
+// declared lost during the fault.
+TEST(VioImagesTruth, AGyroscopeFaultIsATrackingLossEventDuringTheFault) {
+  const fs::path seq = default_sequence(), faulty = test::temp_path("gyro_fault");
+  fs::remove_all(faulty);
+  fs::create_directories(faulty / "mav0" / "imu0");
+  for (const auto& e : fs::directory_iterator(seq)) {
+    if (e.path().filename() != "mav0") fs::create_symlink(e.path(), faulty / e.path().filename());
+  }
+  for (const auto& e : fs::directory_iterator(seq / "mav0")) {
+    if (e.path().filename() != "imu0") fs::create_symlink(e.path(), faulty / "mav0" / e.path().filename());
+  }
+  std::ifstream in(seq / "mav0" / "imu0" / "data.csv");
+  std::ofstream out(faulty / "mav0" / "imu0" / "data.csv");
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] != '#') {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      const long long t = std::stoll(f[0]);
+      if (t >= 8'000'000'000LL && t < 8'500'000'000LL) {
+        char buf[64];
+        std::snprintf(buf, sizeof(buf), "%.17g", std::stod(f[3]) + 1.0);  // gyro z
+        f[3] = buf;
+      }
+      line = f[0];
+      for (std::size_t k = 1; k < f.size(); ++k) line += "," + f[k];
+    }
+    out << line << "\n";
+  }
+  out.close();
+  const ImageRun r = run_images("hofa_gyro_fault", {}, {}, faulty);
+  ASSERT_FALSE(r.result.tracking_loss.empty());
+  const TrackingLossEvent& first = r.result.tracking_loss.front();
+  std::printf("[ figures ] gyro fault 1 rad/s at 8.0-8.5 s: %zu tracking-loss events, the first at %.2f s (%s)\n",
+              r.result.tracking_loss.size(), static_cast<double>(first.t_ns) * 1e-9, first.reason.c_str());
+  // Measured at 8.30 s, the sixth faulty frame (5 pooled frames from the first that disagrees).
+  EXPECT_GE(first.t_ns, 8'000'000'000LL);
+  EXPECT_LT(first.t_ns, 8'500'000'000LL);
+  EXPECT_NE(first.reason.find("the chi-square gate rejected"), std::string::npos);
+  EXPECT_TRUE(r.finite);
 }
 
 }  // namespace

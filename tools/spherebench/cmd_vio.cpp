@@ -34,8 +34,9 @@ constexpr const char* kOutputs =
     "  covariance_diag.csv    the 15 diagonal entries of the IMU-state covariance per frame\n"
     "  nees.csv               per frame: orientation, position and full 15-dof NEES, errors\n"
     "  timing.csv             images: per frame the front-end's stages, the filter and the total (ms)\n"
-    "  zero_velocity.csv      per frame: the images' stillness test (median bearing change of the\n"
-    "                         features seen zupt.span_s earlier) and whether the update was applied\n"
+    "  updates.csv            per frame: landmarks used and rejected by the filter, the images'\n"
+    "                         stillness test (median bearing change of the features seen zupt.span_s\n"
+    "                         earlier) and whether the zero-velocity update was applied\n"
     "  vio.yaml               the resolved configuration, run statistics (frames, updates, rejected\n"
     "                         outliers, front-end counters, time per frame), mean NEES, ATE\n"
     "  eval/                  spherebench eval of the trajectory: eval.yaml, errors.csv, PNG plots\n";

@@ -88,13 +88,13 @@ struct FrontendConfig {
 
 // The health section: tracking is lost when, in lost_frames frames in a row, the front-end
 // observes fewer than min_observations points, or the filter's χ² gate rejects more than
-// max_rejected_fraction of the landmarks it tests (at least min_tested of them: the estimate and
-// the images disagree); the front-end is then reset (new points from the next frame) while the
+// max_rejected_fraction of the landmarks tested over the last lost_frames frames that tested at
+// least min_tested (the estimate and the images disagree; tracking_health.h); the front-end is then reset (new points from the next frame) while the
 // filter carries on with the IMU, and the event is recorded.
 struct HealthConfig {
   int min_observations = 10;          // ≥ 0 (0: never lost this way)
   int lost_frames = 5;                // ≥ 1
-  double max_rejected_fraction = 0.5; // (0, 1]; 1: never lost this way
+  double max_rejected_fraction = 0.25; // (0, 1]; 1: never lost this way (healthy runs: at most 0.074 per frame)
   int min_tested = 5;                 // ≥ 1
 
   friend bool operator==(const HealthConfig&, const HealthConfig&) = default;

@@ -1,12 +1,16 @@
 // Tracking-loss detection for the image mode of `spherebench vio` (the health section of the
 // estimator configuration, HealthConfig): tracking is lost when, in lost_frames frames in a row,
-// the front-end observes fewer than min_observations points, or the filter's χ² gate rejects more
-// than max_rejected_fraction of the landmarks it tests (frames testing at least min_tested). A
-// loss is one event until the front-end observes enough points again; the caller then resets
-// the front-end.
+// the front-end observes fewer than min_observations points, or when the filter's χ² gate — the
+// innovation test — rejects more than max_rejected_fraction of the landmarks it tested over the
+// last lost_frames frames, pooled (frames testing fewer than min_tested are skipped): the estimate
+// and the images disagree. Pooling, not "every frame over the limit", because a fault's frames
+// dip below it now and then (a gyroscope fault of 1 rad/s: 13–58 % per frame). A loss is one
+// event until the front-end observes enough points again; the caller then resets the front-end.
 #pragma once
 
+#include <deque>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spherebench/core/common/types.h"
@@ -32,7 +36,8 @@ class TrackingHealth {
 
   HealthConfig config_;
   int starved_ = 0;    // frames in a row with too few observations
-  int rejecting_ = 0;  // frames in a row whose gate rejected most landmarks
+  std::deque<std::pair<int, int>> window_;  // (tested, rejected) of the last frames that tested enough
+  int window_tested_ = 0, window_rejected_ = 0;
   bool lost_ = false;  // since the last event, until enough points are observed again
   std::vector<TrackingLossEvent> events_;
 };

@@ -146,12 +146,19 @@ void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run) 
   }
 }
 
-void write_zero_velocity_csv(const std::filesystem::path& file, const VioRunResult& run) {
+void write_updates_csv(const std::filesystem::path& file, const VioRunResult& run) {
   std::ofstream out = open_out(file);
-  out << "# t_ns, common_features, median_disparity_deg, still, applied, chi2 (the zero-velocity test of each "
-         "frame; disparity NaN before span_s of history)\n";
+  out << "# t_ns, observations, landmarks_used, landmarks_rejected_chi2, observations_rejected, common_features, "
+         "median_disparity_deg, still, zero_velocity, zero_velocity_chi2 (disparity NaN before zupt.span_s of "
+         "history)\n";
   for (const VioFrameRecord& r : run.frames) {
-    std::string line = std::to_string(r.t_ns) + ',' + std::to_string(r.stillness.common_features) + ',';
+    std::string line = std::to_string(r.t_ns);
+    for (const long v : {static_cast<long>(r.observations), static_cast<long>(r.result.landmarks_used),
+                         static_cast<long>(r.result.landmarks_rejected_chi2), static_cast<long>(r.result.rejected.size()),
+                         static_cast<long>(r.stillness.common_features)}) {
+      line += ',' + std::to_string(v);
+    }
+    line += ',';
     append_shortest(line, r.stillness.median_disparity_deg);
     line += r.stillness.still ? ",1," : ",0,";
     line += r.zero_velocity ? "1," : "0,";

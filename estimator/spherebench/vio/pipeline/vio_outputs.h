@@ -7,8 +7,10 @@
 //                        dbg(3) rad^2/s^2]
 //   nees.csv             per frame: t_ns, nees_orientation (3 dof), nees_position (3 dof),
 //                        nees_full (15 dof), position_error_m, orientation_error_deg
-//   zero_velocity.csv    per frame: t_ns, common_features, median_disparity_deg, still, applied,
-//                        chi2 (eskf/zero_velocity.h)
+//   updates.csv          per frame: t_ns, observations, landmarks_used, landmarks_rejected_chi2,
+//                        observations_rejected (the filter's update), then the zero-velocity test
+//                        (eskf/zero_velocity.h): common_features, median_disparity_deg, still,
+//                        zero_velocity (applied), zero_velocity_chi2
 //   vio.yaml             the inputs (sequence, pixel σ, seed, init), frames and observations, the
 //                        filter's statistics, time per frame (median, mean, p95, max), mean NEES,
 //                        final error, ATE RMSE and the resolved configuration
@@ -86,8 +88,9 @@ struct VioRunInputs {
 
 void write_covariance_diag_csv(const std::filesystem::path& file, const VioRunResult& run);
 void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run);
-// zero_velocity.csv: per frame, the images' stillness test and whether the update was applied.
-void write_zero_velocity_csv(const std::filesystem::path& file, const VioRunResult& run);
+// updates.csv: per frame, the filter's update (landmarks used and rejected) and the zero-velocity
+// test and update.
+void write_updates_csv(const std::filesystem::path& file, const VioRunResult& run);
 // `has_truth` false: no mean_nees, final_error and ate_rmse_m (ground_truth: false instead).
 void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& inputs, const EstimatorConfig& config,
                     const eskf::EskfStats& stats, const VioRunFigures& figures, bool has_truth = true);

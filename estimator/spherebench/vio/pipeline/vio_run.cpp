@@ -155,7 +155,7 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   write_estimate(options.output_dir, result.run);
   write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
   write_nees_csv(options.output_dir / "nees.csv", result.run);
-  write_zero_velocity_csv(options.output_dir / "zero_velocity.csv", result.run);
+  write_updates_csv(options.output_dir / "updates.csv", result.run);
   result.evaluation = evaluate_run(resolve_mav0(options.sequence_dir) / "state_groundtruth_estimate0" / "data.csv",
                                    options.output_dir, result.run);
   result.figures = vio_run_figures(result.run, &result.evaluation);
@@ -163,7 +163,7 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   warn_gaps(result.run.stats, warnings);
 
   summary << format_vio_summary(result.run.stats, result.figures) << "vio: wrote " << options.output_dir.string()
-          << "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, zero_velocity.csv, vio.yaml, eval/}\n";
+          << "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, updates.csv, vio.yaml, eval/}\n";
   return result;
 }
 
@@ -260,7 +260,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
   if (result.run.has_truth) write_nees_csv(options.output_dir / "nees.csv", result.run);
   write_timing_csv(options.output_dir / "timing.csv", result.run, result.stages);
-  write_zero_velocity_csv(options.output_dir / "zero_velocity.csv", result.run);
+  write_updates_csv(options.output_dir / "updates.csv", result.run);
   if (result.run.has_truth) result.evaluation = evaluate_run(gt_file, options.output_dir, result.run);
   result.figures = vio_run_figures(result.run, result.run.has_truth ? &result.evaluation : nullptr);
   VioRunInputs echo;
@@ -288,8 +288,8 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
           << format_vio_summary(result.run.stats, result.figures, result.run.has_truth) << "vio: wrote "
           << options.output_dir.string()
           << (result.run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "
-                                     "zero_velocity.csv, vio.yaml, eval/}\n"
-                                   : "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, timing.csv, zero_velocity.csv, vio.yaml}\n");
+                                     "updates.csv, vio.yaml, eval/}\n"
+                                   : "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, timing.csv, updates.csv, vio.yaml}\n");
   return result;
 }
 
