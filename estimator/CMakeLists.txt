@@ -42,6 +42,7 @@ sb_add_library(vio
   spherebench/vio/config/estimator_config.cpp
   spherebench/vio/config/make_frontend.cpp
   spherebench/vio/eskf/bearing_measurement.cpp
+  spherebench/vio/eskf/dynamic_init.cpp
   spherebench/vio/eskf/eskf.cpp
   spherebench/vio/eskf/imu_propagator.cpp
   spherebench/vio/eskf/imu_state.cpp

@@ -88,6 +88,10 @@ init:                  # the static initialisation (spherebench vio --init stati
   max_accel_std_mps2: 0.2          # m/s^2, > 0: limit on the spread of the block means (EuRoC V1_01 on the ground, motors on: 0.10; taking off: 1.1)
   max_gyro_std_radps: 0.02         # rad/s, > 0: limit on the spread of the gyro's block means (EuRoC at rest 0.006; taking off 0.08)
   accel_bias_prior_mps2: 0.05      # m/s^2, > 0: sigma of the unknown accelerometer bias (it tilts the gravity estimate)
+  dynamic_window_s: 1              # s, > 0: --init dynamic (or auto on a moving start) aligns the IMU with the tracks of this first window
+  dynamic_min_frames: 8            # integer >= 3: frames the window must have
+  dynamic_min_landmarks: 15        # integer >= 1: landmarks seen with parallax it must have
+  dynamic_min_observations: 3      # integer >= 2: frames a landmark must be seen in to count
 
 zupt:                  # the zero-velocity update when the images stand still
   enabled: true                    # true | false

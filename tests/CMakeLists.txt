@@ -140,12 +140,14 @@ sb_add_test(eskf_filter_test LABEL unit
   SOURCES eskf/eskf_filter_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(zero_velocity_test LABEL unit
   SOURCES eskf/zero_velocity_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(dynamic_init_test LABEL unit
+  SOURCES eskf/dynamic_init_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(schur_update_test LABEL unit
   SOURCES eskf/schur_update_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(bearing_measurement_test LABEL unit
   SOURCES eskf/bearing_measurement_test.cpp LIBS sb::vio sb::motion)
 set_property(GLOBAL APPEND PROPERTY SB_RENDER_FREE_TARGETS trajectory_test imu_synth_test
-  imu_propagator_test imu_gap_test static_init_test eskf_filter_test zero_velocity_test schur_update_test
+  imu_propagator_test imu_gap_test static_init_test eskf_filter_test zero_velocity_test dynamic_init_test schur_update_test
   bearing_measurement_test)
 sb_add_test(eval_alignment_test LABEL unit
   SOURCES eval/alignment_test.cpp LIBS sb::eval)

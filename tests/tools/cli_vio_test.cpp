@@ -301,8 +301,8 @@ TEST_F(CliVio, RealEurocSliceStartsAtRestDespiteMotorVibrationAndHoldsWithinCent
   EXPECT_GT(ate_off, 3.0 * ate);
 }
 
-// The test sequence with its IMU cut to start 1.8 s in, 0.6 s into the motion.
-TEST_F(CliVio, MovingStartIsRefusedByStaticAndAutoNamingTheStillnessTest) {
+// The test sequence with its IMU cut to start 1.8 s in, 0.6 s into the motion: 29 frames left.
+TEST_F(CliVio, MovingStartIsRefusedByStaticAndStartedByTheDynamicInitialisation) {
   const fs::path copy = sequence_copy("moving");
   const fs::path imu = copy / "mav0" / "imu0" / "data.csv";
   std::ifstream in(imu);
@@ -318,12 +318,26 @@ TEST_F(CliVio, MovingStartIsRefusedByStaticAndAutoNamingTheStillnessTest) {
   EXPECT_NE(r.err.find("imu0/data.csv"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("standard deviation of the 0.1 s means over the first 1 s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the start is not static"), std::string::npos) << r.err;
-  // init auto runs the same stillness test, and says there is nothing else to start from.
-  const test::ProgramRun a = vio({copy.string(), "--quiet", "--init", "auto", "-o", test::temp_path("y").string()});
-  EXPECT_EQ(a.exit_code, 2);
-  EXPECT_NE(a.err.find("init auto: the stillness test failed and there is no dynamic initialiser"),
+  // init dynamic aligns the IMU with the first second's KLT tracks; init auto runs the stillness
+  // test first, says why it failed, and falls back on the same alignment.
+  const fs::path out = test::temp_path("dynamic");
+  const test::ProgramRun d = vio({copy.string(), "--quiet", "--init", "dynamic", "-o", out.string()});
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_NE(d.out.find("vio: init dynamic: visual-inertial alignment over the first 1 s (21 frames"),
             std::string::npos)
-      << a.err;
+      << d.out;
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  EXPECT_EQ(y["frames"].as<int>(), 29);
+  const double ate = y["ate_rmse_m"].as<double>();
+  const test::ProgramRun a = vio({copy.string(), "--quiet", "--init", "auto", "-o", test::temp_path("auto").string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("vio: init auto: dynamic: not at rest ("), std::string::npos) << a.out;
+  EXPECT_NE(a.out.find("accelerometer standard deviation of the 0.1 s means"), std::string::npos) << a.out;
+  std::printf("[ figures ] moving start (0.6 s into the motion), init dynamic: ATE %.4f m over %d frames; %s\n", ate,
+              y["frames"].as<int>(), y["init_choice"].as<std::string>().c_str());
+  // Measured 1.79 cm over the 1.4 s (speed 0.59 m/s at the start); on the 20 s default cut the
+  // same way at 4 s the alignment's speed is 0.825 against 0.828 m/s true. 3 cm bounds it.
+  EXPECT_LT(ate, 0.03);
 }
 
 // The test sequence rewritten as TUM-VI exports it: 16-bit PNGs (each 8-bit value v stored as
@@ -500,7 +514,7 @@ TEST_F(CliVio, BadFlagValuesAreErrors) {
   EXPECT_NE(r.err.find("--pixel-sigma"), std::string::npos) << r.err;
   r = vio({no_sequence, "--truth-features", "--init", "moving", "-o", out});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--init: expected truth, static or auto"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--init: expected truth, static, dynamic or auto"), std::string::npos) << r.err;
   r = vio({no_sequence, "--truth-features", "--set", "eskf.policy=sometimes", "-o", out});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("eskf.policy"), std::string::npos) << r.err;

@@ -116,7 +116,7 @@ Command add_vio_command(CLI::App& parent, Streams io) {
   VioCommandOptions& o = *options;
   CLI::App* cmd = add_command(
       parent, "vio", "run the estimator on a dataset's images (or --truth-features: the simulator's truth tracks)",
-      {.arguments = "DATASET -o OUTDIR [--init static|truth|auto] [--rig RIG] [--cameras LIST] [--imu FILE]\n"
+      {.arguments = "DATASET -o OUTDIR [--init static|truth|dynamic|auto] [--rig RIG] [--cameras LIST] [--imu FILE]\n"
                     "[--max-frames N] [--threads N] [--config FILE] [--set section.key=value]... [--strict] [--quiet]\n"
                     "spherebench vio SEQUENCE_DIR --truth-features -o OUTDIR [--pixel-sigma PX] [--seed N] ...",
        .about = kAbout,
@@ -141,7 +141,9 @@ Command add_vio_command(CLI::App& parent, Streams io) {
       *cmd, "--init", o.init, [](const std::string& text) { return vio::parse_init_mode(text); },
       "static (gravity and gyro bias from the first second at rest; the default on\n"
       "images), truth (the ground truth at the first frame; the default with\n"
-      "--truth-features) or auto (static when the IMU's stillness test passes)",
+      "--truth-features), dynamic (velocity and gravity from aligning the IMU with\n"
+      "the first second's tracks, for a start in motion) or auto (static when the\n"
+      "IMU's stillness test passes, else dynamic)",
       "MODE");
   cmd->add_option("--rig", o.rig,
                   "Kalibr camchain file or preset; default DATASET/camchain-imucam.yaml if it\n"

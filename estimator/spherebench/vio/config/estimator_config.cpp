@@ -262,9 +262,17 @@ void parse_health(const YamlNode& node, HealthConfig& c) {
   if (node.has("min_tested")) c.min_tested = int_in(node.child("min_tested"), 1, 1'000'000);
 }
 
-void parse_init(const YamlNode& node, eskf::StaticInitOptions& c) {
-  if (!open_section(node, {"window_s", "block_s", "max_accel_std_mps2", "max_gyro_std_radps", "accel_bias_prior_mps2"})) {
+void parse_init(const YamlNode& node, eskf::StaticInitOptions& c, eskf::DynamicInitOptions& d) {
+  if (!open_section(node, {"window_s", "block_s", "max_accel_std_mps2", "max_gyro_std_radps", "accel_bias_prior_mps2",
+                           "dynamic_window_s", "dynamic_min_frames", "dynamic_min_landmarks",
+                           "dynamic_min_observations"})) {
     return;
+  }
+  if (node.has("dynamic_window_s")) d.window_s = positive(node.child("dynamic_window_s"), "a duration (s)");
+  if (node.has("dynamic_min_frames")) d.min_frames = int_in(node.child("dynamic_min_frames"), 3, 100'000);
+  if (node.has("dynamic_min_landmarks")) d.min_landmarks = int_in(node.child("dynamic_min_landmarks"), 1, 1'000'000);
+  if (node.has("dynamic_min_observations")) {
+    d.min_observations = int_in(node.child("dynamic_min_observations"), 2, 100'000);
   }
   if (node.has("window_s")) c.window_s = positive(node.child("window_s"), "a duration (s)");
   if (node.has("block_s")) c.block_s = positive(node.child("block_s"), "a duration (s)");
@@ -301,7 +309,7 @@ void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
   if (root.has("frontend")) parse_frontend(root.child("frontend"), c.frontend);
   if (root.has("health")) parse_health(root.child("health"), c.health);
-  if (root.has("init")) parse_init(root.child("init"), c.init);
+  if (root.has("init")) parse_init(root.child("init"), c.init, c.dynamic_init);
   if (root.has("zupt")) parse_zupt(root.child("zupt"), c.zupt);
 }
 
@@ -328,7 +336,7 @@ bool operator==(const PanoramaConfig& a, const PanoramaConfig& b) {
 
 bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
   return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf && a.frontend == b.frontend &&
-         a.health == b.health && a.init == b.init && a.zupt == b.zupt;
+         a.health == b.health && a.init == b.init && a.dynamic_init == b.dynamic_init && a.zupt == b.zupt;
 }
 
 std::string_view to_string(FrontendKind kind) { return kind == FrontendKind::klt ? "klt" : "hofa"; }
@@ -440,7 +448,11 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  block_s: " << fmt(in.block_s) << "\n"
      << "  max_accel_std_mps2: " << fmt(in.max_accel_std_mps2) << "\n"
      << "  max_gyro_std_radps: " << fmt(in.max_gyro_std_radps) << "\n"
-     << "  accel_bias_prior_mps2: " << fmt(in.accel_bias_prior_mps2) << "\n";
+     << "  accel_bias_prior_mps2: " << fmt(in.accel_bias_prior_mps2) << "\n"
+     << "  dynamic_window_s: " << fmt(config.dynamic_init.window_s) << "\n"
+     << "  dynamic_min_frames: " << config.dynamic_init.min_frames << "\n"
+     << "  dynamic_min_landmarks: " << config.dynamic_init.min_landmarks << "\n"
+     << "  dynamic_min_observations: " << config.dynamic_init.min_observations << "\n";
   const eskf::ZeroVelocityOptions& z = config.zupt;
   os << "zupt:\n"
      << "  enabled: " << (z.enabled ? "true" : "false") << "\n"

@@ -20,7 +20,9 @@
 //   health:    min_observations, lost_frames, max_rejected_fraction, min_tested (tracking-loss
 //              detection on images, HealthConfig)
 //   init:      window_s, block_s, max_accel_std_mps2, max_gyro_std_radps, accel_bias_prior_mps2
-//              (the static initialisation's stillness test and prior, eskf/static_init.h)
+//              (the static initialisation's stillness test and prior, eskf/static_init.h);
+//              dynamic_window_s, dynamic_min_frames, dynamic_min_landmarks,
+//              dynamic_min_observations (eskf/dynamic_init.h)
 //   zupt:      enabled, span_s, max_disparity_deg, min_features, sigma_mps (the zero-velocity
 //              update, eskf/zero_velocity.h)
 //
@@ -44,6 +46,7 @@
 
 #include "spherebench/core/common/types.h"
 #include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/vio/eskf/dynamic_init.h"
 #include "spherebench/vio/eskf/static_init.h"
 #include "spherebench/vio/eskf/zero_velocity.h"
 #include "spherebench/vio/frontend/frontend.h"
@@ -107,6 +110,7 @@ struct EstimatorConfig {
   FrontendConfig frontend;
   HealthConfig health;
   eskf::StaticInitOptions init;  // gravity_mps2 is not read: the filter's eskf.gravity_mps2 is used
+  eskf::DynamicInitOptions dynamic_init;  // the init section's dynamic_* keys (gravity as above)
   eskf::ZeroVelocityOptions zupt;
 
   // The tracker's options: the frontend section with the features section as its detector.

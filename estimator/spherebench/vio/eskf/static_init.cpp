@@ -70,9 +70,8 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& imu, TimeNs t_s
   }
   const double accel_std = std::sqrt(var_a / num_blocks), gyro_std = std::sqrt(var_w / num_blocks);
   const std::string need =
-      " — the start is not static. SphereBench initialises only from rest; a moving start needs a dynamic "
-      "initialiser (velocity, gravity and biases from pre-integrated IMU between the first triangulated "
-      "frames), which is not implemented. Start the sequence at rest, or skip to a static part.";
+      " — the start is not static. A start in motion needs the dynamic initialisation (init dynamic, or "
+      "auto, which falls back on it), or start the sequence at rest.";
   const std::string what = " standard deviation of the " + fmt(o.block_s) + " s means over the first " +
                            fmt(o.window_s) + " s is ";
   if (accel_std > o.max_accel_std_mps2) {

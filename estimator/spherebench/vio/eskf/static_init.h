@@ -14,10 +14,8 @@
 // 0.1 s means spread by 0.10 m/s² (0.006 rad/s gyro), while the same MAV taking off spreads them by
 // 1.1 m/s² (0.08 rad/s). The means' own noise — the block means' spread over √blocks, or the white
 // noise model when larger — gives the tilt and gyro-bias covariance, so vibration widens P0
-// rather than biasing it. Otherwise InputError says which test failed, by how much, and what a
-// moving start would need: a dynamic initialiser (visual-inertial structure from motion over the
-// first frames — velocity, gravity and biases from pre-integrated IMU between triangulated poses),
-// which is later work.
+// rather than biasing it. Otherwise InputError says which test failed, by how much, and that a
+// moving start needs the dynamic initialisation (dynamic_init.h).
 #pragma once
 
 #include <string>

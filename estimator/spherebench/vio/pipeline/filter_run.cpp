@@ -54,6 +54,9 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
   const std::vector<ImuSample>& imu = in.imu;
   VioRunResult out;
   if (frame_t_ns.empty()) return out;
+  // The dynamic initialisation's window: its frames' observations, handed to the filter as they are.
+  std::vector<eskf::DynamicInitFrame> window;
+  std::vector<double> window_seconds;
   eskf::Eskf filter(in.rig, in.imu_noise, filter_options);
   const TimeNs t0 = frame_t_ns.front();
   out.has_truth = !in.ground_truth.empty();
@@ -74,29 +77,67 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
   } else {
     eskf::StaticInitOptions o = run_options.static_init;
     o.gravity_mps2 = -filter_options.propagation.gravity_world.z();
-    eskf::StaticInitResult init;
-    try {
-      init = eskf::static_initialize(imu, t0, in.imu_noise, o, imu_source);
-    } catch (const InputError& e) {
-      if (run_options.init != InitMode::auto_select) throw;
-      throw InputError(std::string(e.what()) + " [init auto: the stillness test failed and there is no dynamic "
-                       "initialiser yet; use --init truth where the dataset has ground truth]");
+    const std::string prefix = run_options.init == InitMode::auto_select ? "auto: " : "";
+    eskf::ImuState start;
+    bool started_static = false;
+    std::string not_static;  // why the stillness test failed, when it ran
+    if (run_options.init != InitMode::dynamic) {
+      try {
+        const eskf::StaticInitResult init = eskf::static_initialize(imu, t0, in.imu_noise, o, imu_source);
+        filter.initialize(init.state, init.P0);
+        start = init.state;
+        started_static = true;
+        out.init_choice = prefix + "static: at rest over the first " + format_shortest(o.window_s) + " s (" +
+                          std::to_string(init.samples) + " IMU samples; the " + format_shortest(o.block_s) +
+                          " s means spread by " + sig3(init.accel_std_mps2) + " m/s^2 and " +
+                          sig3(init.gyro_std_radps) + " rad/s, limits " + format_shortest(o.max_accel_std_mps2) +
+                          " and " + format_shortest(o.max_gyro_std_radps) + "; raw sd " +
+                          sig3(init.accel_raw_std_mps2) + " m/s^2 and " + sig3(init.gyro_raw_std_radps) + " rad/s)";
+      } catch (const InputError& e) {
+        if (run_options.init != InitMode::auto_select) throw;
+        const std::string what = e.what();
+        not_static = what.substr(0, what.find(" — "));
+      }
     }
-    filter.initialize(init.state, init.P0);
-    out.init_choice = std::string(run_options.init == InitMode::auto_select ? "auto: " : "") +
-                      "static: at rest over the first " + format_shortest(o.window_s) + " s (" +
-                      std::to_string(init.samples) + " IMU samples; the " + format_shortest(o.block_s) +
-                      " s means spread by " + sig3(init.accel_std_mps2) + " m/s^2 and " + sig3(init.gyro_std_radps) +
-                      " rad/s, limits " + format_shortest(o.max_accel_std_mps2) + " and " +
-                      format_shortest(o.max_gyro_std_radps) + "; raw sd " + sig3(init.accel_raw_std_mps2) +
-                      " m/s^2 and " + sig3(init.gyro_raw_std_radps) + " rad/s)";
+    if (!started_static) {
+      // The window's observations, from the initialisation's own source when there is one (an
+      // image front-end that needs no pose), else the run's source (truth tracks).
+      eskf::DynamicInitOptions d = run_options.dynamic_init;
+      d.gravity_mps2 = o.gravity_mps2;
+      const auto window_ns = static_cast<TimeNs>(std::llround(d.window_s * 1e9));
+      const ObservationSource& init_source = run_options.init_source ? run_options.init_source : source;
+      const eskf::ImuState no_prediction;
+      for (std::size_t i = 0; i < frame_t_ns.size() && frame_t_ns[i] - t0 <= window_ns; ++i) {
+        eskf::DynamicInitFrame f;
+        f.t_ns = frame_t_ns[i];
+        const auto a = clock::now();
+        init_source(i, f.t_ns, no_prediction, &f.observations);
+        window_seconds.push_back(std::chrono::duration<double>(clock::now() - a).count());
+        window.push_back(std::move(f));
+      }
+      eskf::DynamicInitResult init;
+      try {
+        init = eskf::dynamic_initialize(imu, window, in.rig, in.imu_noise, d, imu_source);
+      } catch (const InputError& e) {
+        if (not_static.empty()) throw;
+        throw InputError(not_static + ", and " + e.what() + " [init auto: neither initialisation could start]");
+      }
+      filter.initialize(init.state, init.P0);
+      start = init.state;
+      out.init_choice = prefix + "dynamic: " + (not_static.empty() ? "" : "not at rest (" + not_static + "); ") +
+                        "visual-inertial alignment over the first " + format_shortest(d.window_s) + " s (" +
+                        std::to_string(init.frames) + " frames, " + std::to_string(init.landmarks) + " landmarks, " +
+                        std::to_string(init.observations) + " observations; gravity " +
+                        sig3(init.gravity_norm_unconstrained_mps2) + " m/s^2 before scaling, residual " +
+                        sig3(init.residual_rms_deg) + " deg; speed " + sig3(init.state.v_world.norm()) + " m/s)";
+    }
     // Truth → filter world: the yaw and translation of the first pose (the gauge).
     if (out.has_truth) {
       const eskf::ImuState g0 = truth_state_at(in.ground_truth, t0, gt_source);
-      const Mat3 R = init.state.R_world_body * g0.R_world_body.transpose();
+      const Mat3 R = start.R_world_body * g0.R_world_body.transpose();
       const double yaw = std::atan2(R(1, 0), R(0, 0));
       out.T_filter_truth.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-      out.T_filter_truth.translation() = init.state.p_world - out.T_filter_truth.linear() * g0.p_world;
+      out.T_filter_truth.translation() = start.p_world - out.T_filter_truth.linear() * g0.p_world;
     }
   }
   // IMU lookahead: the cubic interpolation uses two samples past the frame.
@@ -123,8 +164,13 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     r.seconds = std::chrono::duration<double>(clock::now() - a).count();
     a = clock::now();
     observations.clear();
-    source(i, t, predicted, &observations);
-    r.source_seconds = std::chrono::duration<double>(clock::now() - a).count();
+    if (i < window.size()) {
+      observations = window[i].observations;
+      r.source_seconds = window_seconds[i];
+    } else {
+      source(i, t, predicted, &observations);
+      r.source_seconds = std::chrono::duration<double>(clock::now() - a).count();
+    }
     r.observations = static_cast<int>(observations.size());
     a = clock::now();
     r.result = filter.process_frame(t, observations);

@@ -4,9 +4,10 @@
 // the state against the ground truth.
 //
 // Initialisation: `truth` (the ground truth at the first frame, P0 = diag(σ_θ 1e-3 rad, σ_p 1e-3 m,
-// σ_v 1e-2 m/s, σ_ba 1e-2 m/s², σ_bg 1e-3 rad/s)²) or `static` (eskf/static_init.h over the
-// first second; the truth is then expressed in the filter's world by the yaw and translation of
-// the first pose — the gauge — for the NEES).
+// σ_v 1e-2 m/s, σ_ba 1e-2 m/s², σ_bg 1e-3 rad/s)²), `static` (eskf/static_init.h over the
+// first second) or `dynamic` (eskf/dynamic_init.h over the first window of frames); for the
+// last two the truth is expressed in the filter's world by the yaw and translation of the first
+// pose — the gauge — for the NEES.
 // NEES per frame against the ground truth at the frame time (linearly interpolated, attitude by
 // slerp), in the imu_state.h convention: orientation (3), position (3) and the full 15-dof state.
 #pragma once
@@ -18,18 +19,30 @@
 #include "spherebench/core/io/euroc_csv.h"
 #include "spherebench/core/rig/rig.h"
 #include "spherebench/vio/eskf/eskf.h"
+#include "spherebench/vio/eskf/dynamic_init.h"
 #include "spherebench/vio/eskf/static_init.h"
 #include "spherebench/vio/eskf/zero_velocity.h"
 
 namespace sb::vio {
 
-// auto_select: the static initialisation when the IMU's stillness test passes over the first
-// second; otherwise an InputError giving the test's figures (there is no dynamic initialiser yet).
-enum class InitMode { truth, static_start, auto_select };
+// dynamic: eskf/dynamic_init.h over the first window of frames (their observations from
+// VioRunOptions::init_source when set, else from the run's source), which the filter then takes
+// as they are. auto_select: static when the IMU's stillness test passes over the first second,
+// else dynamic; an InputError giving both tests' figures when neither can start.
+enum class InitMode { truth, static_start, dynamic, auto_select };
+
+// Fills `observations` (cleared by the caller) for frame `frame` at t_ns, given the filter's IMU
+// prediction of the body state there.
+using ObservationSource = std::function<void(std::size_t frame, TimeNs t_ns, const eskf::ImuState& predicted,
+                                             std::vector<PixelObservation>* observations)>;
 
 struct VioRunOptions {
   InitMode init = InitMode::truth;
   eskf::StaticInitOptions static_init;
+  eskf::DynamicInitOptions dynamic_init;
+  // The dynamic initialisation's observations (called with a default state: no prediction yet);
+  // empty: the run's source. Its ids must not clash with the run's source's.
+  ObservationSource init_source;
   eskf::ZeroVelocityOptions zero_velocity;  // the images' stillness test and the update after it
 };
 
@@ -70,11 +83,6 @@ struct FilterInputs {
   const std::vector<GroundTruthState>& ground_truth;
   std::string imu_source, gt_source;
 };
-
-// Fills `observations` (cleared by the caller) for frame `frame` at t_ns, given the filter's IMU
-// prediction of the body state there.
-using ObservationSource = std::function<void(std::size_t frame, TimeNs t_ns, const eskf::ImuState& predicted,
-                                             std::vector<PixelObservation>* observations)>;
 
 // Called after each frame's update with its record (the health checks of the image mode).
 using FrameObserver = std::function<void(std::size_t frame, const VioFrameRecord& record)>;

@@ -51,14 +51,21 @@ eval::StampedPose stamped(TimeNs t_ns, const eskf::ImuState& state) {
 }  // namespace
 
 std::string_view to_string(InitMode mode) {
-  return mode == InitMode::truth ? "truth" : mode == InitMode::static_start ? "static" : "auto";
+  switch (mode) {
+    case InitMode::truth: return "truth";
+    case InitMode::static_start: return "static";
+    case InitMode::dynamic: return "dynamic";
+    case InitMode::auto_select: return "auto";
+  }
+  return "auto";
 }
 
 InitMode parse_init_mode(std::string_view text) {
   if (text == "truth") return InitMode::truth;
   if (text == "static") return InitMode::static_start;
+  if (text == "dynamic") return InitMode::dynamic;
   if (text == "auto") return InitMode::auto_select;
-  throw InputError("expected truth, static or auto, got '" + std::string(text) + "'");
+  throw InputError("expected truth, static, dynamic or auto, got '" + std::string(text) + "'");
 }
 
 std::vector<eval::StampedPose> estimated_poses(const VioRunResult& run) {

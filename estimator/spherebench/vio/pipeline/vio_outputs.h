@@ -30,9 +30,10 @@
 
 namespace sb::vio {
 
-// The initialisation names used on the command line and in vio.yaml: "truth", "static" and "auto".
+// The initialisation names used on the command line and in vio.yaml: "truth", "static", "dynamic"
+// and "auto".
 std::string_view to_string(InitMode mode);
-// InputError "expected truth, static or auto, got '<text>'" for anything else.
+// InputError "expected truth, static, dynamic or auto, got '<text>'" for anything else.
 InitMode parse_init_mode(std::string_view text);
 
 // The run's estimate and the truth (both in the filter's world) as the evaluation reads them.

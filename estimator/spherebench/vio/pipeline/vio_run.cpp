@@ -15,6 +15,7 @@
 #include "spherebench/eval/pose_covariance.h"
 #include "spherebench/eval/trajectory.h"
 #include "spherebench/vio/config/make_frontend.h"
+#include "spherebench/vio/frontend/klt_tracker.h"
 #include "spherebench/vio/pipeline/tracking_health.h"
 
 namespace sb::vio {
@@ -23,6 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kDefaultPixelSigmaPx = 1.0;
+// Added to the ids of the dynamic initialisation's KLT tracks (front-end ids count up from 0).
+constexpr int kInitTrackIdOffset = 1 << 29;
 // The filter's σ when --pixel-sigma 0 asks for exact tracks: a zero measurement noise would make
 // the update singular.
 constexpr double kMinFilterPixelSigmaPx = 1e-3;
@@ -147,6 +150,7 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   VioRunOptions run_options;
   run_options.init = options.init;
   run_options.static_init = result.config.init;
+  run_options.dynamic_init = result.config.dynamic_init;
   run_options.zero_velocity = result.config.zupt;
   result.run = run_truth_features(seq, frames, result.config.eskf, run_options, progress);
   if (result.run.frames.empty()) throw InputError(inputs.sequence + ": no frame could be processed");
@@ -245,7 +249,25 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   VioRunOptions run_options;
   run_options.init = options.init;
   run_options.static_init = result.config.init;
+  run_options.dynamic_init = result.config.dynamic_init;
   run_options.zero_velocity = result.config.zupt;
+  // The dynamic initialisation's window is tracked by KLT, which needs no pose (HOFA predicts its
+  // points from one); its ids are offset so that the configured front-end's, which starts after
+  // the window, never meet them in the filter.
+  std::unique_ptr<frontend::Frontend> init_tracker;
+  frontend::FrontendOutput init_out;
+  if (options.init == InitMode::dynamic || options.init == InitMode::auto_select) {
+    run_options.init_source = [&](std::size_t i, TimeNs t, const eskf::ImuState&,
+                                  std::vector<PixelObservation>* observations) {
+      if (!init_tracker) init_tracker = std::make_unique<frontend::KltTracker>(rig, result.config.frontend.klt);
+      frames.load(frame_index[i], images);
+      init_tracker->process(t, images, Transform::Identity(), &init_out);
+      for (PixelObservation o : init_out.observations) {
+        o.id += kInitTrackIdOffset;
+        observations->push_back(o);
+      }
+    };
+  }
   result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress, innovation);
   result.tracking_loss = health.events();
   // What decoding found (colour or 16-bit images converted), once per camera.
