@@ -81,6 +81,7 @@ health:                # tracking-loss detection on images (spherebench vio)
   lost_frames: 5                   # integer >= 1: ... in this many frames in a row; the front-end is then reset
   max_rejected_fraction: 0.25      # (0, 1]: ... or when the chi-square gate rejects more of the landmarks tested over the last lost_frames frames, pooled (healthy runs: at most 0.074 per frame; 1: never) ...
   min_tested: 5                    # integer >= 1: ... counting frames that test at least this many landmarks
+  reinitialize: true               # true|false: after a loss the filter starts afresh from the next frames (static if at rest, else dynamic), position and yaw kept; false: it carries on with the IMU
 
 init:                  # the static initialisation (spherebench vio --init static|auto)
   window_s: 1                      # s, > 0: the first window of IMU data, at rest
@@ -92,6 +93,7 @@ init:                  # the static initialisation (spherebench vio --init stati
   dynamic_min_frames: 8            # integer >= 3: frames the window must have
   dynamic_min_landmarks: 15        # integer >= 1: landmarks seen with parallax it must have
   dynamic_min_observations: 3      # integer >= 2: frames a landmark must be seen in to count
+  dynamic_max_residual_deg: 1      # deg, > 0: the alignment is refused above this RMS angular residual (healthy: 0.08; a gyro fault in the window: 4.6)
 
 zupt:                  # the zero-velocity update when the images stand still
   enabled: true                    # true | false

@@ -116,6 +116,8 @@ sb_add_test(euroc_csv_test LABEL io
   SOURCES io/euroc_csv_test.cpp LIBS sb::core)
 sb_add_test(number_text_test LABEL unit
   SOURCES io/number_text_test.cpp LIBS sb::core)
+sb_add_test(yaml_writer_test LABEL unit
+  SOURCES io/yaml_writer_test.cpp LIBS sb::core)
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(cli_vio_test LABEL cli
     SOURCES tools/cli_vio_test.cpp LIBS sb::sim)

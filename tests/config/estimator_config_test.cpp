@@ -325,12 +325,16 @@ INSTANTIATE_TEST_SUITE_P(
                 {"health.min_observations", "expected an integer in [0, 1000000]", "'-2'"}},
         BadCase{"HealthZeroRejectedFraction", "health:\n  max_rejected_fraction: 0\n",
                 {"health.max_rejected_fraction", "expected a fraction in (0, 1]", "'0'"}},
+        BadCase{"HealthReinitializeNotABoolean", "health:\n  reinitialize: yes please\n",
+                {"health.reinitialize", "expected true or false", "'yes please'"}},
         BadCase{"InitBlockLongerThanAQuarterWindow", "init:\n  block_s: 0.5\n",
                 {"init", "block_s 0.5 must be at most a quarter of window_s 1"}},
         BadCase{"InitNegativeAccelLimit", "init:\n  max_accel_std_mps2: -0.2\n",
                 {"init.max_accel_std_mps2", "> 0", "'-0.2'"}},
         BadCase{"InitDynamicOneObservation", "init:\n  dynamic_min_observations: 1\n",
                 {"init.dynamic_min_observations", "expected an integer in [2, 100000]", "'1'"}},
+        BadCase{"InitDynamicZeroResidual", "init:\n  dynamic_max_residual_deg: 0\n",
+                {"init.dynamic_max_residual_deg", "'0'"}},
         BadCase{"ZuptZeroSigma", "zupt:\n  sigma_mps: 0\n", {"zupt.sigma_mps", "> 0", "'0'"}},
         BadCase{"ZuptNotABoolean", "zupt:\n  enabled: maybe\n", {"zupt.enabled", "'maybe'"}},
         BadCase{"ZuptUnknownKey", "zupt:\n  max_disparity_px: 0.5\n", {"zupt: unknown field 'max_disparity_px'"}}),
@@ -383,7 +387,9 @@ TEST(EstimatorConfig, FrontendKindAndKltKeysParseAndRoundTrip) {
 
 TEST(EstimatorConfig, HealthKeysParseAndRoundTrip) {
   EstimatorConfig c =
-      parse("health:\n  min_observations: 25\n  lost_frames: 3\n  max_rejected_fraction: 0.7\n  min_tested: 8\n");
+      parse("health:\n  min_observations: 25\n  lost_frames: 3\n  max_rejected_fraction: 0.7\n  min_tested: 8\n"
+            "  reinitialize: false\n");
+  EXPECT_FALSE(c.health.reinitialize);
   EXPECT_EQ(c.health.min_observations, 25);
   EXPECT_EQ(c.health.lost_frames, 3);
   EXPECT_EQ(c.health.max_rejected_fraction, 0.7);
@@ -397,7 +403,7 @@ TEST(EstimatorConfig, InitAndZuptKeysParseAndRoundTrip) {
   EstimatorConfig c = parse(
       "init:\n  window_s: 2\n  block_s: 0.25\n  max_accel_std_mps2: 0.4\n  max_gyro_std_radps: 0.05\n"
       "  accel_bias_prior_mps2: 0.1\n  dynamic_window_s: 1.5\n  dynamic_min_frames: 12\n  dynamic_min_landmarks: 40\n"
-      "  dynamic_min_observations: 4\nzupt:\n  enabled: false\n  span_s: 0.5\n  max_disparity_deg: 0.1\n"
+      "  dynamic_min_observations: 4\n  dynamic_max_residual_deg: 0.5\nzupt:\n  enabled: false\n  span_s: 0.5\n  max_disparity_deg: 0.1\n"
       "  min_features: 20\n  sigma_mps: 0.02\n");
   EXPECT_EQ(c.init.window_s, 2.0);
   EXPECT_EQ(c.init.block_s, 0.25);
@@ -406,6 +412,7 @@ TEST(EstimatorConfig, InitAndZuptKeysParseAndRoundTrip) {
   EXPECT_EQ(c.init.accel_bias_prior_mps2, 0.1);
   EXPECT_EQ(c.dynamic_init.window_s, 1.5);
   EXPECT_EQ(c.dynamic_init.min_frames, 12);
+  EXPECT_EQ(c.dynamic_init.max_residual_deg, 0.5);
   EXPECT_EQ(c.dynamic_init.min_landmarks, 40);
   EXPECT_EQ(c.dynamic_init.min_observations, 4);
   EXPECT_FALSE(c.zupt.enabled);

@@ -84,5 +84,34 @@ TEST(DynamicInit, TooShortAWindowIsRefusedWithTheCount) {
   }
 }
 
+// A gyroscope fault inside the window (1 rad/s on z for its first 0.2 s, the images untouched):
+// the IMU's rotations no longer fit the bearings, and the alignment is refused on its residual
+// rather than handed to the filter (measured 4.6° on rendered images with 0.15 s of such a fault;
+// healthy windows 0.08°, the limit 1°).
+TEST(DynamicInit, AWindowWhoseGyroscopeDisagreesWithTheImagesIsRefusedOnItsResidual) {
+  test::TruthVioConfig c;
+  c.duration_s = 2.0;
+  c.pixel_sigma_px = 1.0;
+  c.imu_noise = true;
+  test::TruthVio d = test::make_truth_vio(c);
+  std::vector<DynamicInitFrame> frames;
+  for (const test::TruthVioFrame& f : d.frames) frames.push_back({f.t_ns, f.observations});
+  const TimeNs t0 = frames.front().t_ns;
+  // The unfaulted window passes the same test.
+  EXPECT_LT(dynamic_initialize(d.imu, frames, d.rig, d.imu_noise, DynamicInitOptions{}, "seq/imu0").residual_rms_deg,
+            DynamicInitOptions{}.max_residual_deg);
+  for (ImuSample& s : d.imu) {
+    if (s.t_ns >= t0 && s.t_ns < t0 + 200'000'000) s.gyro_radps.z() += 1.0;
+  }
+  try {
+    dynamic_initialize(d.imu, frames, d.rig, d.imu_noise, DynamicInitOptions{}, "seq/imu0");
+    FAIL() << "a window with a gyroscope fault must be refused";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("seq/imu0: dynamic initialisation: the alignment's RMS residual is "), std::string::npos) << m;
+    EXPECT_NE(m.find("deg, above 1 deg: the IMU and the images disagree"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace sb::eskf

@@ -96,7 +96,7 @@ TEST(StaticInit, MovingStartIsRefusedWithAnExplanation) {
     const std::string m = e.what();
     EXPECT_NE(m.find("seq/mav0/imu0/data.csv"), std::string::npos) << m;
     EXPECT_NE(m.find("not static"), std::string::npos) << m;
-    EXPECT_NE(m.find("standard deviation of the 0.1 s means over the first 1 s"), std::string::npos) << m;
+    EXPECT_NE(m.find("standard deviation of the 0.1 s means over the 1 s from t_ns "), std::string::npos) << m;
     std::printf("[ figures ] moving start: %s\n", m.c_str());
     EXPECT_NE(m.find("needs the dynamic initialisation (init dynamic"), std::string::npos) << m;
   }

@@ -78,3 +78,14 @@ TEST(NumberText, NanosecondsPrintAsExactSeconds) {
 
 }  // namespace
 }  // namespace sb
+
+TEST(NumberText, SignificantFormattingRoundsLikePrintf) {
+  EXPECT_EQ(sb::format_significant(0.0123456, 3), "0.0123");
+  EXPECT_EQ(sb::format_significant(12345.0, 3), "1.23e+04");
+  EXPECT_EQ(sb::format_significant(2.5, 10), "2.5");
+  // Out-of-range digit counts are clamped, never passed to printf as is.
+  EXPECT_EQ(sb::format_significant(0.123, 0), "0.1");
+  // Seventeen digits read back bit for bit.
+  const double v = 0.1 + 0.2;
+  EXPECT_EQ(*sb::parse_double(sb::format_significant(v, 40)), v);
+}

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "spherebench/eval/alignment.h"
 #include "spherebench/vio/pipeline/vio_run.h"
 #include "support/generated_sequence.h"
 #include "support/temp_files.h"
@@ -88,39 +89,66 @@ TEST(VioImagesTruth, OnTheDefaultSeedFourCamerasBeatTheirFrontStereoPair) {
 }
 
 // The default sequence with a gyroscope fault: 1 rad/s added to the z rate for 0.5 s from 8 s (the
-// images and the rest linked, the IMU rewritten). The IMU prediction turns 29° away from the
-// images; the χ² gate then rejects 13–58 % of the landmarks per frame, and tracking must be
-// declared lost during the fault.
-TEST(VioImagesTruth, AGyroscopeFaultIsATrackingLossEventDuringTheFault) {
-  const fs::path seq = default_sequence(), faulty = test::temp_path("gyro_fault");
-  fs::remove_all(faulty);
-  fs::create_directories(faulty / "mav0" / "imu0");
-  for (const auto& e : fs::directory_iterator(seq)) {
-    if (e.path().filename() != "mav0") fs::create_symlink(e.path(), faulty / e.path().filename());
-  }
-  for (const auto& e : fs::directory_iterator(seq / "mav0")) {
-    if (e.path().filename() != "imu0") fs::create_symlink(e.path(), faulty / "mav0" / e.path().filename());
-  }
-  std::ifstream in(seq / "mav0" / "imu0" / "data.csv");
-  std::ofstream out(faulty / "mav0" / "imu0" / "data.csv");
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line[0] != '#') {
-      std::vector<std::string> f;
-      std::stringstream ss(line);
-      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-      const long long t = std::stoll(f[0]);
-      if (t >= 8'000'000'000LL && t < 8'500'000'000LL) {
-        char buf[64];
-        std::snprintf(buf, sizeof(buf), "%.17g", std::stod(f[3]) + 1.0);  // gyro z
-        f[3] = buf;
-      }
-      line = f[0];
-      for (std::size_t k = 1; k < f.size(); ++k) line += "," + f[k];
+// images and the rest linked, the IMU rewritten), written once.
+fs::path gyro_fault_sequence() {
+  static const fs::path faulty = [] {
+    const fs::path seq = default_sequence(), dir = test::temp_path("gyro_fault");
+    fs::remove_all(dir);
+    fs::create_directories(dir / "mav0" / "imu0");
+    for (const auto& e : fs::directory_iterator(seq)) {
+      if (e.path().filename() != "mav0") fs::create_symlink(e.path(), dir / e.path().filename());
     }
-    out << line << "\n";
+    for (const auto& e : fs::directory_iterator(seq / "mav0")) {
+      if (e.path().filename() != "imu0") fs::create_symlink(e.path(), dir / "mav0" / e.path().filename());
+    }
+    std::ifstream in(seq / "mav0" / "imu0" / "data.csv");
+    std::ofstream out(dir / "mav0" / "imu0" / "data.csv");
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line[0] != '#') {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        const long long t = std::stoll(f[0]);
+        if (t >= 8'000'000'000LL && t < 8'500'000'000LL) {
+          char buf[64];
+          std::snprintf(buf, sizeof(buf), "%.17g", std::stod(f[3]) + 1.0);  // gyro z
+          f[3] = buf;
+        }
+        line = f[0];
+        for (std::size_t k = 1; k < f.size(); ++k) line += "," + f[k];
+      }
+      out << line << "\n";
+    }
+    return dir;
+  }();
+  return faulty;
+}
+
+// The run on the faulty sequence, with the configured re-initialisation after a loss, made once.
+const ImageRun& gyro_fault_run() {
+  static const ImageRun r = run_images("hofa_gyro_fault", {}, {}, gyro_fault_sequence());
+  return r;
+}
+
+// The se3-aligned position RMSE of the frames from t_begin_s on, aligned on their own: how well
+// the filter tracks after an event, whatever the event left in position and yaw (unobservable).
+double rmse_from(const VioRunResult& run, double t_begin_s) {
+  std::vector<Vec3> est, truth;
+  for (const VioFrameRecord& f : run.frames) {
+    if (static_cast<double>(f.t_ns) * 1e-9 < t_begin_s) continue;
+    est.push_back(f.state.p_world);
+    truth.push_back(f.truth.p_world);
   }
-  out.close();
-  const ImageRun r = run_images("hofa_gyro_fault", {}, {}, faulty);
+  const eval::Alignment a = eval::align_positions(est, truth, eval::AlignMode::se3);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < est.size(); ++k) sum += (a.apply(est[k]) - truth[k]).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(est.size()));
+}
+
+// The IMU prediction turns 29° away from the images; the χ² gate then rejects 13–58 % of the
+// landmarks per frame, and tracking must be declared lost during the fault.
+TEST(VioImagesTruth, AGyroscopeFaultIsATrackingLossEventDuringTheFault) {
+  const ImageRun& r = gyro_fault_run();
   ASSERT_FALSE(r.result.tracking_loss.empty());
   const TrackingLossEvent& first = r.result.tracking_loss.front();
   std::printf("[ figures ] gyro fault 1 rad/s at 8.0-8.5 s: %zu tracking-loss events, the first at %.2f s (%s)\n",
@@ -130,6 +158,33 @@ TEST(VioImagesTruth, AGyroscopeFaultIsATrackingLossEventDuringTheFault) {
   EXPECT_LT(first.t_ns, 8'500'000'000LL);
   EXPECT_NE(first.reason.find("the chi-square gate rejected"), std::string::npos);
   EXPECT_TRUE(r.finite);
+}
+
+// After the loss the filter re-initialises: the first try, at the next frame (8.35 s), has the
+// fault in its window and is refused on the alignment's residual; the second, after that window,
+// succeeds. From 9.5 s on the estimate then tracks like the healthy run (1.8 cm over the same
+// frames, aligned on their own); without re-initialisation the velocity and biases the fault left
+// keep it off for the rest of the run.
+TEST(VioImagesTruth, AfterAGyroscopeFaultTheFilterReinitialisesAndTracksAgain) {
+  const ImageRun& r = gyro_fault_run();
+  const std::vector<ReinitializationEvent>& tries = r.result.run.reinitializations;
+  ASSERT_GE(tries.size(), 2u);
+  EXPECT_FALSE(tries[0].succeeded);
+  EXPECT_NE(tries[0].how.find("the alignment's RMS residual is"), std::string::npos) << tries[0].how;
+  EXPECT_TRUE(tries[1].succeeded) << tries[1].how;
+  EXPECT_GE(tries[1].t_ns, 8'500'000'000LL);  // after the fault
+  EXPECT_NE(tries[1].how.find("dynamic: not at rest"), std::string::npos) << tries[1].how;
+  const ImageRun without = run_images("hofa_gyro_fault_no_reinit", {"health.reinitialize=false"}, {},
+                                      gyro_fault_sequence());
+  EXPECT_TRUE(without.result.run.reinitializations.empty());
+  const double after = rmse_from(r.result.run, 9.5), after_without = rmse_from(without.result.run, 9.5);
+  std::printf("[ figures ] gyro fault: from 9.5 s, aligned on their own, RMSE %.4f m re-initialised, %.4f m not\n",
+              after, after_without);
+  // Measured 3.2 cm (the healthy run's same frames: 1.8 cm; the 1 s window's KLT observations
+  // and the fresh start cost the difference) against 54 cm without re-initialisation.
+  EXPECT_LT(after, 0.05);
+  EXPECT_GT(after_without, 0.2);
+  EXPECT_TRUE(r.finite && without.finite);
 }
 
 }  // namespace

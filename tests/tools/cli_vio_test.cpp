@@ -316,7 +316,7 @@ TEST_F(CliVio, MovingStartIsRefusedByStaticAndStartedByTheDynamicInitialisation)
   const test::ProgramRun r = vio({copy.string(), "--quiet", "--init", "static", "-o", test::temp_path("x").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("imu0/data.csv"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("standard deviation of the 0.1 s means over the first 1 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("standard deviation of the 0.1 s means over the 1 s from t_ns "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("the start is not static"), std::string::npos) << r.err;
   // init dynamic aligns the IMU with the first second's KLT tracks; init auto runs the stillness
   // test first, says why it failed, and falls back on the same alignment.
@@ -451,12 +451,23 @@ TEST_F(CliVio, ImagesBlackForHalfASecondAreATrackingLossFromWhichTrackingResumes
   EXPECT_EQ(y["frames"].as<int>(), 65);
   ASSERT_EQ(y["tracking_loss"]["count"].as<int>(), 1);
   const YAML::Node e = y["tracking_loss"]["events"][0];
-  // Lost at the fifth black frame (health.lost_frames 5), back at the first textured one.
+  // Lost at the fifth black frame (health.lost_frames 5). The filter re-initialises from the next
+  // frame: not at rest, so the dynamic alignment over the next second of KLT tracks (1.75–2.75 s,
+  // the black frames' empty ones included), after which the configured front-end resumes.
   EXPECT_EQ(e["t_ns"].as<long>(), 1'700'000'000);
-  EXPECT_EQ(e["recovered_t_ns"].as<long>(), 2'100'000'000);
+  EXPECT_EQ(e["recovered_t_ns"].as<long>(), 2'800'000'000);
   EXPECT_NE(e["reason"].as<std::string>().find("fewer than 10 observations in 5 frames"), std::string::npos);
+  ASSERT_EQ(y["reinitialization"]["tries"].as<int>(), 1);
+  EXPECT_EQ(y["reinitialization"]["succeeded"].as<int>(), 1);
+  const YAML::Node re = y["reinitialization"]["events"][0];
+  EXPECT_EQ(re["t_ns"].as<long>(), 1'750'000'000);
+  EXPECT_EQ(re["lost_t_ns"].as<long>(), 1'700'000'000);
+  EXPECT_NE(re["how"].as<std::string>().find("auto: dynamic: not at rest"), std::string::npos);
+  EXPECT_NE(r.err.find("re-initialised at t_ns 1750000000 after the loss at t_ns 1700000000"), std::string::npos)
+      << r.err;
   // The pose is carried by the IMU through the loss and corrected after it: never NaN, and the
-  // run stays near the clean run (measured ATE 1.4 cm, the clean run 1.5 cm).
+  // run stays near the clean run (measured ATE 1.5 cm re-initialised, 1.4 cm carried on the IMU
+  // alone, the clean run 1.5 cm).
   const double ate = y["ate_rmse_m"].as<double>();
   std::printf("[ figures ] 12 black frames: one tracking-loss event, ATE %.4f m\n", ate);
   EXPECT_TRUE(std::isfinite(ate));

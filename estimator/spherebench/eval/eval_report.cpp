@@ -10,28 +10,16 @@
 #include "spherebench/core/common/error.h"
 #include "spherebench/eval/plot.h"
 #include "spherebench/core/io/text_table.h"
+#include "spherebench/core/io/number_text.h"
+#include "spherebench/core/io/yaml_writer.h"
 
 namespace sb::eval {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-// A YAML scalar: shortest round-trip double, .nan / .inf for non-finite values.
-std::string num(double v) {
-  if (std::isnan(v)) return ".nan";
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  return format_shortest(v);
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  out += '"';
-  return out;
-}
+std::string num(double v) { return yaml_number(v); }
+std::string quoted(const std::string& s) { return yaml_quoted(s); }
 
 std::string stats_yaml(const ErrorStats& s) {
   std::string out = "{count: ";
@@ -69,11 +57,7 @@ std::string nees_yaml(const NeesStats& s) {
 double yaw_deg(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)) * kRadToDeg; }
 double angle_deg(const Mat3& R) { return Eigen::AngleAxisd(R).angle() * kRadToDeg; }
 
-std::string g4(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.4g", v);
-  return buf;
-}
+std::string g4(double v) { return format_significant(v, 4); }
 
 void write_text(const std::filesystem::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);

@@ -11,6 +11,7 @@
 #include "spherebench/core/io/yaml_reader.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/core/io/yaml_writer.h"
 
 namespace sb::sim {
 namespace {
@@ -21,21 +22,7 @@ constexpr int kMinWaypoints = 4;
 std::string fmt(double v) { return format_shortest(v); }
 std::string shown(const YamlNode& n) { return n.shown(); }
 
-// A double-quoted YAML string.
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default: out += c;
-    }
-  }
-  return out + "\"";
-}
+std::string quoted(const std::string& s) { return yaml_quoted(s); }
 
 bool open_section(const YamlNode& node, std::initializer_list<std::string_view> allowed) {
   return node.open_section(allowed);

@@ -1,5 +1,8 @@
 #include "spherebench/core/io/number_text.h"
 
+#include <algorithm>
+#include <cstdio>
+
 namespace sb {
 namespace {
 
@@ -51,6 +54,12 @@ void append_integer(std::string& s, std::int64_t v) {
   char buf[24];
   const auto r = std::to_chars(buf, buf + sizeof(buf), v);
   s.append(buf, r.ptr);
+}
+
+std::string format_significant(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.*g", std::clamp(digits, 1, 17), v);
+  return buf;
 }
 
 std::string format_seconds_exact(TimeNs t_ns) {

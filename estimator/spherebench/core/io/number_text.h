@@ -8,7 +8,8 @@
 // type's range, or a double whose magnitude overflows or underflows, is no number.
 //
 // Formatting: a double as the shortest text that reads back as the same double (std::to_chars),
-// an integer in decimal, integer nanoseconds as exact decimal seconds.
+// a double rounded to a number of significant digits (printf's %.Ng), an integer in decimal,
+// integer nanoseconds as exact decimal seconds.
 #pragma once
 
 #include <charconv>
@@ -49,6 +50,9 @@ std::optional<T> parse_integer(std::string_view text) {
 // Appends the shortest text that reads back as the same double ("0.1", "1e-300", "nan", "inf").
 void append_shortest(std::string& s, double v);
 std::string format_shortest(double v);
+// `v` rounded to `digits` significant digits, as printf's "%.<digits>g" writes it ("0.0123",
+// "1.23e+04"); 17 digits read back exactly. `digits` is clamped to [1, 17].
+std::string format_significant(double v, int digits);
 void append_integer(std::string& s, std::int64_t v);
 // Integer nanoseconds as exact decimal seconds, nine decimals: 1403636579763555584 →
 // "1403636579.763555584".

@@ -10,15 +10,12 @@
 #include <vector>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 
 namespace sb {
 namespace {
 
-std::string exact(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
+std::string exact(double v) { return format_significant(v, 17); }
 
 std::string where(std::string_view source, std::size_t line_no) {
   return std::string(source) + " line " + std::to_string(line_no);

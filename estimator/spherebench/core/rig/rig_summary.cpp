@@ -6,21 +6,14 @@
 #include <vector>
 
 #include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/core/io/number_text.h"
 
 namespace sb {
 namespace {
 
-std::string exact(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
-}
+std::string exact(double v) { return format_significant(v, 17); }
 
-std::string rounded(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.10g", v);
-  return buf;
-}
+std::string rounded(double v) { return format_significant(v, 10); }
 
 double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
 

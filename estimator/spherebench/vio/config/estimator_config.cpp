@@ -250,7 +250,9 @@ void parse_frontend(const YamlNode& node, FrontendConfig& config) {
 }
 
 void parse_health(const YamlNode& node, HealthConfig& c) {
-  if (!open_section(node, {"min_observations", "lost_frames", "max_rejected_fraction", "min_tested"})) return;
+  if (!open_section(node, {"min_observations", "lost_frames", "max_rejected_fraction", "min_tested", "reinitialize"})) {
+    return;
+  }
   if (node.has("min_observations")) c.min_observations = int_in(node.child("min_observations"), 0, 1'000'000);
   if (node.has("lost_frames")) c.lost_frames = int_in(node.child("lost_frames"), 1, 1'000'000);
   if (node.has("max_rejected_fraction")) {
@@ -260,17 +262,21 @@ void parse_health(const YamlNode& node, HealthConfig& c) {
     c.max_rejected_fraction = v;
   }
   if (node.has("min_tested")) c.min_tested = int_in(node.child("min_tested"), 1, 1'000'000);
+  if (node.has("reinitialize")) c.reinitialize = boolean(node.child("reinitialize"));
 }
 
 void parse_init(const YamlNode& node, eskf::StaticInitOptions& c, eskf::DynamicInitOptions& d) {
   if (!open_section(node, {"window_s", "block_s", "max_accel_std_mps2", "max_gyro_std_radps", "accel_bias_prior_mps2",
                            "dynamic_window_s", "dynamic_min_frames", "dynamic_min_landmarks",
-                           "dynamic_min_observations"})) {
+                           "dynamic_min_observations", "dynamic_max_residual_deg"})) {
     return;
   }
   if (node.has("dynamic_window_s")) d.window_s = positive(node.child("dynamic_window_s"), "a duration (s)");
   if (node.has("dynamic_min_frames")) d.min_frames = int_in(node.child("dynamic_min_frames"), 3, 100'000);
   if (node.has("dynamic_min_landmarks")) d.min_landmarks = int_in(node.child("dynamic_min_landmarks"), 1, 1'000'000);
+  if (node.has("dynamic_max_residual_deg")) {
+    d.max_residual_deg = positive(node.child("dynamic_max_residual_deg"), "an angle (deg)");
+  }
   if (node.has("dynamic_min_observations")) {
     d.min_observations = int_in(node.child("dynamic_min_observations"), 2, 100'000);
   }
@@ -441,7 +447,8 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  min_observations: " << config.health.min_observations << "\n"
      << "  lost_frames: " << config.health.lost_frames << "\n"
      << "  max_rejected_fraction: " << fmt(config.health.max_rejected_fraction) << "\n"
-     << "  min_tested: " << config.health.min_tested << "\n";
+     << "  min_tested: " << config.health.min_tested << "\n"
+     << "  reinitialize: " << (config.health.reinitialize ? "true" : "false") << "\n";
   const eskf::StaticInitOptions& in = config.init;
   os << "init:\n"
      << "  window_s: " << fmt(in.window_s) << "\n"
@@ -452,7 +459,8 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  dynamic_window_s: " << fmt(config.dynamic_init.window_s) << "\n"
      << "  dynamic_min_frames: " << config.dynamic_init.min_frames << "\n"
      << "  dynamic_min_landmarks: " << config.dynamic_init.min_landmarks << "\n"
-     << "  dynamic_min_observations: " << config.dynamic_init.min_observations << "\n";
+     << "  dynamic_min_observations: " << config.dynamic_init.min_observations << "\n"
+     << "  dynamic_max_residual_deg: " << fmt(config.dynamic_init.max_residual_deg) << "\n";
   const eskf::ZeroVelocityOptions& z = config.zupt;
   os << "zupt:\n"
      << "  enabled: " << (z.enabled ? "true" : "false") << "\n"

@@ -17,12 +17,12 @@
 //              klt_max_iterations, klt_epsilon, klt_max_features_per_camera, klt_grid_cells,
 //              klt_fast_threshold, klt_min_distance_px, klt_forward_backward_px,
 //              klt_ransac_angle_deg, klt_threads
-//   health:    min_observations, lost_frames, max_rejected_fraction, min_tested (tracking-loss
+//   health:    min_observations, lost_frames, max_rejected_fraction, min_tested, reinitialize (tracking-loss
 //              detection on images, HealthConfig)
 //   init:      window_s, block_s, max_accel_std_mps2, max_gyro_std_radps, accel_bias_prior_mps2
 //              (the static initialisation's stillness test and prior, eskf/static_init.h);
 //              dynamic_window_s, dynamic_min_frames, dynamic_min_landmarks,
-//              dynamic_min_observations (eskf/dynamic_init.h)
+//              dynamic_min_observations, dynamic_max_residual_deg (eskf/dynamic_init.h)
 //   zupt:      enabled, span_s, max_disparity_deg, min_features, sigma_mps (the zero-velocity
 //              update, eskf/zero_velocity.h)
 //
@@ -92,13 +92,16 @@ struct FrontendConfig {
 // The health section: tracking is lost when, in lost_frames frames in a row, the front-end
 // observes fewer than min_observations points, or the filter's χ² gate rejects more than
 // max_rejected_fraction of the landmarks tested over the last lost_frames frames that tested at
-// least min_tested (the estimate and the images disagree; tracking_health.h); the front-end is then reset (new points from the next frame) while the
-// filter carries on with the IMU, and the event is recorded.
+// least min_tested (the estimate and the images disagree; tracking_health.h); the front-end is
+// then reset (new points from the next frame), the event is recorded and, with reinitialize, the
+// filter starts afresh from the next frames with the gauge kept (pipeline/filter_run.h); without,
+// it carries on with the IMU.
 struct HealthConfig {
   int min_observations = 10;          // ≥ 0 (0: never lost this way)
   int lost_frames = 5;                // ≥ 1
   double max_rejected_fraction = 0.25; // (0, 1]; 1: never lost this way (healthy runs: at most 0.074 per frame)
   int min_tested = 5;                 // ≥ 1
+  bool reinitialize = true;
 
   friend bool operator==(const HealthConfig&, const HealthConfig&) = default;
 };

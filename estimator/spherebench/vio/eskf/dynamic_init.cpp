@@ -11,6 +11,7 @@
 #include "spherebench/core/common/error.h"
 #include "spherebench/core/geometry/so3.h"
 #include "spherebench/vio/eskf/imu_propagator.h"
+#include "spherebench/core/io/number_text.h"
 
 namespace sb::eskf {
 namespace {
@@ -23,11 +24,7 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 // the spread (1e-3: about 2°).
 constexpr double kMinParallax = 1e-3;
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_significant(v, 3); }
 
 // One observation as the linear system takes it: the ray direction d and the known part of the
 // camera centre (α_k + R_k t_bc) in body 0, and Δt_k.
@@ -266,6 +263,12 @@ DynamicInitResult dynamic_initialize(const std::vector<ImuSample>& imu, const st
   out.observations = observations;
   out.gravity_norm_unconstrained_mps2 = g_norm;
   out.residual_rms_deg = std::sqrt(rss / std::max(1, observations)) * 180.0 / 3.14159265358979;
+  if (!(out.residual_rms_deg <= o.max_residual_deg)) {
+    throw InputError(source + ": dynamic initialisation: the alignment's RMS residual is " +
+                     fmt(out.residual_rms_deg) + " deg, above " + fmt(o.max_residual_deg) +
+                     " deg: the IMU and the images disagree (" + std::to_string(kept.size()) + " landmarks, " +
+                     std::to_string(observations) + " observations)");
+  }
   ImuState& s = out.state;
   s.t_ns = t0;
   s.R_world_body = Eigen::Quaterniond::FromTwoVectors(g.normalized(), -Vec3::UnitZ()).toRotationMatrix();

@@ -16,8 +16,9 @@
 // Landmarks need observations from at least min_observations frames and a parallax (the smallest
 // to largest eigenvalue of Σ(I − d dᵀ), ~ sin² of the ray spread) of at least 1e-3;
 // InputError when fewer than min_landmarks remain, when the window has fewer than min_frames
-// frames, or when |g| comes out more than 10 % off (too little motion to see it: the figures are
-// in the message). Not estimated: the gyro bias (its drift over the window is left in R_k;
+// frames, when |g| comes out more than 10 % off (too little motion to see it: the figures are
+// in the message), or when the RMS angular residual exceeds max_residual_deg (the IMU and the
+// images disagree: a sensor fault, moving objects, a wrong calibration). Not estimated: the gyro bias (its drift over the window is left in R_k;
 // about b·window_s, e.g. 0.06° at 1e-3 rad/s) and the accelerometer bias (in P0 as a prior).
 // P0: velocity and tilt from the solution's covariance (residual variance × the reduced normal
 // matrix's inverse) with floors, yaw and position the gauge, biases the priors.
@@ -39,6 +40,7 @@ struct DynamicInitOptions {
   int min_observations = 3;             // frames seeing a landmark
   double accel_bias_prior_mps2 = 0.05;  // σ of the unknown biases
   double gyro_bias_prior_radps = 0.01;
+  double max_residual_deg = 1.0;        // RMS angular residual: healthy windows 0.08°, a gyro fault's 4.6°
   double gravity_mps2 = 9.81;
 
   friend bool operator==(const DynamicInitOptions&, const DynamicInitOptions&) = default;

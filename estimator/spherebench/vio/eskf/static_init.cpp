@@ -5,15 +5,12 @@
 #include <cstdio>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 
 namespace sb::eskf {
 namespace {
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.3g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_significant(v, 3); }
 
 }  // namespace
 
@@ -72,8 +69,8 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& imu, TimeNs t_s
   const std::string need =
       " — the start is not static. A start in motion needs the dynamic initialisation (init dynamic, or "
       "auto, which falls back on it), or start the sequence at rest.";
-  const std::string what = " standard deviation of the " + fmt(o.block_s) + " s means over the first " +
-                           fmt(o.window_s) + " s is ";
+  const std::string what = " standard deviation of the " + fmt(o.block_s) + " s means over the " + fmt(o.window_s) +
+                           " s from t_ns " + std::to_string(t_start) + " is ";
   if (accel_std > o.max_accel_std_mps2) {
     throw InputError(source + ": accelerometer" + what + fmt(accel_std) + " m/s^2 (limit " +
                      fmt(o.max_accel_std_mps2) + ")" + need);
@@ -83,8 +80,8 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& imu, TimeNs t_s
                      ")" + need);
   }
   if (std::abs(mean_a.norm() - o.gravity_mps2) > 0.3) {
-    throw InputError(source + ": mean specific force " + fmt(mean_a.norm()) + " m/s^2 over the first " +
-                     fmt(o.window_s) + " s is not gravity (" + fmt(o.gravity_mps2) + ")" + need);
+    throw InputError(source + ": mean specific force " + fmt(mean_a.norm()) + " m/s^2 over the " + fmt(o.window_s) +
+                     " s from t_ns " + std::to_string(t_start) + " is not gravity (" + fmt(o.gravity_mps2) + ")" + need);
   }
   StaticInitResult out;
   out.samples = n;

@@ -8,6 +8,12 @@
 // first second) or `dynamic` (eskf/dynamic_init.h over the first window of frames); for the
 // last two the truth is expressed in the filter's world by the yaw and translation of the first
 // pose — the gauge — for the NEES.
+// Re-initialisation: when the frame observer says tracking is lost, the filter starts afresh at
+// the next frame — static when the IMU is at rest over init.window_s from there, else dynamic over
+// the next window of frames (init_source's observations) — keeping the gauge: position and yaw
+// continue from the IMU's dead reckoning, with their covariance; roll, pitch, velocity, biases and
+// the landmark map are the initialisation's. When neither can start, the filter carries on and
+// tries again after the window. Each try is a ReinitializationEvent.
 // NEES per frame against the ground truth at the frame time (linearly interpolated, attitude by
 // slerp), in the imu_state.h convention: orientation (3), position (3) and the full 15-dof state.
 #pragma once
@@ -62,12 +68,20 @@ struct VioFrameRecord {
   double zero_velocity_chi2 = 0.0;      // its χ² (when the test said still)
 };
 
+struct ReinitializationEvent {
+  TimeNs requested_t_ns = 0;  // the frame tracking was lost at
+  TimeNs t_ns = 0;            // the frame the new start is at
+  bool succeeded = false;
+  std::string how;            // the initialisation's choice, or why neither could start
+};
+
 struct VioRunResult {
   std::vector<VioFrameRecord> frames;
   eskf::EskfStats stats;
   Transform T_filter_truth = Transform::Identity();  // truth world → filter world (identity for truth init)
   bool has_truth = true;  // false without ground truth: the records' truth, NEES and errors are NaN
   std::string init_choice;  // how the filter started and why (the stillness figures for static)
+  std::vector<ReinitializationEvent> reinitializations;
 };
 
 // The ground-truth state at any t inside the ground truth (linear, slerp); InputError outside.
@@ -84,8 +98,9 @@ struct FilterInputs {
   std::string imu_source, gt_source;
 };
 
-// Called after each frame's update with its record (the health checks of the image mode).
-using FrameObserver = std::function<void(std::size_t frame, const VioFrameRecord& record)>;
+// Called after each frame's update with its record (the health checks of the image mode); true:
+// tracking is lost, re-initialise the filter from the next frame.
+using FrameObserver = std::function<bool(std::size_t frame, const VioFrameRecord& record)>;
 
 // Runs the filter over the frames at `frame_t_ns` (IMU clock, increasing); stops early when the
 // IMU ends before a frame. An empty ground truth is allowed with static initialisation (a real

@@ -9,15 +9,12 @@
 #include <sstream>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 
 namespace sb::vio {
 namespace {
 
-std::string fmt(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.10g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_significant(v, 10); }
 
 void write_png(const std::filesystem::path& file, const cv::Mat& image) {
   if (!cv::imwrite(file.string(), image)) throw InputError(file.string() + ": cannot write PNG");

@@ -10,6 +10,7 @@
 
 #include "spherebench/core/common/error.h"
 #include "spherebench/core/io/text_table.h"
+#include "spherebench/core/io/yaml_writer.h"
 
 namespace sb::vio {
 namespace {
@@ -191,7 +192,7 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     const frontend::FrontendCounters& c = *inputs.frontend;
     y << "# spherebench vio (images)\n"
       << "dataset: " << inputs.sequence << "\nrig: " << inputs.rig_source << "\ncameras: [" << inputs.cameras
-      << "]\ninit: " << to_string(inputs.init) << "\ninit_choice: \"" << inputs.init_choice << "\""
+      << "]\ninit: " << to_string(inputs.init) << "\ninit_choice: " << yaml_quoted(inputs.init_choice)
       << "\nframes: " << f.frames << "\nimages_missing: " << inputs.images_missing
       << "\nmean_observations_per_frame: " << shortest(f.mean_observations) << "\n"
       << "frontend:\n  kind: " << inputs.frontend_kind << "\n  keyframes: " << c.keyframes
@@ -207,8 +208,18 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     y << "tracking_loss:   # the health section's test; the front-end is reset at each event\n"
       << "  count: " << events.size() << "\n  events:" << (events.empty() ? " []\n" : "\n");
     for (const TrackingLossEvent& e : events) {
-      y << "    - {t_ns: " << e.t_ns << ", recovered_t_ns: " << e.recovered_t_ns << ", reason: \"" << e.reason
-        << "\"}\n";
+      y << "    - {t_ns: " << e.t_ns << ", recovered_t_ns: " << e.recovered_t_ns << ", reason: " << yaml_quoted(e.reason)
+        << "}\n";
+    }
+    const std::vector<ReinitializationEvent> no_tries;
+    const std::vector<ReinitializationEvent>& tries = inputs.reinitializations ? *inputs.reinitializations : no_tries;
+    long succeeded = 0;
+    for (const ReinitializationEvent& e : tries) succeeded += e.succeeded ? 1 : 0;
+    y << "reinitialization:   # after each loss (health.reinitialize); a failed try is repeated after its window\n"
+      << "  tries: " << tries.size() << "\n  succeeded: " << succeeded << "\n  events:" << (tries.empty() ? " []\n" : "\n");
+    for (const ReinitializationEvent& e : tries) {
+      y << "    - {t_ns: " << e.t_ns << ", lost_t_ns: " << e.requested_t_ns
+        << ", succeeded: " << (e.succeeded ? "true" : "false") << ", how: " << yaml_quoted(e.how) << "}\n";
     }
   } else {
     y << "# spherebench vio --truth-features\n"

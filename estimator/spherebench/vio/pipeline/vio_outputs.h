@@ -76,6 +76,7 @@ struct VioRunInputs {
   std::string cameras;           // the labels of the cameras used, "cam0, cam1"
   long images_missing = 0;       // listed in a camK/data.csv without a file
   const std::vector<TrackingLossEvent>* tracking_loss = nullptr;  // image mode
+  const std::vector<ReinitializationEvent>* reinitializations = nullptr;  // image mode
   double pixel_sigma_px = 1.0;  // the noise added to the tracks
   std::uint64_t seed = 1;
   InitMode init = InitMode::truth;

@@ -23,6 +23,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+long reinitialized(const VioRunResult& run) {
+  long n = 0;
+  for (const ReinitializationEvent& e : run.reinitializations) n += e.succeeded ? 1 : 0;
+  return n;
+}
+
 constexpr double kDefaultPixelSigmaPx = 1.0;
 // Added to the ids of the dynamic initialisation's KLT tracks (front-end ids count up from 0).
 constexpr int kInitTrackIdOffset = 1 << 29;
@@ -226,10 +232,13 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   std::vector<cv::Mat> images;
   frontend::FrontendOutput out;
   TrackingHealth health(result.config.health);
+  bool lost_now = false;  // a loss at this frame: the filter re-initialises from the next one
   const auto warn_and_reset = [&] {
     warnings << "spherebench vio: warning: tracking lost at t_ns " << health.events().back().t_ns << " ("
-             << health.events().back().reason << "); the front-end is reset\n";
+             << health.events().back().reason << "); the front-end is reset"
+             << (result.config.health.reinitialize ? " and the filter re-initialised\n" : "\n");
     tracker->reset();
+    lost_now = true;
   };
   const ObservationSource front_end = [&](std::size_t i, TimeNs t, const eskf::ImuState& predicted,
                                           std::vector<PixelObservation>* observations) {
@@ -244,6 +253,9 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   };
   const FrameObserver innovation = [&](std::size_t, const VioFrameRecord& r) {
     if (health.observe_update(r.t_ns, r.result)) warn_and_reset();
+    const bool reinitialize = lost_now && result.config.health.reinitialize;
+    lost_now = false;
+    return reinitialize;
   };
   const FilterInputs inputs{rig, imu_noise, imu.rows, gt.rows, imu_file.string(), gt_file.string()};
   VioRunOptions run_options;
@@ -251,25 +263,32 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   run_options.static_init = result.config.init;
   run_options.dynamic_init = result.config.dynamic_init;
   run_options.zero_velocity = result.config.zupt;
-  // The dynamic initialisation's window is tracked by KLT, which needs no pose (HOFA predicts its
-  // points from one); its ids are offset so that the configured front-end's, which starts after
-  // the window, never meet them in the filter.
+  // The dynamic initialisation's window — at the start, and after a tracking loss — is tracked by
+  // KLT, which needs no pose (HOFA predicts its points from one), afresh for each window; its ids
+  // are offset so that the configured front-end's, which continues after the window, never meet
+  // them in the filter.
   std::unique_ptr<frontend::Frontend> init_tracker;
   frontend::FrontendOutput init_out;
-  if (options.init == InitMode::dynamic || options.init == InitMode::auto_select) {
-    run_options.init_source = [&](std::size_t i, TimeNs t, const eskf::ImuState&,
-                                  std::vector<PixelObservation>* observations) {
-      if (!init_tracker) init_tracker = std::make_unique<frontend::KltTracker>(rig, result.config.frontend.klt);
-      frames.load(frame_index[i], images);
-      init_tracker->process(t, images, Transform::Identity(), &init_out);
-      for (PixelObservation o : init_out.observations) {
-        o.id += kInitTrackIdOffset;
-        observations->push_back(o);
-      }
-    };
-  }
+  std::size_t init_next_frame = 0;  // the frame after the init tracker's last one
+  run_options.init_source = [&](std::size_t i, TimeNs t, const eskf::ImuState&,
+                                std::vector<PixelObservation>* observations) {
+    if (!init_tracker) init_tracker = std::make_unique<frontend::KltTracker>(rig, result.config.frontend.klt);
+    if (i != init_next_frame) init_tracker->reset();
+    init_next_frame = i + 1;
+    frames.load(frame_index[i], images);
+    init_tracker->process(t, images, Transform::Identity(), &init_out);
+    for (PixelObservation o : init_out.observations) {
+      o.id += kInitTrackIdOffset;
+      observations->push_back(o);
+    }
+  };
   result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress, innovation);
   result.tracking_loss = health.events();
+  for (const ReinitializationEvent& e : result.run.reinitializations) {
+    warnings << "spherebench vio: warning: " << (e.succeeded ? "re-initialised" : "could not re-initialise")
+             << " at t_ns " << e.t_ns << " after the loss at t_ns " << e.requested_t_ns << ": " << e.how
+             << (e.succeeded ? "\n" : "; the filter carries on with the IMU\n");
+  }
   // What decoding found (colour or 16-bit images converted), once per camera.
   for (std::size_t w = warnings_before_decoding; w < frames.warnings().size(); ++w) {
     warnings << "spherebench vio: warning: " << frames.warnings()[w] << "\n";
@@ -298,6 +317,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   echo.ground_truth_read = gt.report;
   echo.ground_truth = truth.description;
   echo.tracking_loss = &result.tracking_loss;
+  echo.reinitializations = &result.run.reinitializations;
   write_vio_yaml(options.output_dir / "vio.yaml", echo, result.config, result.run.stats, result.figures,
                  result.run.has_truth);
   warn_gaps(result.run.stats, warnings);
@@ -306,7 +326,8 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
           << result.frontend.seeds_converged << " of " << result.frontend.seeds_created << " seeds converged, "
           << std::round(result.figures.mean_observations) << " observations per frame, "
           << std::round(result.figures.source_median_ms * 100) / 100 << " ms/frame median, "
-          << result.tracking_loss.size() << " tracking-loss events\n"
+          << result.tracking_loss.size() << " tracking-loss events, " << reinitialized(result.run)
+          << " re-initialisations\n"
           << format_vio_summary(result.run.stats, result.figures, result.run.has_truth) << "vio: wrote "
           << options.output_dir.string()
           << (result.run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "

@@ -1,0 +1,19 @@
+// The scalars of the YAML files SphereBench writes (vio.yaml, eval reports, scenario echoes), in
+// the one form every writer uses: strings double-quoted with YAML's escapes, numbers shortest
+// round-trip (number_text.h) with YAML's .nan and .inf for non-finite values. yaml_reader.h reads
+// both back to the same string and the same double.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace sb {
+
+// `s` as a YAML double-quoted string: '"' and '\' escaped, and newline, tab and carriage return as
+// \n, \t and \r.
+std::string yaml_quoted(std::string_view s);
+
+// `v` as a YAML number: the shortest text that reads back as v; .nan, .inf and -.inf.
+std::string yaml_number(double v);
+
+}  // namespace sb
