@@ -180,7 +180,7 @@ TEST(VioImagesTruth, AfterAGyroscopeFaultTheFilterReinitialisesAndTracksAgain) {
   const double after = rmse_from(r.result.run, 9.5), after_without = rmse_from(without.result.run, 9.5);
   std::printf("[ figures ] gyro fault: from 9.5 s, aligned on their own, RMSE %.4f m re-initialised, %.4f m not\n",
               after, after_without);
-  // Measured 3.2 cm (the healthy run's same frames: 1.8 cm; the 1 s window's KLT observations
+  // Measured 2.8 cm (the healthy run's same frames: 1.8 cm; the 1 s window's KLT observations
   // and the fresh start cost the difference) against 54 cm without re-initialisation.
   EXPECT_LT(after, 0.05);
   EXPECT_GT(after_without, 0.2);

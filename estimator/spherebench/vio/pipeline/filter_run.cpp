@@ -24,6 +24,7 @@ struct DataStart {
   eskf::ImuState state;
   eskf::Mat15 P0 = eskf::Mat15::Zero();
   std::string choice;  // how and why
+  bool at_rest = false;  // the static initialisation started it
 };
 
 DataStart start_from_data(const FilterInputs& in, const std::vector<TimeNs>& frame_t_ns, std::size_t first,
@@ -44,6 +45,7 @@ DataStart start_from_data(const FilterInputs& in, const std::vector<TimeNs>& fra
       const eskf::StaticInitResult init = eskf::static_initialize(in.imu, t0, in.imu_noise, o, in.imu_source);
       out.state = init.state;
       out.P0 = init.P0;
+      out.at_rest = true;
       out.choice = prefix + "static: at rest over the " + (first == 0 ? "first " : "next ") + format_shortest(o.window_s) + " s (" +
                    std::to_string(init.samples) + " IMU samples; the " + format_shortest(o.block_s) +
                    " s means spread by " + sig3(init.accel_std_mps2) + " m/s^2 and " + sig3(init.gyro_std_radps) +
@@ -91,8 +93,8 @@ DataStart start_from_data(const FilterInputs& in, const std::vector<TimeNs>& fra
 }
 
 // The re-initialised state keeps the gauge: position and yaw continue from the IMU's dead
-// reckoning `predicted` (a fresh start cannot know them: they are unobservable), roll, pitch,
-// velocity and biases come from the initialisation `fresh` (in its own world, yaw and position 0).
+// reckoning `predicted` (a fresh start cannot know them: they are unobservable), roll, pitch and
+// velocity come from the initialisation `fresh` (in its own world, yaw and position 0).
 // P0: the initialisation's, with the position covariance and the world-yaw variance carried over
 // from `P_predicted` (their correlations with the rest are dropped).
 void keep_gauge(const eskf::ImuState& predicted, const eskf::Mat15& P_predicted, DataStart* fresh) {
@@ -102,6 +104,12 @@ void keep_gauge(const eskf::ImuState& predicted, const eskf::Mat15& P_predicted,
   fresh->state.v_world = R_yaw * fresh->state.v_world;
   fresh->state.p_world = predicted.p_world;
   fresh->state.t_ns = predicted.t_ns;
+  // The biases are the filter's best knowledge (the dynamic alignment does not estimate them; at
+  // rest the accelerometer's cannot be told from a tilt), but with the initialisation's prior
+  // covariance, so that an estimate a fault corrupted can converge again. At rest the gyro bias is
+  // the static initialisation's direct measurement.
+  fresh->state.accel_bias = predicted.accel_bias;
+  if (!fresh->at_rest) fresh->state.gyro_bias = predicted.gyro_bias;
   fresh->P0.block<3, 3>(eskf::kPos, eskf::kPos) += P_predicted.block<3, 3>(eskf::kPos, eskf::kPos);
   // Right perturbation: a world-yaw error δψ is the body error δθ = R_wbᵀ e_z δψ.
   const Vec3 z_of_pred = predicted.R_world_body.transpose() * Vec3::UnitZ();

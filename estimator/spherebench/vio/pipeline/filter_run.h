@@ -11,9 +11,10 @@
 // Re-initialisation: when the frame observer says tracking is lost, the filter starts afresh at
 // the next frame — static when the IMU is at rest over init.window_s from there, else dynamic over
 // the next window of frames (init_source's observations) — keeping the gauge: position and yaw
-// continue from the IMU's dead reckoning, with their covariance; roll, pitch, velocity, biases and
-// the landmark map are the initialisation's. When neither can start, the filter carries on and
-// tries again after the window. Each try is a ReinitializationEvent.
+// continue from the IMU's dead reckoning, with their covariance; roll, pitch, velocity and the
+// landmark map are the initialisation's; the biases keep the filter's estimates (the gyro's is
+// measured anew at rest) under the initialisation's prior covariance. When neither can start, the
+// filter carries on and tries again after the window. Each try is a ReinitializationEvent.
 // NEES per frame against the ground truth at the frame time (linearly interpolated, attitude by
 // slerp), in the imu_state.h convention: orientation (3), position (3) and the full 15-dof state.
 #pragma once
