@@ -65,6 +65,7 @@ sb_add_library(vio
   spherebench/vio/panorama/inverse_depth_range.cpp
   spherebench/vio/panorama/pano_stitcher.cpp
   spherebench/vio/panorama/uspm.cpp
+  spherebench/vio/pipeline/coverage_outputs.cpp
   spherebench/vio/pipeline/filter_run.cpp
   spherebench/vio/pipeline/pano_outputs.cpp
   spherebench/vio/pipeline/pano_run.cpp
@@ -73,6 +74,7 @@ sb_add_library(vio
   spherebench/vio/pipeline/truth_feature_run.cpp
   spherebench/vio/pipeline/vio_outputs.cpp
   spherebench/vio/pipeline/vio_run.cpp
+  spherebench/vio/triangulation/coverage.cpp
   spherebench/vio/triangulation/cross_camera_matcher.cpp
   spherebench/vio/triangulation/triangulate.cpp
 )

@@ -42,7 +42,7 @@ sb_add_test(camera_queries_test LABEL unit
 sb_add_test(camera_validation_test LABEL unit
   SOURCES camera/camera_validation_test.cpp LIBS sb::core)
 sb_add_test(cli_camera_test LABEL cli
-  SOURCES tools/cli_camera_test.cpp LIBS sb::core)
+  SOURCES tools/cli_camera_test.cpp LIBS sb::vio)
 add_dependencies(cli_camera_test spherebench)
 sb_add_test(cli_program_test LABEL cli
   SOURCES tools/cli_program_test.cpp)
@@ -93,6 +93,8 @@ sb_add_test(inverse_depth_range_test LABEL unit
   SOURCES panorama/inverse_depth_range_test.cpp LIBS sb::vio)
 sb_add_test(triangulation_test LABEL unit
   SOURCES triangulation/triangulation_test.cpp LIBS sb::vio)
+sb_add_test(coverage_test LABEL unit
+  SOURCES triangulation/coverage_test.cpp LIBS sb::vio)
 sb_add_test(pano_features_test LABEL unit
   SOURCES frontend/pano_features_test.cpp LIBS sb::vio)
 sb_add_test(patch_align_test LABEL unit

@@ -8,8 +8,17 @@
 
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/core/io/yaml_reader.h"
+#include "spherebench/core/rig/dataset_rig.h"
+#include "spherebench/vio/triangulation/coverage.h"
 #include "support/run_spherebench.h"
+#include "support/temp_files.h"
 #include "support/test_paths.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace sb {
 namespace {
@@ -118,7 +127,7 @@ TEST(CliCamera, InfoYamlFieldOfViewEqualsTheLibrary) {
 TEST(CliCamera, EverySubcommandPrintsHelp) {
   const std::vector<std::vector<std::string>> cases = {
       {"--help"}, {"camera", "--help"}, {"camera", "info", "--help"}, {"camera", "project", "--help"},
-      {"camera", "unproject", "--help"}};
+      {"camera", "unproject", "--help"}, {"camera", "coverage", "--help"}};
   for (const std::vector<std::string>& args : cases) {
     const test::ProgramRun r = test::run_spherebench(args);
     const std::string shown = ::testing::PrintToString(args);
@@ -151,6 +160,35 @@ TEST(CliCamera, UnknownPresetListsTheKnownOnes) {
   const test::ProgramRun r = test::run_spherebench({"camera", "info", "no_such_rig"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("seeker_omni4"), std::string::npos) << r.err;
+}
+
+TEST(CliCamera, CoverageWritesTheLibrarysFiguresAndItsThreeFiles) {
+  const std::filesystem::path out = test::temp_path("coverage");
+  const test::ProgramRun r =
+      test::run_spherebench({"camera", "coverage", "seeker_omni4", "--cameras", "0,1", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CoverageMap m = compute_coverage(select_cameras(seeker(), {0, 1}, "test"), CoverageOptions{});
+  const YamlNode y = load_yaml_file(out / "coverage.yaml");
+  EXPECT_EQ(y.child("horizon_fraction").as_double(), m.horizon_fraction);  // written shortest: exact
+  EXPECT_EQ(y.child("sphere_fraction").as_double(), m.sphere_fraction);
+  const YamlNode row0(y.child("overlap_horizon_deg").raw()[0], "coverage.yaml", "overlap_horizon_deg[0]");
+  EXPECT_EQ(row0.as_double_list().at(1), m.overlap_horizon_deg(0, 1));
+  EXPECT_NE(r.out.find("coverage: horizon 33.94 % triangulated (122.2 deg"), std::string::npos) << r.out;
+  // One CSV row per 1° cell of the sphere, after the header.
+  std::ifstream csv(out / "coverage.csv");
+  long lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 360 * 180);
+  const cv::Mat png = cv::imread((out / "coverage.png").string());
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.cols, 1080);
+}
+
+TEST(CliCamera, CoverageRefusesACameraTheRigLacks) {
+  const test::ProgramRun r = test::run_spherebench(
+      {"camera", "coverage", "seeker_omni4", "--cameras", "0,7", "-o", test::temp_path("x").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--cameras"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -10,9 +10,11 @@
 #include "spherebench/core/common/error.h"
 #include "spherebench/core/io/data_dirs.h"
 #include "spherebench/core/rig/camera_queries.h"
+#include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
 #include "spherebench/core/rig/rig_summary.h"
+#include "spherebench/vio/pipeline/coverage_outputs.h"
 
 namespace sb::cli {
 namespace {
@@ -30,6 +32,9 @@ constexpr const char* kAbout =
 struct CameraOptions {
   std::string rig;
   bool yaml = false;
+  std::string cameras;
+  std::string output_dir;
+  CoverageOptions coverage;
 };
 
 // The subcommands that read lines from stdin: project and unproject.
@@ -46,7 +51,7 @@ CLI::App* add_query_command(CLI::App& camera, CameraOptions& options, const char
 Command add_camera_command(CLI::App& parent, Streams io) {
   auto options = std::make_shared<CameraOptions>();
   CLI::App* camera = add_command(parent, "camera", "inspect rigs, project and unproject points through camera models",
-                                 {.arguments = "<info|project|unproject|list> [RIG] [options]", .about = kAbout});
+                                 {.arguments = "<info|project|unproject|coverage|list> [RIG] [options]", .about = kAbout});
   // A missing or unknown subcommand is reported by the run below, naming the four.
   camera->allow_extras(true);
 
@@ -64,22 +69,51 @@ Command add_camera_command(CLI::App& parent, Streams io) {
                                           "reads lines 'CAM U V' (pixel) from stdin and prints 'BX BY BZ VALID'\n"
                                           "(unit bearing in the camera frame)");
   CLI::App* list = add_command(*camera, "list", "the rig presets shipped in rigs/", {.list_with_arguments = true});
+  constexpr const char* kCoverage =
+      "static triangulation coverage: for directions on the sphere around the body\n"
+      "origin, whether a point DEPTH away is seen by two or more cameras and the\n"
+      "triangulator accepts their exact pixels, and the depth sigma it predicts;\n"
+      "writes OUTDIR/{coverage.yaml, coverage.csv, coverage.png}";
+  CLI::App* coverage =
+      add_command(*camera, "coverage", kCoverage,
+                  {.arguments = "RIG -o OUTDIR [--cameras LIST] [--depth M] [--pixel-sigma PX] [--min-parallax-deg D]",
+                   .about = std::string(kCoverage) +
+                            "\n\nThe rig frame is level (up: opposite the mean of the cameras' image-down axes)\n"
+                            "with azimuth 0 along cam0's optical axis; the horizon is sampled every 0.1 deg,\n"
+                            "the sphere in 1 deg cells.\n",
+                   .list_with_arguments = true});
+  coverage->add_option("RIG", options->rig, kRigArgument)->required();
+  coverage->add_option("-o,--output", options->output_dir, "output folder (created)")->required()->type_name("OUTDIR");
+  coverage->add_option("--cameras", options->cameras, "only these rig cameras, e.g. 0,1 (default: all)")
+      ->type_name("LIST");
+  coverage->add_option("--depth", options->coverage.depth_m, "depth of the points from the body origin, m (default 3)")
+      ->type_name("M");
+  coverage->add_option("--pixel-sigma", options->coverage.pixel_sigma_px, "feature noise, px (default 1)")
+      ->type_name("PX");
+  coverage->add_option("--min-parallax-deg", options->coverage.min_parallax_deg,
+                       "the triangulator's parallax gate, deg (default 0.1; the filter uses 1)")
+      ->type_name("D");
 
   auto run = [=] {
     const std::vector<std::string> rest = camera->remaining();
     if (!rest.empty()) {
-      throw InputError("unknown subcommand 'camera " + rest.front() + "', expected info, project, unproject or list");
+      throw InputError("unknown subcommand 'camera " + rest.front() +
+                       "', expected info, project, unproject, coverage or list");
     }
     if (list->parsed()) {
       write_rig_preset_list(find_data_dirs().rigs, io.out);
       return;
     }
-    if (!info->parsed() && !project->parsed() && !unproject->parsed()) {
-      throw InputError("'camera' needs a subcommand: info, project, unproject or list");
+    if (!info->parsed() && !project->parsed() && !unproject->parsed() && !coverage->parsed()) {
+      throw InputError("'camera' needs a subcommand: info, project, unproject, coverage or list");
     }
     const std::filesystem::path file = resolve_rig_argument(find_data_dirs().rigs, options->rig);
     const Rig rig = load_kalibr_camchain(file);
-    if (info->parsed()) {
+    if (coverage->parsed()) {
+      const std::vector<int> cameras =
+          options->cameras.empty() ? std::vector<int>{} : parse_camera_list(options->cameras, "--cameras");
+      vio::run_coverage(rig, options->rig, cameras, options->coverage, options->output_dir, io.out);
+    } else if (info->parsed()) {
       write_rig_summary(rig, file.string(), options->yaml ? RigSummaryFormat::yaml : RigSummaryFormat::text, io.out);
     } else if (project->parsed()) {
       project_point_lines(rig, io.in, "stdin", io.out);
