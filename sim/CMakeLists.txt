@@ -4,6 +4,8 @@
 #   sb::render  spherebench/render/  OSMesa context, MuJoCo scene, face and camera renderers,
 #                                    landmark visibility
 #   sb::sim     spherebench/sim/     scenario files, sequence generation, the EuRoC/Kalibr writer
+#   sb::study   spherebench/study/   rig what-if studies: study files, cells, results (above the
+#                                    simulator and the estimator, which its cells run)
 sb_add_library(motion
   spherebench/motion/imu_synth.cpp
   spherebench/motion/trajectory.cpp
@@ -37,4 +39,10 @@ if(SPHEREBENCH_BUILD_SIM)
   )
   target_link_libraries(sb_sim PUBLIC sb::render sb::motion sb::core Threads::Threads
     PRIVATE ZLIB::ZLIB)
+
+  sb_add_library(study
+    spherebench/study/study_config.cpp
+    spherebench/study/study_run.cpp
+  )
+  target_link_libraries(sb_study PUBLIC sb::sim sb::vio sb::core Threads::Threads)
 endif()

@@ -13,9 +13,9 @@ target_compile_definitions(spherebench PRIVATE SPHEREBENCH_VERSION="${PROJECT_VE
 target_link_libraries(spherebench PRIVATE sb::vio sb::eval sb::core CLI11::CLI11 sb_warnings sb_sanitize)
 if(SPHEREBENCH_BUILD_SIM)
   # The simulator subcommands; without the simulator the program still builds with the others.
-  target_sources(spherebench PRIVATE spherebench/cmd_sim.cpp)
+  target_sources(spherebench PRIVATE spherebench/cmd_sim.cpp spherebench/cmd_study.cpp)
   target_compile_definitions(spherebench PRIVATE SPHEREBENCH_HAVE_SIM)
-  target_link_libraries(spherebench PRIVATE sb::sim)
+  target_link_libraries(spherebench PRIVATE sb::sim sb::study)
 endif()
 
 if(SPHEREBENCH_BUILD_BENCHMARKS)

@@ -82,7 +82,7 @@ TEST(VioImagesTruth, OnTheDefaultSeedFourCamerasBeatTheirFrontStereoPair) {
   const ImageRun four = run_images("hofa_four", {});
   const ImageRun pair = run_images("hofa_cams01", {}, {0, 1});
   // Measured 2.30 cm against 3.99 cm on the shipped seed (ratio 0.58), bounded by the paper's
-  // real-data ratio 0.68. Over seeds 1–5 every seed gave 0.33–0.58 (README), but only this one
+  // real-data ratio 0.68. Over seeds 1–5 every seed gave 0.29–0.58 (README), but only this one
   // runs here: each seed is a 20 s render.
   EXPECT_LT(four.result.figures.ate_rmse_m, 0.68 * pair.result.figures.ate_rmse_m);
   EXPECT_TRUE(pair.finite);

@@ -8,6 +8,7 @@ set(SB_LAYER_USES_vio "core;eval")
 set(SB_LAYER_USES_motion "core")
 set(SB_LAYER_USES_render "core;motion")
 set(SB_LAYER_USES_sim "core;motion;render")
+set(SB_LAYER_USES_study "core;eval;vio;motion;render;sim")
 # What the estimator's tests and benchmark must never reach (the filter runs without a renderer).
 set(SB_RENDER_DEPENDENCIES mujoco::mujoco PkgConfig::OSMESA sb_render sb_sim)
 

@@ -28,5 +28,6 @@ Command add_pano_command(CLI::App& parent, Streams io);
 Command add_track_command(CLI::App& parent, Streams io);
 Command add_vio_command(CLI::App& parent, Streams io);
 Command add_eval_command(CLI::App& parent, Streams io);
+Command add_study_command(CLI::App& parent, Streams io);  // with the simulator
 
 }  // namespace sb::cli

@@ -67,6 +67,9 @@ int run(int argc, char** argv, Streams io) {
   commands.push_back(add_track_command(app, io));
   commands.push_back(add_vio_command(app, io));
   commands.push_back(add_eval_command(app, io));
+#ifdef SPHEREBENCH_HAVE_SIM
+  commands.push_back(add_study_command(app, io));
+#endif
 
   std::string command;
   try {

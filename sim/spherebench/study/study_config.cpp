@@ -1,0 +1,103 @@
+#include "spherebench/study/study_config.h"
+
+#include <cctype>
+#include <set>
+
+#include "spherebench/core/common/error.h"
+#include "spherebench/core/io/yaml_reader.h"
+#include "spherebench/core/rig/dataset_rig.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/rig_presets.h"
+
+namespace sb::study {
+namespace {
+
+bool is_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+  }
+  return true;
+}
+
+std::string name_of(const YamlNode& n) {
+  const std::string s = n.as_string();
+  if (!is_name(s)) n.fail("expected a name of letters, digits, '_' and '-', got " + n.shown());
+  return s;
+}
+
+YamlNode item(const YamlNode& list, std::size_t i) {
+  return YamlNode(list.raw()[i], list.source(), list.path() + "[" + std::to_string(i) + "]");
+}
+
+void parse_coverage(const YamlNode& node, CoverageOptions& o) {
+  if (!node.open_section({"depth_m", "pixel_sigma_px", "min_parallax_deg"})) return;
+  if (node.has("depth_m")) o.depth_m = node.child("depth_m").as_positive_double();
+  if (node.has("pixel_sigma_px")) o.pixel_sigma_px = node.child("pixel_sigma_px").as_positive_double();
+  if (node.has("min_parallax_deg")) {
+    const YamlNode n = node.child("min_parallax_deg");
+    const double v = n.as_double();
+    if (!(v >= 0.0 && v < 90.0)) n.fail("expected an angle in [0, 90) degrees, got " + n.shown());
+    o.min_parallax_deg = v;
+  }
+}
+
+StudyRig parse_rig(const YamlNode& node, const std::filesystem::path& study_dir, const std::filesystem::path& rigs_dir) {
+  if (!node.raw().IsMap()) node.fail("expected a mapping with name and rig, got " + node.shown());
+  node.open_section({"name", "rig", "cameras"});
+  StudyRig r;
+  r.name = name_of(node.child("name"));
+  const YamlNode rig = node.child("rig");
+  r.rig = rig.as_string();
+  const std::filesystem::path as_file = study_dir / r.rig;
+  if (std::filesystem::is_regular_file(as_file)) {
+    r.camchain = as_file;
+  } else {
+    try {
+      r.camchain = resolve_rig_argument(rigs_dir, r.rig);
+    } catch (const InputError& e) {
+      rig.fail(std::string("expected a rig preset or a Kalibr camchain file: ") + e.what());
+    }
+  }
+  const Rig full = load_kalibr_camchain(r.camchain);
+  r.loaded = full;
+  if (node.has("cameras")) {
+    const YamlNode cams = node.child("cameras");
+    if (!cams.raw().IsSequence()) cams.fail("expected a list of camera indices, got " + cams.shown());
+    r.cameras = cams.as_int_list();
+    try {
+      r.loaded = select_cameras(full, r.cameras, cams.source() + ": " + cams.path());
+    } catch (const InputError& e) {
+      cams.fail(e.what());
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+StudyConfig load_study(const std::filesystem::path& file, const std::filesystem::path& rigs_dir) {
+  const YamlNode root = load_yaml_file(file);
+  StudyConfig c;
+  c.file = file;
+  if (!root.raw().IsMap()) root.fail("expected a study: a mapping with name, rigs and what to compute");
+  root.open_section({"name", "coverage", "rigs"});
+  c.name = name_of(root.child("name"));
+  if (root.has("coverage")) {
+    c.coverage = true;
+    parse_coverage(root.child("coverage"), c.coverage_options);
+  }
+  const YamlNode rigs = root.child("rigs");
+  if (!rigs.raw().IsSequence() || rigs.raw().size() == 0) rigs.fail("expected a list of at least one rig");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < rigs.raw().size(); ++i) {
+    const YamlNode n = item(rigs, i);
+    StudyRig r = parse_rig(n, file.parent_path(), rigs_dir);
+    if (!names.insert(r.name).second) n.child("name").fail("expected a unique rig name, '" + r.name + "' is repeated");
+    c.rigs.push_back(std::move(r));
+  }
+  if (!c.coverage) root.fail("the study asks for nothing: expected a coverage section");
+  return c;
+}
+
+}  // namespace sb::study

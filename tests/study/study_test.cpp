@@ -1,0 +1,152 @@
+// Rig what-if studies: the shipped paper_coverage study reproduces the paper's coverage comparison
+// (four cameras all around, a stereo pair no more than what both its cameras see); cells are
+// deterministic, independent of the job count, and skipped when finished with the same inputs;
+// bad study files are refused naming the file and the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "spherebench/core/common/error.h"
+#include "spherebench/study/study_run.h"
+#include "rig/rig_test_util.h"
+#include "support/temp_files.h"
+#include "support/test_paths.h"
+
+namespace sb::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path shipped(const std::string& name) { return test::rigs_dir().parent_path() / "scenarios" / "studies" / name; }
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const CellResult& cell(const StudyResult& r, const std::string& id) {
+  for (const CellResult& c : r.cells) {
+    if (c.id == id) return c;
+  }
+  throw std::runtime_error("no cell " + id);
+}
+
+TEST(PaperCoverageStudy, FourCamerasCoverTheHorizonAndEachStereoPairOnlyWhatBothItsCamerasSee) {
+  const StudyConfig study = load_study(shipped("paper_coverage.yaml"), test::rigs_dir());
+  ASSERT_EQ(study.rigs.size(), 4u);
+  StudyRunOptions o;
+  o.output_dir = test::temp_path("out");
+  const StudyResult r = run_study(study, o);
+  EXPECT_EQ(r.failed, 0);
+  // The paper: the four-camera rig all 360°, stereo its central part. Measured 100 %.
+  EXPECT_GE(cell(r, "coverage/seeker_omni4").horizon_fraction, 0.95);
+  // No more than the horizon both cameras see at 3 m (122.3° for seeker 0+1, from the lenses'
+  // 213.6° and their 90° apart: coverage_test; about 150° for TUM-VI), and measured all of it.
+  const double seeker_pair_deg = 360.0 * cell(r, "coverage/seeker_stereo").horizon_fraction;
+  const double tumvi_deg = 360.0 * cell(r, "coverage/tumvi_stereo").horizon_fraction;
+  EXPECT_LE(seeker_pair_deg, 122.6);
+  EXPECT_GE(seeker_pair_deg, 0.95 * 122.3);
+  EXPECT_LE(tumvi_deg, 152.0);
+  EXPECT_GE(tumvi_deg, 140.0);
+  // HILTI's five cameras: a forward stereo pair and three singles with small overlaps (measured
+  // 36.3 %): more cameras, not more coverage.
+  EXPECT_LT(cell(r, "coverage/hilti2022_alphasense").horizon_fraction, 0.5);
+  // The summary ranks the four-camera rig first.
+  const std::string md = slurp(o.output_dir / "summary.md");
+  EXPECT_NE(md.find("| 1 | seeker_omni4 | 4 | 100 % (360 deg)"), std::string::npos) << md;
+  EXPECT_TRUE(fs::is_regular_file(o.output_dir / "cells" / "coverage" / "tumvi_stereo" / "coverage.png"));
+}
+
+TEST(StudyRun, ResultsAreByteIdenticalForOneAndTwoJobs) {
+  const StudyConfig study = load_study(shipped("paper_coverage.yaml"), test::rigs_dir());
+  StudyRunOptions one, two;
+  one.output_dir = test::temp_path("one");
+  two.output_dir = test::temp_path("two");
+  two.jobs = 2;
+  run_study(study, one);
+  run_study(study, two);
+  EXPECT_EQ(slurp(one.output_dir / "results.csv"), slurp(two.output_dir / "results.csv"));
+  EXPECT_EQ(slurp(one.output_dir / "cells/coverage/seeker_omni4/coverage.csv"),
+            slurp(two.output_dir / "cells/coverage/seeker_omni4/coverage.csv"));
+}
+
+TEST(StudyRun, ARerunSkipsFinishedCellsUnlessTheirInputsChangedOrForced) {
+  StudyConfig study = load_study(shipped("paper_coverage.yaml"), test::rigs_dir());
+  StudyRunOptions o;
+  o.output_dir = test::temp_path("out");
+  const StudyResult first = run_study(study, o);
+  const std::string csv = slurp(o.output_dir / "results.csv");
+  const StudyResult again = run_study(study, o);
+  EXPECT_EQ(first.skipped, 0);
+  EXPECT_EQ(again.skipped, 4);
+  EXPECT_EQ(slurp(o.output_dir / "results.csv"), csv);  // the skipped cells' figures read back exactly
+  study.coverage_options.depth_m = 6.0;  // every cell's inputs change
+  EXPECT_EQ(run_study(study, o).skipped, 0);
+  o.force = true;
+  EXPECT_EQ(run_study(study, o).skipped, 0);
+}
+
+TEST(StudyRun, AFailedCellIsRecordedAndTheOthersGoOn) {
+  StudyConfig study = load_study(shipped("paper_coverage.yaml"), test::rigs_dir());
+  study.rigs[1].loaded.cameras.clear();  // a rig without cameras: its coverage cannot be computed
+  StudyRunOptions o;
+  o.output_dir = test::temp_path("out");
+  const StudyResult r = run_study(study, o);
+  EXPECT_EQ(r.failed, 1);
+  EXPECT_FALSE(cell(r, "coverage/hilti2022_alphasense").ok);
+  EXPECT_NE(cell(r, "coverage/hilti2022_alphasense").error.find("the rig has no cameras"), std::string::npos);
+  EXPECT_TRUE(cell(r, "coverage/tumvi_stereo").ok);
+  EXPECT_NE(slurp(o.output_dir / "results.csv").find("failed,,,,,,coverage: the rig has no cameras"), std::string::npos);
+  EXPECT_NE(slurp(o.output_dir / "cells/coverage/hilti2022_alphasense/cell.yaml").find("status: failed"),
+            std::string::npos);
+}
+
+struct BadStudy {
+  std::string name, text;
+  std::vector<std::string> parts;
+};
+
+class BadStudyFile : public ::testing::TestWithParam<BadStudy> {};
+
+TEST_P(BadStudyFile, IsRefusedNamingTheFileAndTheField) {
+  const fs::path file = test::temp_path("study.yaml");
+  std::ofstream(file) << GetParam().text;
+  try {
+    load_study(file, test::rigs_dir());
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string()), std::string::npos) << m;
+    for (const std::string& p : GetParam().parts) EXPECT_NE(m.find(p), std::string::npos) << p << "\n" << m;
+  }
+}
+
+constexpr const char* kRig = "rigs:\n  - {name: a, rig: seeker_omni4}\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadStudyFile,
+    ::testing::Values(
+        BadStudy{"UnknownKey", std::string("name: s\ncoverage: {}\nseeds: [1]\n") + kRig, {"unknown field 'seeds'"}},
+        BadStudy{"NoRigs", "name: s\ncoverage: {}\nrigs: []\n", {"rigs", "expected a list of at least one rig"}},
+        BadStudy{"BadName", std::string("name: 'a b'\ncoverage: {}\n") + kRig, {"name", "expected a name of letters"}},
+        BadStudy{"NothingAsked", std::string("name: s\n") + kRig, {"the study asks for nothing"}},
+        BadStudy{"UnknownRig", "name: s\ncoverage: {}\nrigs:\n  - {name: a, rig: no_such_rig}\n",
+                 {"rigs[0].rig", "expected a rig preset or a Kalibr camchain file", "no_such_rig"}},
+        BadStudy{"RepeatedRigName",
+                 "name: s\ncoverage: {}\nrigs:\n  - {name: a, rig: seeker_omni4}\n  - {name: a, rig: tumvi_stereo}\n",
+                 {"rigs[1].name", "'a' is repeated"}},
+        BadStudy{"CameraOutOfRange", "name: s\ncoverage: {}\nrigs:\n  - {name: a, rig: tumvi_stereo, cameras: [0, 2]}\n",
+                 {"rigs[0].cameras"}},
+        BadStudy{"NegativeDepth", std::string("name: s\ncoverage: {depth_m: -1}\n") + kRig, {"coverage.depth_m", "'-1'"}},
+        BadStudy{"ParallaxTooLarge", std::string("name: s\ncoverage: {min_parallax_deg: 90}\n") + kRig,
+                 {"coverage.min_parallax_deg", "expected an angle in [0, 90)"}},
+        BadStudy{"MalformedYaml", "name: [s\n", {}}),
+    [](const ::testing::TestParamInfo<BadStudy>& bad) { return bad.param.name; });
+
+}  // namespace
+}  // namespace sb::study
