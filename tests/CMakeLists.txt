@@ -29,6 +29,8 @@ sb_add_test(camera_equivalence_test LABEL unit
   SOURCES camera/camera_equivalence_test.cpp LIBS sb::core)
 sb_add_test(rig_presets_test LABEL io
   SOURCES rig/rig_presets_test.cpp LIBS sb::core)
+sb_add_test(ring_rig_test LABEL unit
+  SOURCES rig/ring_rig_test.cpp LIBS sb::core)
 sb_add_test(kalibr_io_test LABEL io
   SOURCES rig/kalibr_io_test.cpp LIBS sb::core)
 sb_add_test(euroc_io_test LABEL io

@@ -106,6 +106,25 @@ TEST(StudyRun, AFailedCellIsRecordedAndTheOthersGoOn) {
             std::string::npos);
 }
 
+TEST(CameraCountStudy, CoverageOfTheHorizonGrowsWithTheCameraCountUntilFourCamerasCloseIt) {
+  const StudyConfig study = load_study(shipped("camera_count.yaml"), test::rigs_dir());
+  ASSERT_EQ(study.rigs.size(), 6u);
+  StudyRunOptions o;
+  o.output_dir = test::temp_path("out");
+  const StudyResult r = run_study(study, o);
+  EXPECT_EQ(r.failed, 0);
+  // One camera triangulates nothing; two opposite 200° lenses share two 17.8° arcs (9.9 %), three
+  // 64.8 %, four or more all of it (coverage_test works these out from the lenses' geometry).
+  EXPECT_EQ(cell(r, "coverage/ring1").horizon_fraction, 0.0);
+  EXPECT_NEAR(cell(r, "coverage/ring2").horizon_fraction, 0.099, 0.005);
+  EXPECT_NEAR(cell(r, "coverage/ring3").horizon_fraction, 0.648, 0.005);
+  for (const char* id : {"coverage/ring4", "coverage/ring5", "coverage/ring6"}) {
+    EXPECT_EQ(cell(r, id).horizon_fraction, 1.0) << id;
+  }
+  // The ring's spec is the recorded rig source.
+  EXPECT_NE(slurp(o.output_dir / "results.csv").find("\"ring: {cameras: 3, yaw_spacing_deg: 120,"), std::string::npos);
+}
+
 struct BadStudy {
   std::string name, text;
   std::vector<std::string> parts;
@@ -145,6 +164,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"NegativeDepth", std::string("name: s\ncoverage: {depth_m: -1}\n") + kRig, {"coverage.depth_m", "'-1'"}},
         BadStudy{"ParallaxTooLarge", std::string("name: s\ncoverage: {min_parallax_deg: 90}\n") + kRig,
                  {"coverage.min_parallax_deg", "expected an angle in [0, 90)"}},
+        BadStudy{"RingCamerasOutOfRange", "name: s\ncoverage: {}\nrigs:\n  - {name: a, ring: {cameras: 0}}\n",
+                 {"rigs[0].ring.cameras", "expected an integer in [1, 16]"}},
+        BadStudy{"RigAndRing", "name: s\ncoverage: {}\nrigs:\n  - {name: a, rig: tumvi_stereo, ring: {}}\n",
+                 {"rigs[0]", "expected one of rig (a file or preset) and ring (parametric)"}},
         BadStudy{"MalformedYaml", "name: [s\n", {}}),
     [](const ::testing::TestParamInfo<BadStudy>& bad) { return bad.param.name; });
 

@@ -3,6 +3,7 @@
 // geometry worked out by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -10,6 +11,7 @@
 
 #include "spherebench/core/common/error.h"
 #include "spherebench/core/rig/dataset_rig.h"
+#include "spherebench/core/rig/ring_rig.h"
 #include "spherebench/vio/triangulation/coverage.h"
 #include "rig/rig_test_util.h"
 
@@ -119,6 +121,27 @@ TEST(Coverage, BadOptionsAreRefusedNamingTheOption) {
   o = {};
   o.up_body = Vec3::UnitX();  // cam0's axis is then vertical
   EXPECT_TRUE(test::throws_input_error_containing([&] { compute_coverage(rig, o); }, {"cam0's optical axis is vertical"}));
+}
+
+// Rings of N identical 200° fisheyes 5 cm out, at 3 m: neighbours 360°/N apart share 2·φ_e − 360°/N
+// of the horizon (φ_e as above), and where no three overlap the ring triangulates N times that —
+// 2 cameras 9.9 %, 3 cameras 64.8 %, 4 or more the whole horizon.
+TEST(Coverage, RingsOfFisheyesCoverTheHorizonTheirNeighboursShare) {
+  for (int n = 1; n <= 6; ++n) {
+    RingRigSpec s;
+    s.cameras = n;
+    s.yaw_spacing_deg = 360.0 / n;
+    s.fov_deg = 200.0;
+    s.radius_m = 0.05;
+    const Rig rig = make_ring_rig(s);
+    const CoverageMap m = coverage_of("ring of " + std::to_string(n), rig);
+    const double theta_e = 0.5 * rig.cameras[0].camera.fov().horizontal_rad;
+    const double phi_e_deg = (theta_e - std::asin(0.05 * std::sin(theta_e) / 3.0)) / kDeg;
+    const double shared_deg = std::max(0.0, 2.0 * phi_e_deg - 360.0 / n);
+    const double expected = n == 1 ? 0.0 : std::min(1.0, n * shared_deg / 360.0);
+    // Two edges per shared arc, each found within a 0.1° sample.
+    EXPECT_NEAR(m.horizon_fraction, expected, n * 0.2 / 360.0 + 1e-9) << n << " cameras";
+  }
 }
 
 }  // namespace

@@ -4,10 +4,12 @@
 #include <set>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/number_text.h"
 #include "spherebench/core/io/yaml_reader.h"
 #include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
+#include "spherebench/core/rig/ring_rig.h"
 
 namespace sb::study {
 namespace {
@@ -42,24 +44,72 @@ void parse_coverage(const YamlNode& node, CoverageOptions& o) {
   }
 }
 
+int int_in(const YamlNode& n, int lo, int hi) { return n.as_int_in(lo, hi); }
+
+double degrees(const YamlNode& n, double lo, double hi, bool lo_open, bool hi_open) {
+  const double v = n.as_double();
+  const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  if (!ok) {
+    n.fail(std::string("expected an angle in ") + (lo_open ? "(" : "[") + format_shortest(lo) + ", " +
+           format_shortest(hi) + (hi_open ? ")" : "]") + " degrees, got " + n.shown());
+  }
+  return v;
+}
+
+RingRigSpec parse_ring(const YamlNode& node) {
+  if (!node.raw().IsMap()) node.fail("expected a mapping of ring rig keys, got " + node.shown());
+  node.open_section({"cameras", "yaw_spacing_deg", "tilt_deg", "fov_deg", "radius_m", "width_px", "height_px"});
+  RingRigSpec s;
+  if (node.has("cameras")) s.cameras = int_in(node.child("cameras"), 1, 16);
+  s.yaw_spacing_deg = 360.0 / s.cameras;
+  if (node.has("yaw_spacing_deg")) s.yaw_spacing_deg = degrees(node.child("yaw_spacing_deg"), 0, 360, true, false);
+  if (node.has("tilt_deg")) s.tilt_deg = degrees(node.child("tilt_deg"), -90, 90, true, true);
+  if (node.has("fov_deg")) s.fov_deg = degrees(node.child("fov_deg"), 0, 360, true, true);
+  if (node.has("radius_m")) {
+    const YamlNode n = node.child("radius_m");
+    s.radius_m = n.as_double();
+    if (!(s.radius_m >= 0.0)) n.fail("expected a distance >= 0 m, got " + n.shown());
+  }
+  if (node.has("width_px")) s.width_px = int_in(node.child("width_px"), 16, 8192);
+  if (node.has("height_px")) s.height_px = int_in(node.child("height_px"), 16, 8192);
+  return s;
+}
+
+std::string ring_text(const RingRigSpec& s) {
+  return "ring: {cameras: " + std::to_string(s.cameras) + ", yaw_spacing_deg: " + format_shortest(s.yaw_spacing_deg) +
+         ", tilt_deg: " + format_shortest(s.tilt_deg) + ", fov_deg: " + format_shortest(s.fov_deg) +
+         ", radius_m: " + format_shortest(s.radius_m) + ", width_px: " + std::to_string(s.width_px) +
+         ", height_px: " + std::to_string(s.height_px) + "}";
+}
+
 StudyRig parse_rig(const YamlNode& node, const std::filesystem::path& study_dir, const std::filesystem::path& rigs_dir) {
-  if (!node.raw().IsMap()) node.fail("expected a mapping with name and rig, got " + node.shown());
-  node.open_section({"name", "rig", "cameras"});
+  if (!node.raw().IsMap()) node.fail("expected a mapping with name and rig (or ring), got " + node.shown());
+  node.open_section({"name", "rig", "ring", "cameras"});
   StudyRig r;
   r.name = name_of(node.child("name"));
-  const YamlNode rig = node.child("rig");
-  r.rig = rig.as_string();
-  const std::filesystem::path as_file = study_dir / r.rig;
-  if (std::filesystem::is_regular_file(as_file)) {
-    r.camchain = as_file;
+  if (node.has("rig") == node.has("ring")) node.fail("expected one of rig (a file or preset) and ring (parametric)");
+  Rig full;
+  if (node.has("ring")) {
+    const RingRigSpec spec = parse_ring(node.child("ring"));
+    r.definition = ring_text(spec);
+    r.rig = r.definition;
+    full = make_ring_rig(spec);
   } else {
-    try {
-      r.camchain = resolve_rig_argument(rigs_dir, r.rig);
-    } catch (const InputError& e) {
-      rig.fail(std::string("expected a rig preset or a Kalibr camchain file: ") + e.what());
+    const YamlNode rig = node.child("rig");
+    r.rig = rig.as_string();
+    const std::filesystem::path as_file = study_dir / r.rig;
+    if (std::filesystem::is_regular_file(as_file)) {
+      r.camchain = as_file;
+    } else {
+      try {
+        r.camchain = resolve_rig_argument(rigs_dir, r.rig);
+      } catch (const InputError& e) {
+        rig.fail(std::string("expected a rig preset or a Kalibr camchain file: ") + e.what());
+      }
     }
+    r.definition = read_text_file(r.camchain);
+    full = load_kalibr_camchain(r.camchain);
   }
-  const Rig full = load_kalibr_camchain(r.camchain);
   r.loaded = full;
   if (node.has("cameras")) {
     const YamlNode cams = node.child("cameras");

@@ -11,6 +11,10 @@
 //     - name: seeker_stereo       # [A-Za-z0-9_-]+, unique: the rig's label and folder name
 //       rig: seeker_omni4         # preset name, or a Kalibr camchain path (relative: to the study file)
 //       cameras: [0, 1]           # optional: a subset of the rig's cameras
+//     - name: ring3               # or a parametric rig (core/rig/ring_rig.h) instead of `rig`:
+//       ring: {cameras: 3, yaw_spacing_deg: 120, tilt_deg: 0, fov_deg: 200, radius_m: 0.05,
+//              width_px: 640, height_px: 480}   # each key optional: RingRigSpec's defaults,
+//                                               # yaw_spacing_deg defaulting to 360 / cameras
 #pragma once
 
 #include <filesystem>
@@ -24,10 +28,11 @@ namespace sb::study {
 
 struct StudyRig {
   std::string name;
-  std::string rig;                        // as written
-  std::filesystem::path camchain;         // resolved
+  std::string rig;                        // as written, or the ring's spec as text
+  std::filesystem::path camchain;         // resolved (empty for a parametric rig)
+  std::string definition;                 // the camchain's bytes, or the ring's spec as text
   std::vector<int> cameras;               // empty: all
-  Rig loaded;                             // the camchain, with the subset applied
+  Rig loaded;                             // the rig, with the subset applied
 };
 
 struct StudyConfig {

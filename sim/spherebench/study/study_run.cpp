@@ -54,10 +54,10 @@ std::string cameras_text(const std::vector<int>& cameras) {
 // Everything a coverage cell's result depends on.
 std::string coverage_inputs(const StudyRig& rig, const CoverageOptions& o) {
   char hash[32];
-  std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(fnv1a(read_or_empty(rig.camchain))));
+  std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(fnv1a(rig.definition)));
   std::ostringstream y;
   y << "kind: coverage\nrig: " << yaml_quoted(rig.name) << "\nrig_source: " << yaml_quoted(rig.rig)
-    << "\ncamchain_fnv1a: \"" << hash << "\"\ncameras: " << cameras_text(rig.cameras)
+    << "\nrig_definition_fnv1a: \"" << hash << "\"\ncameras: " << cameras_text(rig.cameras)
     << "\ndepth_m: " << yaml_number(o.depth_m) << "\npixel_sigma_px: " << yaml_number(o.pixel_sigma_px)
     << "\nmin_parallax_deg: " << yaml_number(o.min_parallax_deg) << "\ncell_deg: " << yaml_number(o.cell_deg)
     << "\nhorizon_step_deg: " << yaml_number(o.horizon_step_deg) << "\n";
