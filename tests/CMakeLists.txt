@@ -128,6 +128,9 @@ if(SPHEREBENCH_BUILD_SIM)
   add_dependencies(cli_vio_test spherebench)
   sb_add_test(study_test LABEL io
     SOURCES study/study_test.cpp LIBS sb::study)
+  sb_add_test(cli_study_test LABEL cli
+    SOURCES tools/cli_study_test.cpp LIBS sb::study)
+  add_dependencies(cli_study_test spherebench)
   sb_add_test(vio_images_truth_test LABEL sim
     SOURCES pipeline/vio_images_truth_test.cpp LIBS sb::sim sb::vio)
   add_dependencies(vio_images_truth_test spherebench)
