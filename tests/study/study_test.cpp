@@ -79,6 +79,7 @@ TEST(StudyRun, ARerunSkipsFinishedCellsUnlessTheirInputsChangedOrForced) {
   StudyConfig study = load_study(shipped("paper_coverage.yaml"), test::rigs_dir());
   StudyRunOptions o;
   o.output_dir = test::temp_path("out");
+  fs::remove_all(o.output_dir);
   const StudyResult first = run_study(study, o);
   const std::string csv = slurp(o.output_dir / "results.csv");
   const StudyResult again = run_study(study, o);

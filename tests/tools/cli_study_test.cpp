@@ -28,6 +28,7 @@ const fs::path kStudy = test::rigs_dir().parent_path() / "scenarios" / "studies"
 
 TEST(CliStudy, TheShippedStudyWritesTheLibrarysResultsAndSaysWhatItDid) {
   const fs::path out = test::temp_path("out");
+  fs::remove_all(out);  // a fresh run: nothing to skip
   const test::ProgramRun r = test::run_spherebench({"study", kStudy.string(), "-o", out.string(), "--jobs", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("study paper_coverage: 4 cells, 0 skipped, 0 failed"), std::string::npos) << r.out;
