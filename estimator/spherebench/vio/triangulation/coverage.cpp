@@ -24,33 +24,52 @@ int steps_in(double span_deg, double step_deg, const char* name) {
   return static_cast<int>(std::round(n));
 }
 
-// What the rig sees of the point depth_m along `direction_rig`: the cameras whose images it
-// projects into (their indices in `cams`, their observations in `obs`) and, when two or more do,
-// the triangulation of their exact pixels.
-struct PointView {
-  std::vector<TriangulationObservation> obs;  // reused: reserved for every camera once
+// What the rig sees of the point depth_m along a direction (rig frame): the cameras whose images
+// it projects into (their indices in `cams`, their observations in `obs`) and, when two or more
+// do, the triangulation of their exact pixels. The camera poses are computed once; the buffers
+// are reserved for every camera, so a direction allocates nothing.
+class RigViewer {
+ public:
+  RigViewer(const Rig& rig, const Mat3& R_body_rig, const CoverageOptions& o)
+      : rig_(rig), R_body_rig_(R_body_rig), o_(o) {
+    for (const RigCamera& c : rig.cameras) {
+      T_body_cam_.push_back(c.T_body_cam());
+      T_cam_body_.push_back(T_body_cam_.back().inverse(Eigen::Isometry));
+    }
+    t_.min_parallax_rad = o.min_parallax_deg * kDeg;
+    obs.reserve(rig.cameras.size());
+    cams.reserve(rig.cameras.size());
+  }
+
+  void view(const Vec3& direction_rig) {
+    obs.clear();
+    cams.clear();
+    result = TriangulationResult{};
+    const Vec3 p_body = R_body_rig_ * direction_rig * o_.depth_m;
+    for (std::size_t k = 0; k < rig_.cameras.size(); ++k) {
+      const Camera& camera = rig_.cameras[k].camera;
+      Vec2 uv;
+      if (!camera.project_to_image(T_cam_body_[k] * p_body, &uv)) continue;
+      const std::optional<TriangulationObservation> ob =
+          observation_from_pixel(camera, T_body_cam_[k], uv, o_.pixel_sigma_px);
+      if (!ob) continue;
+      obs.push_back(*ob);
+      cams.push_back(static_cast<int>(k));
+    }
+    if (obs.size() >= 2) result = triangulate(obs, t_);
+  }
+
+  std::vector<TriangulationObservation> obs;
   std::vector<int> cams;
   TriangulationResult result;
-};
 
-void view_point(const Rig& rig, const std::vector<Transform>& T_body_cam, const std::vector<Transform>& T_cam_body,
-                const Mat3& R_body_rig, const Vec3& direction_rig, const CoverageOptions& o,
-                const TriangulationOptions& t, PointView* v) {
-  v->obs.clear();
-  v->cams.clear();
-  v->result = TriangulationResult{};
-  const Vec3 p_body = R_body_rig * direction_rig * o.depth_m;
-  for (std::size_t k = 0; k < rig.cameras.size(); ++k) {
-    const Camera& camera = rig.cameras[k].camera;
-    Vec2 uv;
-    if (!camera.project_to_image(T_cam_body[k] * p_body, &uv)) continue;
-    const std::optional<TriangulationObservation> ob = observation_from_pixel(camera, T_body_cam[k], uv, o.pixel_sigma_px);
-    if (!ob) continue;
-    v->obs.push_back(*ob);
-    v->cams.push_back(static_cast<int>(k));
-  }
-  if (v->obs.size() >= 2) v->result = triangulate(v->obs, t);
-}
+ private:
+  const Rig& rig_;
+  Mat3 R_body_rig_;
+  const CoverageOptions& o_;
+  std::vector<Transform> T_body_cam_, T_cam_body_;
+  TriangulationOptions t_;
+};
 
 }  // namespace
 
@@ -61,15 +80,8 @@ Vec3 coverage_direction(double azimuth_rad, double elevation_rad) {
 
 CoveragePoint coverage_at(const Rig& rig, const Mat3& R_body_rig, const Vec3& direction_rig,
                           const CoverageOptions& o) {
-  std::vector<Transform> T_body_cam, T_cam_body;
-  for (const RigCamera& c : rig.cameras) {
-    T_body_cam.push_back(c.T_body_cam());
-    T_cam_body.push_back(T_body_cam.back().inverse(Eigen::Isometry));
-  }
-  TriangulationOptions t;
-  t.min_parallax_rad = o.min_parallax_deg * kDeg;
-  PointView v;
-  view_point(rig, T_body_cam, T_cam_body, R_body_rig, direction_rig, o, t, &v);
+  RigViewer v(rig, R_body_rig, o);
+  v.view(direction_rig);
   CoveragePoint p;
   p.cameras_seeing = static_cast<int>(v.cams.size());
   p.triangulated = v.result.ok();
@@ -124,16 +136,7 @@ CoverageMap compute_coverage(const Rig& rig, const CoverageOptions& o) {
   m.overlap_sphere = Eigen::MatrixXd::Zero(static_cast<int>(n), static_cast<int>(n));
   m.overlap_horizon_deg = Eigen::MatrixXd::Zero(static_cast<int>(n), static_cast<int>(n));
 
-  std::vector<Transform> T_body_cam, T_cam_body;
-  for (const RigCamera& c : rig.cameras) {
-    T_body_cam.push_back(c.T_body_cam());
-    T_cam_body.push_back(T_body_cam.back().inverse(Eigen::Isometry));
-  }
-  TriangulationOptions t;
-  t.min_parallax_rad = o.min_parallax_deg * kDeg;
-  PointView v;
-  v.obs.reserve(n);
-  v.cams.reserve(n);
+  RigViewer v(rig, m.R_body_rig, o);
 
   const double cell = o.cell_deg * kDeg;
   double covered = 0.0, seen = 0.0;
@@ -143,7 +146,7 @@ CoverageMap compute_coverage(const Rig& rig, const CoverageOptions& o) {
     const double el = 0.5 * (el_top + el_bottom);
     for (int c = 0; c < cols; ++c) {
       const double az = -std::numbers::pi + (c + 0.5) * cell;
-      view_point(rig, T_body_cam, T_cam_body, m.R_body_rig, coverage_direction(az, el), o, t, &v);
+      v.view(coverage_direction(az, el));
       const std::size_t idx = static_cast<std::size_t>(r * cols + c);
       m.cameras_seeing[idx] = static_cast<std::uint8_t>(std::min<std::size_t>(v.cams.size(), 255));
       if (!v.cams.empty()) seen += solid;
@@ -165,7 +168,7 @@ CoverageMap compute_coverage(const Rig& rig, const CoverageOptions& o) {
   std::vector<double> sigmas;
   for (int s = 0; s < horizon_steps; ++s) {
     const double az = -std::numbers::pi + (s + 0.5) * step;
-    view_point(rig, T_body_cam, T_cam_body, m.R_body_rig, coverage_direction(az, 0.0), o, t, &v);
+    v.view(coverage_direction(az, 0.0));
     for (std::size_t a = 0; a < v.cams.size(); ++a) {
       for (std::size_t b = a; b < v.cams.size(); ++b) m.overlap_horizon_deg(v.cams[a], v.cams[b]) += o.horizon_step_deg;
     }
