@@ -42,7 +42,11 @@ if(SPHEREBENCH_BUILD_SIM)
 
   sb_add_library(study
     spherebench/study/study_config.cpp
+    spherebench/study/study_cells.cpp
+    spherebench/study/study_cell_run.cpp
+    spherebench/study/study_report.cpp
     spherebench/study/study_run.cpp
+    spherebench/study/study_slurm.cpp
   )
   target_link_libraries(sb_study PUBLIC sb::sim sb::vio sb::core Threads::Threads)
 endif()

@@ -128,6 +128,12 @@ if(SPHEREBENCH_BUILD_SIM)
   add_dependencies(cli_vio_test spherebench)
   sb_add_test(study_test LABEL io
     SOURCES study/study_test.cpp LIBS sb::study)
+  sb_add_test(study_sequence_test LABEL sim
+    SOURCES study/study_sequence_test.cpp LIBS sb::study)
+  add_dependencies(study_sequence_test spherebench)
+  sb_add_test(study_slurm_test LABEL sim
+    SOURCES study/study_slurm_test.cpp LIBS sb::study)
+  add_dependencies(study_slurm_test spherebench)
   sb_add_test(cli_study_test LABEL cli
     SOURCES tools/cli_study_test.cpp LIBS sb::study)
   add_dependencies(cli_study_test spherebench)

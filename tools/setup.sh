@@ -12,6 +12,7 @@ SB_PACKAGES=(
   libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev libcli11-dev
   libmujoco-dev libqhull-dev libosmesa6-dev zlib1g-dev
   libgtest-dev libbenchmark-dev
+  slurm-wlm munge
 )
 
 sb_install_packages() {

@@ -1,4 +1,4 @@
-// The line-plot helper (estimator/eval/plot.h): same input, same pixels; the series, axes and
+// The plot helpers (estimator/eval/plot.h): same input, same pixels; the series, bars, axes and
 // legend are drawn; degenerate input (no data, one point, NaN gaps) still renders.
 #include <gtest/gtest.h>
 
@@ -84,6 +84,44 @@ TEST(LinePlot, DegenerateInputStillRenders) {
   huge.series = {PlotSeries{"", {0.0, 1.0}, {-1e308, 1e308}, cv::Scalar(0, 0, 0), 1}};
   EXPECT_EQ(render_line_plot(huge).rows, 540);
 }
+
+BarPlot two_bars() {
+  BarPlot plot;
+  plot.title = "bars";
+  plot.y_label = "ATE (m)";
+  Bar a;
+  a.group = "room";
+  a.series = "four cameras";
+  a.value = 2.0;
+  a.low = 1.5;
+  a.high = 2.5;
+  a.samples = {1.5, 2.0, 2.5};
+  Bar b = a;
+  b.series = "stereo";
+  b.value = 1.0;
+  b.low = b.high = std::numeric_limits<double>::quiet_NaN();
+  b.samples.clear();
+  plot.bars = {a, b};
+  return plot;
+}
+
+TEST(BarPlot, BarAreasAreProportionalToTheirValuesFromZero) {
+  const cv::Mat a = render_bar_plot(two_bars());
+  EXPECT_EQ(cv::norm(a, render_bar_plot(two_bars()), cv::NORM_INF), 0.0);
+  // Series colours in order of first appearance (the palette's first two); equal widths, so the
+  // filled areas are in the values' ratio, 2, up to the legend's two colour samples (~200 px each
+  // against ~46 000 px of the smaller bar) and the whisker crossing the first: within 2 %.
+  const int first = count_exact(a, cv::Vec3b(180, 90, 30)), second = count_exact(a, cv::Vec3b(40, 130, 230));
+  ASSERT_GT(second, 10000);
+  EXPECT_NEAR(static_cast<double>(first) / second, 2.0, 0.04);
+  // Whisker, sample circles, axes and text are black.
+  EXPECT_GT(count_exact(a, cv::Vec3b(0, 0, 0)), 1500);
+  const auto file = test::temp_path("bars.png");
+  write_bar_plot_png(file, two_bars());
+  EXPECT_EQ(cv::norm(cv::imread(file.string(), cv::IMREAD_COLOR), a, cv::NORM_INF), 0.0);
+}
+
+TEST(BarPlot, NoBarsStillRenders) { EXPECT_EQ(render_bar_plot(BarPlot{}).rows, 540); }
 
 }  // namespace
 }  // namespace sb::eval

@@ -29,12 +29,7 @@ std::string slurp(const fs::path& file) {
   return s.str();
 }
 
-const CellResult& cell(const StudyResult& r, const std::string& id) {
-  for (const CellResult& c : r.cells) {
-    if (c.id == id) return c;
-  }
-  throw std::runtime_error("no cell " + id);
-}
+double metric(const StudyResult& r, const std::string& id, const std::string& key) { return r.cell(id).metric(key); }
 
 TEST(PaperCoverageStudy, FourCamerasCoverTheHorizonAndEachStereoPairOnlyWhatBothItsCamerasSee) {
   const StudyConfig study = load_study(shipped("paper_coverage.yaml"), test::rigs_dir());
@@ -44,18 +39,18 @@ TEST(PaperCoverageStudy, FourCamerasCoverTheHorizonAndEachStereoPairOnlyWhatBoth
   const StudyResult r = run_study(study, o);
   EXPECT_EQ(r.failed, 0);
   // The paper: the four-camera rig all 360°, stereo its central part. Measured 100 %.
-  EXPECT_GE(cell(r, "coverage/seeker_omni4").horizon_fraction, 0.95);
+  EXPECT_GE(metric(r, "coverage/seeker_omni4", "horizon_fraction"), 0.95);
   // No more than the horizon both cameras see at 3 m (122.3° for seeker 0+1, from the lenses'
   // 213.6° and their 90° apart: coverage_test; about 150° for TUM-VI), and measured all of it.
-  const double seeker_pair_deg = 360.0 * cell(r, "coverage/seeker_stereo").horizon_fraction;
-  const double tumvi_deg = 360.0 * cell(r, "coverage/tumvi_stereo").horizon_fraction;
+  const double seeker_pair_deg = 360.0 * metric(r, "coverage/seeker_stereo", "horizon_fraction");
+  const double tumvi_deg = 360.0 * metric(r, "coverage/tumvi_stereo", "horizon_fraction");
   EXPECT_LE(seeker_pair_deg, 122.6);
   EXPECT_GE(seeker_pair_deg, 0.95 * 122.3);
   EXPECT_LE(tumvi_deg, 152.0);
   EXPECT_GE(tumvi_deg, 140.0);
   // HILTI's five cameras: a forward stereo pair and three singles with small overlaps (measured
   // 36.3 %): more cameras, not more coverage.
-  EXPECT_LT(cell(r, "coverage/hilti2022_alphasense").horizon_fraction, 0.5);
+  EXPECT_LT(metric(r, "coverage/hilti2022_alphasense", "horizon_fraction"), 0.5);
   // The summary ranks the four-camera rig first.
   const std::string md = slurp(o.output_dir / "summary.md");
   EXPECT_NE(md.find("| 1 | seeker_omni4 | 4 | 100 % (360 deg)"), std::string::npos) << md;
@@ -99,28 +94,34 @@ TEST(StudyRun, AFailedCellIsRecordedAndTheOthersGoOn) {
   o.output_dir = test::temp_path("out");
   const StudyResult r = run_study(study, o);
   EXPECT_EQ(r.failed, 1);
-  EXPECT_FALSE(cell(r, "coverage/hilti2022_alphasense").ok);
-  EXPECT_NE(cell(r, "coverage/hilti2022_alphasense").error.find("the rig has no cameras"), std::string::npos);
-  EXPECT_TRUE(cell(r, "coverage/tumvi_stereo").ok);
-  EXPECT_NE(slurp(o.output_dir / "results.csv").find("failed,,,,,,coverage: the rig has no cameras"), std::string::npos);
+  EXPECT_FALSE(r.cell("coverage/hilti2022_alphasense").ok);
+  EXPECT_NE(r.cell("coverage/hilti2022_alphasense").error.find("the rig has no cameras"), std::string::npos);
+  EXPECT_TRUE(r.cell("coverage/tumvi_stereo").ok);
+  const std::string csv = slurp(o.output_dir / "results.csv");
+  EXPECT_NE(csv.find("coverage/hilti2022_alphasense,coverage,hilti2022_alphasense,hilti2022_alphasense,,0,,,,,failed,3,1,0.1,"),
+            std::string::npos) << csv;
+  EXPECT_NE(csv.find(",,,,,,coverage: the rig has no cameras"), std::string::npos) << csv;
   EXPECT_NE(slurp(o.output_dir / "cells/coverage/hilti2022_alphasense/cell.yaml").find("status: failed"),
             std::string::npos);
 }
 
 TEST(CameraCountStudy, CoverageOfTheHorizonGrowsWithTheCameraCountUntilFourCamerasCloseIt) {
-  const StudyConfig study = load_study(shipped("camera_count.yaml"), test::rigs_dir());
+  StudyConfig study = load_study(shipped("camera_count.yaml"), test::rigs_dir());
   ASSERT_EQ(study.rigs.size(), 6u);
+  ASSERT_EQ(study.scenarios.size(), 1u);
+  study.scenarios.clear();  // the coverage cells only: the sequences take minutes
+  study.variants.clear();
   StudyRunOptions o;
   o.output_dir = test::temp_path("out");
   const StudyResult r = run_study(study, o);
   EXPECT_EQ(r.failed, 0);
   // One camera triangulates nothing; two opposite 200° lenses share two 17.8° arcs (9.9 %), three
   // 64.8 %, four or more all of it (coverage_test works these out from the lenses' geometry).
-  EXPECT_EQ(cell(r, "coverage/ring1").horizon_fraction, 0.0);
-  EXPECT_NEAR(cell(r, "coverage/ring2").horizon_fraction, 0.099, 0.005);
-  EXPECT_NEAR(cell(r, "coverage/ring3").horizon_fraction, 0.648, 0.005);
+  EXPECT_EQ(metric(r, "coverage/ring1", "horizon_fraction"), 0.0);
+  EXPECT_NEAR(metric(r, "coverage/ring2", "horizon_fraction"), 0.099, 0.005);
+  EXPECT_NEAR(metric(r, "coverage/ring3", "horizon_fraction"), 0.648, 0.005);
   for (const char* id : {"coverage/ring4", "coverage/ring5", "coverage/ring6"}) {
-    EXPECT_EQ(cell(r, id).horizon_fraction, 1.0) << id;
+    EXPECT_EQ(metric(r, id, "horizon_fraction"), 1.0) << id;
   }
   // The ring's spec is the recorded rig source.
   EXPECT_NE(slurp(o.output_dir / "results.csv").find("\"ring: {cameras: 3, yaw_spacing_deg: 120,"), std::string::npos);
@@ -147,11 +148,15 @@ TEST_P(BadStudyFile, IsRefusedNamingTheFileAndTheField) {
 }
 
 constexpr const char* kRig = "rigs:\n  - {name: a, rig: seeker_omni4}\n";
+// A scenario entry naming `file`, relative to the study file (the shipped room, from the temp folder).
+std::string kScenarios(const std::string& file) { return "scenarios:\n  - {name: r, file: '" + file + "'}\n"; }
+const std::string kRoom = (test::rigs_dir().parent_path() / "scenarios" / "studies" / "room.yaml").string();
+constexpr const char* kVariants = "variants:\n  - {name: v, mode: images}\n";
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadStudyFile,
     ::testing::Values(
-        BadStudy{"UnknownKey", std::string("name: s\ncoverage: {}\nseeds: [1]\n") + kRig, {"unknown field 'seeds'"}},
+        BadStudy{"UnknownKey", std::string("name: s\ncoverage: {}\nseed: 1\n") + kRig, {"unknown field 'seed'"}},
         BadStudy{"NoRigs", "name: s\ncoverage: {}\nrigs: []\n", {"rigs", "expected a list of at least one rig"}},
         BadStudy{"BadName", std::string("name: 'a b'\ncoverage: {}\n") + kRig, {"name", "expected a name of letters"}},
         BadStudy{"NothingAsked", std::string("name: s\n") + kRig, {"the study asks for nothing"}},
@@ -169,7 +174,34 @@ INSTANTIATE_TEST_SUITE_P(
                  {"rigs[0].ring.cameras", "expected an integer in [1, 16]"}},
         BadStudy{"RigAndRing", "name: s\ncoverage: {}\nrigs:\n  - {name: a, rig: tumvi_stereo, ring: {}}\n",
                  {"rigs[0]", "expected one of rig (a file or preset) and ring (parametric)"}},
-        BadStudy{"MalformedYaml", "name: [s\n", {}}),
+        BadStudy{"MalformedYaml", "name: [s\n", {}},
+        BadStudy{"MissingScenarioFile", std::string("name: s\n") + kRig + kScenarios("no_such.yaml") + kVariants,
+                 {"scenarios[0].file", "no_such.yaml does not exist"}},
+        BadStudy{"RepeatedSeed", std::string("name: s\n") + kRig + kScenarios(kRoom) + "seeds: [1, 1]\n" + kVariants,
+                 {"seeds[1]", "1 is repeated"}},
+        BadStudy{"NegativeSeed", std::string("name: s\n") + kRig + kScenarios(kRoom) + "seeds: [-1]\n" + kVariants,
+                 {"seeds[0]", "expected a non-negative integer"}},
+        BadStudy{"SeedsWithoutScenarios", std::string("name: s\ncoverage: {}\n") + kRig + "seeds: [1]\n",
+                 {"seeds: only with scenarios"}},
+        BadStudy{"ScenariosWithoutVariants", std::string("name: s\n") + kRig + kScenarios(kRoom),
+                 {"expected a variants list too"}},
+        BadStudy{"UnknownMode", std::string("name: s\n") + kRig + kScenarios(kRoom) + "variants:\n  - {name: v, mode: x}\n",
+                 {"variants[0].mode", "expected images or truth_features"}},
+        BadStudy{"MalformedOverride",
+                 std::string("name: s\n") + kRig + kScenarios(kRoom) + "variants:\n  - {name: v, mode: images, set: [kind]}\n",
+                 {"variants[0].set[0]", "expected section.key=value"}},
+        BadStudy{"PixelSigmaOnImages",
+                 std::string("name: s\n") + kRig + kScenarios(kRoom) +
+                     "variants:\n  - {name: v, mode: images, pixel_sigma_px: 1}\n",
+                 {"variants[0].pixel_sigma_px", "only with mode truth_features"}},
+        BadStudy{"TruthFeaturesOnASubset",
+                 std::string("name: s\nrigs:\n  - {name: a, rig: seeker_omni4, cameras: [0, 1]}\n") + kScenarios(kRoom) +
+                     "variants:\n  - {name: v, mode: truth_features}\n",
+                 {"variants[0].mode", "rig 'a' has a camera subset"}},
+        BadStudy{"RatioOfAnUnknownRig",
+                 std::string("name: s\n") + kRig + kScenarios(kRoom) + kVariants +
+                     "ratios:\n  - {name: q, rig: a, baseline: b}\n",
+                 {"ratios[0].baseline", "expected the name of one of the study's rigs"}}),
     [](const ::testing::TestParamInfo<BadStudy>& bad) { return bad.param.name; });
 
 }  // namespace

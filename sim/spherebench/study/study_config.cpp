@@ -1,6 +1,8 @@
 #include "spherebench/study/study_config.h"
 
 #include <cctype>
+#include <cmath>
+#include <optional>
 #include <set>
 
 #include "spherebench/core/common/error.h"
@@ -110,6 +112,7 @@ StudyRig parse_rig(const YamlNode& node, const std::filesystem::path& study_dir,
     r.definition = read_text_file(r.camchain);
     full = load_kalibr_camchain(r.camchain);
   }
+  r.full = full;
   r.loaded = full;
   if (node.has("cameras")) {
     const YamlNode cams = node.child("cameras");
@@ -124,14 +127,73 @@ StudyRig parse_rig(const YamlNode& node, const std::filesystem::path& study_dir,
   return r;
 }
 
+StudyScenario parse_scenario_entry(const YamlNode& node, const std::filesystem::path& study_dir) {
+  if (!node.raw().IsMap()) node.fail("expected a mapping with name and file, got " + node.shown());
+  node.open_section({"name", "file"});
+  StudyScenario s;
+  s.name = name_of(node.child("name"));
+  const YamlNode file = node.child("file");
+  s.file = study_dir / file.as_string();
+  if (!std::filesystem::is_regular_file(s.file)) {
+    file.fail("expected a scenario file (relative to the study file), " + s.file.string() + " does not exist");
+  }
+  s.text = read_text_file(s.file);
+  return s;
+}
+
+std::uint64_t parse_seed(const YamlNode& n) {
+  if (n.raw().IsScalar()) {
+    if (const std::optional<std::uint64_t> v = parse_integer<std::uint64_t>(n.raw().Scalar())) return *v;
+  }
+  n.fail("expected a non-negative integer below 2^64, got " + n.shown());
+}
+
+StudyVariant parse_variant(const YamlNode& node) {
+  if (!node.raw().IsMap()) node.fail("expected a mapping with name and mode, got " + node.shown());
+  node.open_section({"name", "mode", "set", "pixel_sigma_px"});
+  StudyVariant v;
+  v.name = name_of(node.child("name"));
+  const YamlNode mode = node.child("mode");
+  const std::string m = mode.as_string();
+  if (m == "images") v.mode = VariantMode::images;
+  else if (m == "truth_features") v.mode = VariantMode::truth_features;
+  else mode.fail("expected images or truth_features, got " + mode.shown());
+  if (node.has("set")) {
+    const YamlNode set = node.child("set");
+    if (!set.raw().IsSequence()) set.fail("expected a list of section.key=value overrides, got " + set.shown());
+    for (std::size_t i = 0; i < set.raw().size(); ++i) {
+      const YamlNode o = item(set, i);
+      const std::string text = o.as_string();
+      const std::size_t eq = text.find('=');
+      const std::size_t dot = text.find('.');
+      if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 >= eq) {
+        o.fail("expected section.key=value (as vio --set), got " + o.shown());
+      }
+      v.overrides.push_back(text);
+    }
+  }
+  if (node.has("pixel_sigma_px")) {
+    const YamlNode n = node.child("pixel_sigma_px");
+    if (v.mode != VariantMode::truth_features) n.fail("pixel_sigma_px: only with mode truth_features");
+    const double sigma = n.as_double();
+    if (!(sigma >= 0.0 && std::isfinite(sigma))) n.fail("expected a pixel noise >= 0 px, got " + n.shown());
+    v.pixel_sigma_px = sigma;
+  }
+  return v;
+}
+
 }  // namespace
+
+const char* variant_mode_name(VariantMode mode) {
+  return mode == VariantMode::images ? "images" : "truth_features";
+}
 
 StudyConfig load_study(const std::filesystem::path& file, const std::filesystem::path& rigs_dir) {
   const YamlNode root = load_yaml_file(file);
   StudyConfig c;
   c.file = file;
   if (!root.raw().IsMap()) root.fail("expected a study: a mapping with name, rigs and what to compute");
-  root.open_section({"name", "coverage", "rigs"});
+  root.open_section({"name", "coverage", "rigs", "scenarios", "seeds", "variants", "ratios"});
   c.name = name_of(root.child("name"));
   if (root.has("coverage")) {
     c.coverage = true;
@@ -146,7 +208,81 @@ StudyConfig load_study(const std::filesystem::path& file, const std::filesystem:
     if (!names.insert(r.name).second) n.child("name").fail("expected a unique rig name, '" + r.name + "' is repeated");
     c.rigs.push_back(std::move(r));
   }
-  if (!c.coverage) root.fail("the study asks for nothing: expected a coverage section");
+  if (root.has("scenarios")) {
+    const YamlNode list = root.child("scenarios");
+    if (!list.raw().IsSequence() || list.raw().size() == 0) list.fail("expected a list of at least one scenario");
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < list.raw().size(); ++i) {
+      const YamlNode n = item(list, i);
+      StudyScenario s = parse_scenario_entry(n, file.parent_path());
+      if (!seen.insert(s.name).second) n.child("name").fail("expected a unique scenario name, '" + s.name + "' is repeated");
+      c.scenarios.push_back(std::move(s));
+    }
+  }
+  if (root.has("seeds")) {
+    const YamlNode list = root.child("seeds");
+    if (c.scenarios.empty()) list.fail("seeds: only with scenarios");
+    if (!list.raw().IsSequence() || list.raw().size() == 0) list.fail("expected a list of at least one seed");
+    std::set<std::uint64_t> seen;
+    for (std::size_t i = 0; i < list.raw().size(); ++i) {
+      const YamlNode n = item(list, i);
+      const std::uint64_t seed = parse_seed(n);
+      if (!seen.insert(seed).second) n.fail("expected distinct seeds, " + std::to_string(seed) + " is repeated");
+      c.seeds.push_back(seed);
+    }
+  } else if (!c.scenarios.empty()) {
+    c.seeds = {1};
+  }
+  if (root.has("variants")) {
+    const YamlNode list = root.child("variants");
+    if (c.scenarios.empty()) list.fail("variants: only with scenarios (the sequences they run on)");
+    if (!list.raw().IsSequence() || list.raw().size() == 0) list.fail("expected a list of at least one variant");
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < list.raw().size(); ++i) {
+      const YamlNode n = item(list, i);
+      StudyVariant v = parse_variant(n);
+      if (!seen.insert(v.name).second) n.child("name").fail("expected a unique variant name, '" + v.name + "' is repeated");
+      if (v.mode == VariantMode::truth_features) {
+        for (const StudyRig& r : c.rigs) {
+          if (!r.cameras.empty()) {
+            n.child("mode").fail("truth_features runs on full rigs only, rig '" + r.name +
+                                 "' has a camera subset (use mode images, or a rig file of those cameras)");
+          }
+        }
+      }
+      c.variants.push_back(std::move(v));
+    }
+  } else if (!c.scenarios.empty()) {
+    root.fail("scenarios: expected a variants list too (the estimator runs to compare on the sequences)");
+  }
+  if (root.has("ratios")) {
+    const YamlNode list = root.child("ratios");
+    if (c.scenarios.empty()) list.fail("ratios: only with scenarios (they compare the rigs' ATE)");
+    if (!list.raw().IsSequence() || list.raw().size() == 0) list.fail("expected a list of at least one ratio");
+    std::set<std::string> seen;
+    const auto rig_index = [&c](const YamlNode& n) {
+      const std::string name = n.as_string();
+      for (std::size_t r = 0; r < c.rigs.size(); ++r) {
+        if (c.rigs[r].name == name) return r;
+      }
+      n.fail("expected the name of one of the study's rigs, got " + n.shown());
+    };
+    for (std::size_t i = 0; i < list.raw().size(); ++i) {
+      const YamlNode n = item(list, i);
+      if (!n.raw().IsMap()) n.fail("expected a mapping with name, rig and baseline, got " + n.shown());
+      n.open_section({"name", "rig", "baseline"});
+      StudyRatio q;
+      q.name = name_of(n.child("name"));
+      if (!seen.insert(q.name).second) n.child("name").fail("expected a unique ratio name, '" + q.name + "' is repeated");
+      q.rig = rig_index(n.child("rig"));
+      q.baseline = rig_index(n.child("baseline"));
+      if (q.rig == q.baseline) n.child("baseline").fail("expected a rig other than rig");
+      c.ratios.push_back(q);
+    }
+  }
+  if (!c.coverage && c.scenarios.empty()) {
+    root.fail("the study asks for nothing: expected a coverage section or scenarios with variants");
+  }
   return c;
 }
 

@@ -15,9 +15,29 @@
 //       ring: {cameras: 3, yaw_spacing_deg: 120, tilt_deg: 0, fov_deg: 200, radius_m: 0.05,
 //              width_px: 640, height_px: 480}   # each key optional: RingRigSpec's defaults,
 //                                               # yaw_spacing_deg defaulting to 360 / cameras
+//   scenarios:                    # optional: sequence cells, each rig flying each scenario per seed
+//     - name: room                # [A-Za-z0-9_-]+, unique
+//       file: ../seeker_omni4_room.yaml   # a scenario file (relative: to the study file): its scene,
+//                                 # trajectory, rates, IMU, render and landmark settings; its rig is
+//                                 # replaced by the study rig's full camera set (a subset rig shares
+//                                 # the sequence of its full rig), its seed by the study's; no depth,
+//                                 # mask or RGB images are written (the estimator reads none)
+//   seeds: [1, 2, 3]              # with scenarios: distinct uint64 seeds (default [1])
+//   variants:                     # with scenarios, at least one: the estimator on every sequence
+//     - name: hofa                # [A-Za-z0-9_-]+, unique
+//       mode: images              # images (spherebench vio: the front-end on the images) or
+//                                 # truth_features (vio --truth-features: the back-end alone)
+//       set: [frontend.kind=hofa] # optional: configuration overrides (vio --set), in order
+//       pixel_sigma_px: 1         # optional, truth_features only: the tracks' pixel noise
+//   ratios:                       # optional, with scenarios: the ATE of one rig over another's
+//     - {name: seeker, rig: seeker_omni4, baseline: seeker_stereo}   # per scenario, variant, seed
+// A rig with a camera subset runs the estimator on those cameras of the full rig's sequence
+// (vio --cameras); truth_features takes full rigs only.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,7 +52,30 @@ struct StudyRig {
   std::filesystem::path camchain;         // resolved (empty for a parametric rig)
   std::string definition;                 // the camchain's bytes, or the ring's spec as text
   std::vector<int> cameras;               // empty: all
+  Rig full;                               // every camera of the rig file or ring (what a sequence renders)
   Rig loaded;                             // the rig, with the subset applied
+};
+
+struct StudyScenario {
+  std::string name;
+  std::filesystem::path file;  // resolved
+  std::string text;            // the file's bytes
+};
+
+enum class VariantMode { images, truth_features };
+
+struct StudyVariant {
+  std::string name;
+  VariantMode mode = VariantMode::images;
+  std::vector<std::string> overrides;      // `section.key=value`
+  std::optional<double> pixel_sigma_px;    // truth_features only
+};
+
+const char* variant_mode_name(VariantMode mode);
+
+struct StudyRatio {
+  std::string name;
+  std::size_t rig = 0, baseline = 0;  // indices into StudyConfig::rigs
 };
 
 struct StudyConfig {
@@ -41,6 +84,10 @@ struct StudyConfig {
   bool coverage = false;                  // the coverage section is present
   CoverageOptions coverage_options;
   std::vector<StudyRig> rigs;
+  std::vector<StudyScenario> scenarios;   // empty: no sequence or estimator cells
+  std::vector<std::uint64_t> seeds;       // with scenarios: at least one
+  std::vector<StudyVariant> variants;     // with scenarios: at least one
+  std::vector<StudyRatio> ratios;
 };
 
 // `rigs_dir`: where preset names resolve (DataDirs::rigs).

@@ -1,24 +1,21 @@
-// Running a study (study_config.h): its cells — one per rig and computation, each an independent,
-// deterministic job with its own folder OUT/cells/<kind>/<rig>/ holding inputs.yaml (the record of
-// everything the cell depends on: the options, the rig file's name and its bytes' FNV-1a hash, the
-// camera subset), cell.yaml (status: ok or failed, with the error) and the computation's own files
-// (coverage: coverage.yaml, coverage.csv, coverage.png).
-//
-// A rerun skips a cell whose cell.yaml says ok and whose inputs.yaml equals the one it would write
-// (force: redo every cell); a failed cell is recorded with its error and the others go on. Cells
-// run on `jobs` threads (each cell single-threaded); the outputs do not depend on the count.
-// Then OUT/results.csv (one row per cell, in the study's order: the cell's inputs and every metric)
-// and OUT/summary.md (the rigs ranked per metric, with links to their coverage maps).
+// Running a study (study_config.h) locally, or collecting what its cells left in OUT after they
+// ran elsewhere (a Slurm job array: study_slurm.h). The cells (study_cells.h) run on `jobs`
+// threads, sequences and coverage first, then the estimator cells on the finished sequences; a
+// cell that finished before with the same inputs is skipped (force: redo every cell), a failed
+// cell is recorded with its error and the others go on. The outputs do not depend on the job
+// count. Then the report (study_report.h) in OUT: results.csv, timing.csv, summary.md and plots,
+// and OUT/study.yaml recording the study file's absolute path (what `--collect OUT` reads).
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <functional>
-#include <ostream>
 #include <string>
 #include <vector>
 
+#include "spherebench/study/study_cell_run.h"
+#include "spherebench/study/study_cells.h"
 #include "spherebench/study/study_config.h"
-#include "spherebench/vio/triangulation/coverage.h"
 
 namespace sb::study {
 
@@ -26,32 +23,31 @@ struct StudyRunOptions {
   std::filesystem::path output_dir;
   int jobs = 1;
   bool force = false;
-};
-
-struct CellResult {
-  std::string id;          // "coverage/<rig>"
-  std::string kind;        // "coverage"
-  const StudyRig* rig = nullptr;
-  bool ok = false;
-  bool skipped = false;    // finished before with the same inputs
-  std::string error;
-  // coverage
-  double horizon_fraction = 0.0, horizon_median_depth_sigma_m = 0.0;
-  double sphere_fraction = 0.0, sphere_seen_fraction = 0.0;
-  double seconds = 0.0;    // wall time of the run (0 when skipped)
+  std::string program;  // "spherebench <version>", recorded in the sequences
 };
 
 struct StudyResult {
-  std::vector<CellResult> cells;
-  int failed = 0, skipped = 0;
+  std::vector<CellResult> cells;  // in plan order (study_cells.h)
+  int failed = 0, skipped = 0, missing = 0;
+
+  // The cell with this id; throws std::out_of_range if there is none.
+  const CellResult& cell(const std::string& id) const;
 };
 
 using StudyProgress = std::function<void(std::size_t done, std::size_t total, const CellResult& cell)>;
 
 StudyResult run_study(const StudyConfig& study, const StudyRunOptions& options, const StudyProgress& progress = {});
 
-// The text of results.csv and summary.md (written by run_study).
-std::string format_results_csv(const StudyConfig& study, const StudyResult& result);
-std::string format_summary_md(const StudyConfig& study, const StudyResult& result);
+// Runs one cell by id (what a Slurm array task does); the report is not written. Throws an
+// InputError for an unknown id; the cell's own failure is in the result.
+CellResult run_study_cell(const StudyConfig& study, const StudyRunOptions& options, const std::string& id);
+
+// Reads every cell's folder and writes the report; cells that never ran count as missing.
+StudyResult collect_study(const StudyConfig& study, const std::filesystem::path& output_dir);
+
+// OUT/study.yaml: the study file a folder belongs to (written by run_study and the Slurm
+// submission), for `--collect OUT`. An InputError naming the file when absent or malformed.
+void write_study_record(const StudyConfig& study, const std::filesystem::path& output_dir);
+std::filesystem::path recorded_study_file(const std::filesystem::path& output_dir);
 
 }  // namespace sb::study

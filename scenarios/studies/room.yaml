@@ -1,0 +1,46 @@
+# Study scenario: the room (6 x 5 x 3 m): the default scenario's ellipse, 20 s. The scene,
+# trajectory, rates, IMU and landmarks of scenarios/seeker_omni4_room.yaml, rendered without
+# supersampling (the study's cost is its sequences). In a study the rig below is replaced by each
+# study rig and the seed by each study seed; the scenario also runs on its own: spherebench sim
+# scenarios/studies/room.yaml -o OUT.
+
+name: study_room        # names the output folder; letters, digits, '_', '-', '.'
+seed: 1                        # uint64: seeds every random stream (IMU noise, landmarks); same seed = same files
+scene: room                    # room | corridor | hall | tiles -> models/<scene>.xml; room: 6 x 5 x 3 m, centred at the origin, floor z = 0
+rig: seeker_omni4              # a preset in rigs/ or a Kalibr camchain path relative to this file
+# imu: path/to/imu.yaml        # Kalibr imu.yaml relative to this file (default: the preset's imu.yaml)
+camera_rate_hz: 20             # Hz; 1e9 / rate must be a whole number of ns (20 -> 50 000 000 ns)
+imu_rate_hz: 200               # Hz; same rule (200 -> 5 000 000 ns); default: the imu.yaml update_rate
+
+trajectory:                    # motion of the body (= IMU) frame in the world (z up)
+  kind: circle                 # circle | figure8 | lissajous | waypoints
+  static_start_s: 2.0          # s >= 0: at rest at the start pose first (initialisation)
+  duration_s: 18.0             # s > 0: the moving part, after the static start
+  centre_m: [0.0, 0.0, 1.2]    # m: the room centre at 1.2 m height
+  amplitude_m: [1.5, 1.2, 0.2] # m >= 0: x, y radii and z bobbing; x in [-1.5, 1.5], y in [-1.2, 1.2], z in [1.0, 1.4] (>= 0.5 m from every wall)
+  frequency_hz: [0.1, 0.1, 0.2]  # Hz >= 0: revolution rate (x), y, z bobbing; 0.1 Hz ~ 0.9 m/s on this ellipse
+  phase_rad: [0.0, 0.0, 0.0]   # rad: per-axis phase
+  attitude_amplitude_deg: [5.0, 5.0, 10.0]   # deg >= 0: roll, pitch, yaw wobble on top of facing the direction of travel
+  attitude_frequency_hz: [0.3, 0.25, 0.2]    # Hz >= 0: roll, pitch, yaw wobble rates
+
+render:
+  supersample: 1               # int 1-4: k x k samples per output pixel (anti-aliasing); 1 keeps the
+                               # default run above 0.5x real time on 2 cores (2 gives ~0.2x)
+  brightness: 1.0              # > 0: global brightness gain
+  brightness_schedule: []      # [{t_s, gain > 0}], t_s from the sequence start, strictly increasing; linear in between
+  camera_gains: []             # [gain > 0 per camera] or []: a fixed exposure factor per camera
+
+noise:
+  pixel_sigma_px: 0.0          # px >= 0: for consumers of tracks.csv; the written tracks are exact truth
+  imu: true                    # true: add the Kalibr white noise and bias random walk to imu0/data.csv
+
+landmarks:
+  count: 2000                  # int >= 0: ground-truth landmarks on the scene surfaces (landmarks.csv)
+  min_depth_m: 0.1             # m > 0: observed in tracks.csv only at ranges in [min, max]
+  max_depth_m: 20.0            # m > min_depth_m
+
+output:
+  depth: false                 # per-frame range depth, camK/depth/<t_ns>.pfm (off here: 1.2 MB per image,
+                               # ~1.9 GB for this 20 s run; the other scenarios write it)
+  masks: false                 # per-frame validity masks, camK/mask/<t_ns>.png
+  rgb: false                   # true: also camK/rgb/<t_ns>.png (8-bit colour) beside the gray data/
