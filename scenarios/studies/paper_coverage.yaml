@@ -1,6 +1,7 @@
 # The Sphere-VIO paper's coverage comparison: static cross-camera triangulation coverage of four
-# rigs at 3 m (spherebench study scenarios/studies/paper_coverage.yaml -o OUT). Every key of a
-# study file is below; study_config.h documents them.
+# rigs at 3 m (spherebench study scenarios/studies/paper_coverage.yaml -o OUT). The rig and
+# coverage keys are below, the sequence and estimator keys in multi_vs_stereo.yaml, the ring's in
+# camera_count.yaml; study_config.h documents them all.
 name: paper_coverage        # letters, digits, '_' and '-': names the study in its outputs
 
 coverage:                   # static triangulation coverage of every rig (camera coverage, per rig)

@@ -77,6 +77,9 @@ TEST(StudySequences, ARigAndItsSubsetShareOneSequenceAndEachIsEvaluatedAgainstIt
     EXPECT_EQ(c.metric("tracking_loss_events"), 0.0) << id;
     EXPECT_GT(c.timing.frame_median_ms, 0.0) << id;
   }
+  // On the same images the four cameras do better than their front pair (measured 2.14 against
+  // 2.89 mm: a ratio of 0.74, the paper's four-vs-stereo ratio being 0.68).
+  EXPECT_LT(r.cell("vio/hofa/four/room/seed7").metric("ate_rmse_m"), r.cell("vio/hofa/pair/room/seed7").metric("ate_rmse_m"));
   // The subset ran on its two cameras: its vio.yaml echoes them.
   EXPECT_NE(slurp(out / "cells/vio/hofa/pair/room/seed7/vio/vio.yaml").find("\ncameras: [cam0, cam1]\n"), std::string::npos);
   const std::string csv = slurp(out / "results.csv");

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "spherebench/study/study_run.h"
+#include "spherebench/study/study_slurm.h"
 #include "support/generated_sequence.h"
 #include "support/run_spherebench.h"
 #include "support/temp_files.h"
@@ -74,6 +75,30 @@ fs::path write_study(const fs::path& dir) {
                                        "  - {name: backend, mode: truth_features, pixel_sigma_px: 1}\n"
                                        "  - {name: klt, mode: images, set: [frontend.kind=klt]}\n";
   return dir / "study.yaml";
+}
+
+TEST(StudyOnSlurm, TheBatchScriptRunsOneListedCellPerArrayTask) {
+  const fs::path file = write_study(test::temp_path("slurm_study"));
+  const StudyConfig study = load_study(file, test::rigs_dir());
+  StudyRunOptions run;
+  run.output_dir = "/data/out dir";
+  run.force = true;
+  SlurmOptions slurm;
+  slurm.program = "/opt/sb/bin/spherebench";
+  slurm.cpus_per_task = 2;
+  const std::string s = format_batch_script(study, run, slurm, "/data/out dir/slurm/cells-1.txt", 3, "sb-x-cells");
+  EXPECT_EQ(s.rfind("#!/bin/bash\n", 0), 0u) << s;
+  EXPECT_NE(s.find("#SBATCH --array=0-2\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("#SBATCH --cpus-per-task=2\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("#SBATCH --output=/data/out dir/slurm/logs/sb-x-cells-%a.out\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("cell=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" '/data/out dir/slurm/cells-1.txt')\n"),
+            std::string::npos)
+      << s;
+  // Quoted paths (the space), the task's one cell, and --force passed on.
+  EXPECT_NE(s.find("exec '/opt/sb/bin/spherebench' study '" + fs::absolute(file).lexically_normal().string() +
+                   "' -o '/data/out dir' --cell \"$cell\" --quiet --force\n"),
+            std::string::npos)
+      << s;
 }
 
 TEST(StudyOnSlurm, AJobArrayGivesByteForByteTheResultsOfTheLocalRun) {
