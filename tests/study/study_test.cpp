@@ -194,10 +194,6 @@ INSTANTIATE_TEST_SUITE_P(
                  std::string("name: s\n") + kRig + kScenarios(kRoom) +
                      "variants:\n  - {name: v, mode: images, pixel_sigma_px: 1}\n",
                  {"variants[0].pixel_sigma_px", "only with mode truth_features"}},
-        BadStudy{"TruthFeaturesOnASubset",
-                 std::string("name: s\nrigs:\n  - {name: a, rig: seeker_omni4, cameras: [0, 1]}\n") + kScenarios(kRoom) +
-                     "variants:\n  - {name: v, mode: truth_features}\n",
-                 {"variants[0].mode", "rig 'a' has a camera subset"}},
         BadStudy{"RatioOfAnUnknownRig",
                  std::string("name: s\n") + kRig + kScenarios(kRoom) + kVariants +
                      "ratios:\n  - {name: q, rig: a, baseline: b}\n",

@@ -85,6 +85,27 @@ TEST_F(CliVio, TruthFeatureRunWritesEveryOutputAndTracksTheTruth) {
   EXPECT_EQ(rows, 65);
 }
 
+TEST_F(CliVio, TruthFeaturesOnACameraSubsetReadOnlyThoseCamerasTracks) {
+  const fs::path all = test::temp_path("all"), front = test::temp_path("front"), back = test::temp_path("back");
+  for (const fs::path& p : {all, front, back}) fs::remove_all(p);
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "-o", all.string()}).exit_code, 0);
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "--cameras", "0,1", "-o", front.string()}).exit_code, 0);
+  ASSERT_EQ(vio({sequence().string(), "--truth-features", "--quiet", "--cameras", "2,3", "-o", back.string()}).exit_code, 0);
+  const YAML::Node a = YAML::LoadFile((all / "vio.yaml").string()), f = YAML::LoadFile((front / "vio.yaml").string()),
+                   b = YAML::LoadFile((back / "vio.yaml").string());
+  EXPECT_EQ(a["cameras"].as<std::vector<std::string>>(), (std::vector<std::string>{"cam0", "cam1", "cam2", "cam3"}));
+  EXPECT_EQ(f["cameras"].as<std::vector<std::string>>(), (std::vector<std::string>{"cam0", "cam1"}));
+  EXPECT_EQ(b["cameras"].as<std::vector<std::string>>(), (std::vector<std::string>{"cam2", "cam3"}));  // labels kept
+  // The two pairs' tracks are the whole rig's between them (each observation belongs to one camera).
+  EXPECT_EQ(f["observations_in_tracks"].as<long>() + b["observations_in_tracks"].as<long>(),
+            a["observations_in_tracks"].as<long>());
+  EXPECT_GT(f["observations_in_tracks"].as<long>(), 0);
+  EXPECT_GT(b["observations_in_tracks"].as<long>(), 0);
+  // Still millimetres from truth with two cameras (as the whole rig above).
+  EXPECT_LT(f["ate_rmse_m"].as<double>(), 0.01);
+  EXPECT_LT(b["ate_rmse_m"].as<double>(), 0.01);
+}
+
 TEST_F(CliVio, SameSeedGivesTheSameBytesAndAnotherSeedDoesNot) {
   const fs::path a = test::temp_path("a"), b = test::temp_path("b"), c = test::temp_path("c");
   for (const fs::path& p : {a, b, c}) fs::remove_all(p);

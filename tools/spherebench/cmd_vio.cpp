@@ -77,11 +77,11 @@ vio::VioProgress progress_line(std::ostream& out) {
 void run_truth_features(const VioCommandOptions& o, Streams io) {
   if (o.max_frames) throw InputError("--max-frames: only with images (not --truth-features)");
   if (!o.imu.empty()) throw InputError("--imu: only with images (--truth-features reads the sequence's imu.yaml)");
-  if (!o.cameras.empty()) throw InputError("--cameras: only with images (not --truth-features)");
   vio::TruthVioOptions r;
   r.sequence_dir = o.dataset;
   r.output_dir = o.output;
   r.rig_file = o.rig;
+  if (!o.cameras.empty()) r.cameras = parse_camera_list(o.cameras, "--cameras");
   r.config_file = o.config;
   r.overrides = o.overrides;
   r.pixel_sigma_px = o.pixel_sigma_px;
@@ -150,7 +150,7 @@ Command add_vio_command(CLI::App& parent, Streams io) {
                   "exists, else the EuRoC mav0/camK/sensor.yaml files")
       ->type_name("RIG");
   cmd->add_option("--cameras", o.cameras,
-                  "images: run on these rig cameras only, e.g. 0,1 (a stereo pair of a\n"
+                  "run on these rig cameras only, e.g. 0,1 (a stereo pair of a\n"
                   "multi-camera dataset; default: all)")
       ->type_name("LIST");
   cmd->add_option("--imu", o.imu,

@@ -150,6 +150,7 @@ Metrics run_estimator_cell(const CellRunContext& ctx, const StudyCell& cell, con
     vio::TruthVioOptions o;
     o.sequence_dir = seq_dir;
     o.output_dir = out;
+    o.cameras = rig.cameras;
     o.overrides = v.overrides;
     o.pixel_sigma_px = v.pixel_sigma_px;
     o.seed = cell.seed;

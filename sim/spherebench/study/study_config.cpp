@@ -242,14 +242,6 @@ StudyConfig load_study(const std::filesystem::path& file, const std::filesystem:
       const YamlNode n = item(list, i);
       StudyVariant v = parse_variant(n);
       if (!seen.insert(v.name).second) n.child("name").fail("expected a unique variant name, '" + v.name + "' is repeated");
-      if (v.mode == VariantMode::truth_features) {
-        for (const StudyRig& r : c.rigs) {
-          if (!r.cameras.empty()) {
-            n.child("mode").fail("truth_features runs on full rigs only, rig '" + r.name +
-                                 "' has a camera subset (use mode images, or a rig file of those cameras)");
-          }
-        }
-      }
       c.variants.push_back(std::move(v));
     }
   } else if (!c.scenarios.empty()) {

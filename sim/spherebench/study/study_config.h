@@ -32,7 +32,7 @@
 //   ratios:                       # optional, with scenarios: the ATE of one rig over another's
 //     - {name: seeker, rig: seeker_omni4, baseline: seeker_stereo}   # per scenario, variant, seed
 // A rig with a camera subset runs the estimator on those cameras of the full rig's sequence
-// (vio --cameras); truth_features takes full rigs only.
+// (vio --cameras).
 #pragma once
 
 #include <cstdint>

@@ -10,6 +10,7 @@
 #include "spherebench/core/common/counter_rng.h"
 #include "spherebench/core/common/error.h"
 #include "spherebench/core/geometry/so3.h"
+#include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/euroc_io.h"
 #include "spherebench/core/rig/kalibr_io.h"
 
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 }  // namespace
 
 TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::path& rig_file,
-                                                 RepeatedStamps repeats) {
+                                                 RepeatedStamps repeats, const std::vector<int>& cameras) {
   TruthFeatureSequence s;
   s.dir = dir;
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": no such sequence folder");
@@ -32,6 +33,7 @@ TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::
                      ": missing (--truth-features reads the rig from the sequence's Kalibr camchain; pass --rig)");
   }
   s.rig = load_kalibr_camchain(camchain);
+  if (!cameras.empty()) s.rig = select_cameras(s.rig, cameras, "--cameras (of " + camchain.string() + ")");
   s.imu_noise = fs::is_regular_file(dir / "imu.yaml") ? load_kalibr_imu(dir / "imu.yaml") : load_euroc_imu(dir);
   ReadRows<ImuSample> imu = read_imu_csv(mav0 / "imu0" / "data.csv", repeats);
   s.imu = std::move(imu.rows);

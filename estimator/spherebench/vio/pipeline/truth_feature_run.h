@@ -42,11 +42,14 @@ struct TruthFeatureSequence {
   long observations = 0;
 };
 
-// `rig_file` empty: DIR/camchain-imucam.yaml. InputErrors name the missing or bad file; a repeated
-// IMU or ground-truth timestamp is skipped and counted, or an error under RepeatedStamps::refuse.
+// `rig_file` empty: DIR/camchain-imucam.yaml. `cameras`: a subset of the rig's cameras (their
+// indices; empty: all), whose tracks alone are read (each camera keeps its label, which names its
+// folder). InputErrors name the missing or bad file; a repeated IMU or ground-truth timestamp is
+// skipped and counted, or an error under RepeatedStamps::refuse.
 TruthFeatureSequence load_truth_feature_sequence(const std::filesystem::path& dir,
                                                  const std::filesystem::path& rig_file = {},
-                                                 RepeatedStamps repeats = RepeatedStamps::skip);
+                                                 RepeatedStamps repeats = RepeatedStamps::skip,
+                                                 const std::vector<int>& cameras = {});
 
 // The frames with pixel noise added (see above); `dropped` counts pixels pushed out of the image.
 std::vector<TruthFeatureFrame> add_pixel_noise(const TruthFeatureSequence& seq, double sigma_px,

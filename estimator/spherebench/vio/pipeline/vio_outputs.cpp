@@ -223,7 +223,7 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     }
   } else {
     y << "# spherebench vio --truth-features\n"
-      << "sequence: " << inputs.sequence << "\n"
+      << "sequence: " << inputs.sequence << "\ncameras: [" << inputs.cameras << "]\n"
       << "pixel_sigma_px: " << shortest(inputs.pixel_sigma_px) << "\nseed: " << inputs.seed
       << "\ninit: " << to_string(inputs.init) << "\n"
       << "frames: " << f.frames << "\nobservations_in_tracks: " << inputs.observations_in_tracks

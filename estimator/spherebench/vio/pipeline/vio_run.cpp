@@ -138,9 +138,10 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   TruthVioResult result;
   result.config = resolve_config(options);
 
-  const TruthFeatureSequence seq = load_truth_feature_sequence(options.sequence_dir, options.rig_file, options.repeats);
+  const TruthFeatureSequence seq = load_truth_feature_sequence(options.sequence_dir, options.rig_file, options.repeats, options.cameras);
   VioRunInputs inputs;
   inputs.sequence = options.sequence_dir.string();
+  for (const RigCamera& c : seq.rig.cameras) inputs.cameras += (inputs.cameras.empty() ? "" : ", ") + c.label;
   inputs.pixel_sigma_px = options.pixel_sigma_px.value_or(kDefaultPixelSigmaPx);
   inputs.seed = options.seed;
   inputs.init = options.init;

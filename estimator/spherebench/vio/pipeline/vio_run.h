@@ -30,6 +30,7 @@ struct TruthVioOptions {
   std::filesystem::path sequence_dir;  // a `spherebench sim` output folder
   std::filesystem::path output_dir;    // created
   std::filesystem::path rig_file;      // empty: sequence_dir/camchain-imucam.yaml
+  std::vector<int> cameras;            // a subset of the rig's cameras (their tracks only); empty: all
   std::filesystem::path config_file;   // empty: the built-in defaults
   std::vector<std::string> overrides;  // `section.key=value`, applied after config_file, in order
   // σ of the pixel noise added to the tracks, and then also the filter's eskf.pixel_sigma_px
