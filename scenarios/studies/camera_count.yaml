@@ -24,3 +24,4 @@ seeds: [1, 2]
 
 variants:
   - {name: hofa, mode: images}
+  - {name: backend, mode: truth_features}
