@@ -16,6 +16,7 @@ sb_add_library(core
   spherebench/core/io/read_report.cpp
   spherebench/core/io/text_table.cpp
   spherebench/core/io/yaml_reader.cpp
+  spherebench/core/io/text_file.cpp
   spherebench/core/io/yaml_writer.cpp
   spherebench/core/rig/dataset_rig.cpp
   spherebench/core/rig/euroc_io.cpp

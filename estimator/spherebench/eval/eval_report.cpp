@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/text_file.h"
 #include "spherebench/eval/plot.h"
 #include "spherebench/core/io/text_table.h"
 #include "spherebench/core/io/number_text.h"
@@ -58,13 +59,6 @@ double yaw_deg(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)) * kRadToDeg;
 double angle_deg(const Mat3& R) { return Eigen::AngleAxisd(R).angle() * kRadToDeg; }
 
 std::string g4(double v) { return format_significant(v, 4); }
-
-void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out) throw InputError(file.string() + ": cannot open for writing");
-  out << text;
-  if (!out) throw InputError(file.string() + ": write error");
-}
 
 double seconds_since(TimeNs t_ns, TimeNs t0_ns) { return static_cast<double>(t_ns - t0_ns) * 1e-9; }
 
@@ -168,7 +162,7 @@ void write_eval_yaml(const std::filesystem::path& file, const EvalInputs& inputs
   y += nees_yaml(r.nees.pose);
     y += "\n";
   }
-  write_text(file, y);
+  write_text_file(file, y);
 }
 
 void write_errors_csv(const std::filesystem::path& file, const EvalResult& r) {
@@ -190,7 +184,7 @@ void write_errors_csv(const std::filesystem::path& file, const EvalResult& r) {
     }
     text += '\n';
   }
-  write_text(file, text);
+  write_text_file(file, text);
 }
 
 void write_eval_plots(const std::filesystem::path& dir, const std::vector<StampedPose>& gt, const EvalResult& r) {

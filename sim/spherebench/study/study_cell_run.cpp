@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/text_file.h"
 #include "spherebench/core/io/data_dirs.h"
 #include "spherebench/core/io/number_text.h"
 #include "spherebench/core/io/yaml_reader.h"
@@ -24,19 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 
 using Metrics = std::vector<std::pair<std::string, std::string>>;
-
-std::string read_or_empty(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out || !(out << text)) throw InputError(file.string() + ": cannot write");
-}
 
 void add(Metrics& m, const std::string& key, double v) { m.emplace_back(key, format_shortest(v)); }
 void add(Metrics& m, const std::string& key, long v) { m.emplace_back(key, std::to_string(v)); }
@@ -59,7 +47,7 @@ std::string timing_yaml(const CellTiming& t) {
 Metrics run_coverage_cell(const StudyConfig& study, const StudyRig& rig, const fs::path& dir) {
   std::ostringstream summary;
   const vio::CoverageRun run = vio::run_coverage(rig.loaded, rig.name, {}, study.coverage_options, dir, summary);
-  write_text(dir / "summary.txt", summary.str());
+  write_text_file(dir / "summary.txt", summary.str());
   Metrics m;
   add(m, "horizon_fraction", run.map.horizon_fraction);
   add(m, "horizon_triangulated_deg", run.map.horizon_fraction * 360.0);
@@ -84,7 +72,7 @@ Metrics run_sequence_cell(const CellRunContext& ctx, const StudyCell& cell, cons
   scenario.rig = rig.full;
   scenario.rig_preset.clear();
   scenario.rig_file = dir / "rig-camchain.yaml";
-  write_text(scenario.rig_file, format_kalibr_camchain(rig.full));
+  write_text_file(scenario.rig_file, format_kalibr_camchain(rig.full));
   scenario.imu_explicit = true;
   scenario.output.depth = scenario.output.masks = scenario.output.rgb = false;
   const fs::path seq = dir / "seq";
@@ -96,7 +84,7 @@ Metrics run_sequence_cell(const CellRunContext& ctx, const StudyCell& cell, cons
           << cell.seed << ": " << stats.frames << " frames, " << stats.images << " images, " << stats.imu_samples
           << " IMU samples, " << stats.observations << " observations; " << format_significant(stats.seconds_total, 3)
           << " s\n";
-  write_text(dir / "summary.txt", summary.str());
+  write_text_file(dir / "summary.txt", summary.str());
   Metrics m;
   add(m, "frames", static_cast<long>(stats.frames));
   add(m, "images", static_cast<long>(stats.images));
@@ -161,8 +149,8 @@ Metrics run_estimator_cell(const CellRunContext& ctx, const StudyCell& cell, con
     timing->frontend_median_ms = r.figures.source_median_ms;
     timing->filter_median_ms = r.figures.time_median_ms;
   }
-  write_text(dir / "summary.txt", summary.str());
-  write_text(dir / "warnings.txt", warnings.str());
+  write_text_file(dir / "summary.txt", summary.str());
+  write_text_file(dir / "warnings.txt", warnings.str());
   return m;
 }
 
@@ -210,12 +198,12 @@ CellResult read_cell(const fs::path& output_dir, const StudyCell& cell) {
   c.id = cell.id;
   c.cell = cell;
   const fs::path dir = cell_dir(output_dir, cell);
-  if (read_or_empty(dir / "inputs.yaml") != cell.inputs) {
+  if (read_text_file_or_empty(dir / "inputs.yaml") != cell.inputs) {
     c.missing = true;
     c.error = "not run with the study's current inputs";
     return c;
   }
-  const std::string status = read_or_empty(dir / "cell.yaml");
+  const std::string status = read_text_file_or_empty(dir / "cell.yaml");
   if (status == "status: ok\n") {
     try {
       c.metrics = parse_metrics(dir / "metrics.yaml");
@@ -259,16 +247,16 @@ CellResult run_cell(const CellRunContext& ctx, std::size_t index) {
     fs::remove(dir / "cell.yaml");
     fs::remove(dir / "metrics.yaml");
     fs::remove(dir / "timing.yaml");
-    write_text(dir / "inputs.yaml", cell.inputs);
+    write_text_file(dir / "inputs.yaml", cell.inputs);
     switch (cell.kind) {
       case CellKind::coverage: c.metrics = run_coverage_cell(*ctx.study, ctx.study->rigs[cell.rig], dir); break;
       case CellKind::sequence: c.metrics = run_sequence_cell(ctx, cell, dir); break;
       case CellKind::estimator: c.metrics = run_estimator_cell(ctx, cell, dir, &c.timing); break;
     }
     c.timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_text(dir / "metrics.yaml", metrics_yaml(c.metrics));
-    write_text(dir / "timing.yaml", timing_yaml(c.timing));
-    write_text(dir / "cell.yaml", "status: ok\n");
+    write_text_file(dir / "metrics.yaml", metrics_yaml(c.metrics));
+    write_text_file(dir / "timing.yaml", timing_yaml(c.timing));
+    write_text_file(dir / "cell.yaml", "status: ok\n");
     // What the results are built from: the texts just written, read back.
     c.metrics = parse_metrics(dir / "metrics.yaml");
     c.ok = true;
@@ -278,7 +266,7 @@ CellResult run_cell(const CellRunContext& ctx, std::size_t index) {
     c.error = e.what();
     c.timing.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     try {
-      write_text(dir / "cell.yaml", "status: failed\nerror: " + yaml_quoted(c.error) + "\n");
+      write_text_file(dir / "cell.yaml", "status: failed\nerror: " + yaml_quoted(c.error) + "\n");
     } catch (const std::exception&) {
       // The folder itself is unwritable: the error stays in the result.
     }

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/text_file.h"
 #include "spherebench/core/io/number_text.h"
 #include "spherebench/eval/plot.h"
 
@@ -35,11 +36,6 @@ const char* const kRunColumns[] = {"frames",
                                    "mean_observations",
                                    "tracking_loss_events",
                                    "reinitializations"};
-
-void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out || !(out << text)) throw InputError(file.string() + ": cannot write");
-}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -348,9 +344,9 @@ std::string format_summary_md(const StudyConfig& study, const std::vector<CellRe
 
 void write_study_report(const StudyConfig& study, const std::vector<CellResult>& cells, const fs::path& output_dir) {
   fs::create_directories(output_dir);
-  write_text(output_dir / "results.csv", format_results_csv(study, cells));
-  write_text(output_dir / "timing.csv", format_timing_csv(study, cells));
-  write_text(output_dir / "summary.md", format_summary_md(study, cells));
+  write_text_file(output_dir / "results.csv", format_results_csv(study, cells));
+  write_text_file(output_dir / "timing.csv", format_timing_csv(study, cells));
+  write_text_file(output_dir / "summary.md", format_summary_md(study, cells));
   write_ate_plot(study, cells, output_dir / "ate.png");
   write_time_plot(study, cells, output_dir / "time_per_frame.png");
 }

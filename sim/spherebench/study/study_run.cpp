@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
-#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/text_file.h"
 #include "spherebench/core/io/yaml_reader.h"
 #include "spherebench/core/io/yaml_writer.h"
 #include "spherebench/study/study_report.h"
@@ -37,12 +37,9 @@ const CellResult& StudyResult::cell(const std::string& id) const {
 
 void write_study_record(const StudyConfig& study, const fs::path& output_dir) {
   fs::create_directories(output_dir);
-  const fs::path file = output_dir / "study.yaml";
-  std::ofstream out(file, std::ios::binary);
-  if (!out || !(out << "# The study this folder holds the cells of (spherebench study --collect reads it).\nstudy_file: "
-                    << yaml_quoted(fs::absolute(study.file).lexically_normal().string()) << "\n")) {
-    throw InputError(file.string() + ": cannot write");
-  }
+  write_text_file(output_dir / "study.yaml",
+                  "# The study this folder holds the cells of (spherebench study --collect reads it).\nstudy_file: " +
+                      yaml_quoted(fs::absolute(study.file).lexically_normal().string()) + "\n");
 }
 
 fs::path recorded_study_file(const fs::path& output_dir) {

@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/io/text_file.h"
 #include "spherebench/study/study_cell_run.h"
 
 namespace sb::study {
@@ -19,11 +20,6 @@ std::string shell_quoted(const std::string& s) {
   std::string out = "'";
   for (const char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
-}
-
-void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  if (!out || !(out << text)) throw InputError(file.string() + ": cannot write");
 }
 
 struct CommandOutput {
@@ -87,9 +83,9 @@ SlurmSubmission submit_study_to_slurm(const StudyConfig& study, const StudyRunOp
     a.script = dir / ("study-" + std::to_string(p + 1) + ".sbatch");
     std::string list;
     for (const std::string& id : phases[p]) list += id + "\n";
-    write_text(a.cell_list, list);
+    write_text_file(a.cell_list, list);
     const std::string job_name = "sb-" + study.name + (p == 0 ? "-cells" : "-vio");
-    write_text(a.script, format_batch_script(study, run, slurm, a.cell_list, a.cells, job_name));
+    write_text_file(a.script, format_batch_script(study, run, slurm, a.cell_list, a.cells, job_name));
     const bool last = p == 1 || phases[1].empty();
     std::string command = "sbatch --parsable";
     for (const std::string& arg : slurm.sbatch_args) command.append(" ").append(shell_quoted(arg));
