@@ -21,13 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 fs::path write_study(const fs::path& dir, const std::string& variants) {
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -59,7 +52,7 @@ TEST(StudySequences, ARigAndItsSubsetShareOneSequenceAndEachIsEvaluatedAgainstIt
   const fs::path out = test::temp_path("out");
   fs::remove_all(out);
   const StudyResult r = run_in(out, study);
-  ASSERT_EQ(r.failed, 0) << slurp(out / "summary.md");
+  ASSERT_EQ(r.failed, 0) << test::read_text(out / "summary.md");
   ASSERT_EQ(r.cells.size(), 3u);  // one sequence (the subset flies its full rig's), two estimator runs
   const CellResult& seq = r.cell("sequence/room/four/seed7");
   // 3.2 s at 20 Hz: 65 frames, each with all four cameras' images.
@@ -81,11 +74,11 @@ TEST(StudySequences, ARigAndItsSubsetShareOneSequenceAndEachIsEvaluatedAgainstIt
   // 2.89 mm: a ratio of 0.74, the paper's four-vs-stereo ratio being 0.68).
   EXPECT_LT(r.cell("vio/hofa/four/room/seed7").metric("ate_rmse_m"), r.cell("vio/hofa/pair/room/seed7").metric("ate_rmse_m"));
   // The subset ran on its two cameras: its vio.yaml echoes them.
-  EXPECT_NE(slurp(out / "cells/vio/hofa/pair/room/seed7/vio/vio.yaml").find("\ncameras: [cam0, cam1]\n"), std::string::npos);
-  const std::string csv = slurp(out / "results.csv");
+  EXPECT_NE(test::read_text(out / "cells/vio/hofa/pair/room/seed7/vio/vio.yaml").find("\ncameras: [cam0, cam1]\n"), std::string::npos);
+  const std::string csv = test::read_text(out / "results.csv");
   EXPECT_NE(csv.find("vio/hofa/pair/room/seed7,estimator,pair,seeker_omni4,0 1,2,room,7,hofa,images,ok,"),
             std::string::npos) << csv;
-  const std::string md = slurp(out / "summary.md");
+  const std::string md = test::read_text(out / "summary.md");
   EXPECT_NE(md.find("| four_over_pair | four / pair | hofa | room |"), std::string::npos) << md;
   EXPECT_TRUE(fs::is_regular_file(out / "ate.png"));
   EXPECT_TRUE(fs::is_regular_file(out / "time_per_frame.png"));
@@ -98,9 +91,9 @@ TEST(StudySequences, ResultsAreByteIdenticalForOneAndTwoJobs) {
   fs::remove_all(two);
   run_in(one, study, 1);
   run_in(two, study, 2);
-  EXPECT_EQ(slurp(one / "results.csv"), slurp(two / "results.csv"));
-  EXPECT_EQ(slurp(one / "cells/vio/hofa/four/room/seed7/vio/trajectory.tum"),
-            slurp(two / "cells/vio/hofa/four/room/seed7/vio/trajectory.tum"));
+  EXPECT_EQ(test::read_text(one / "results.csv"), test::read_text(two / "results.csv"));
+  EXPECT_EQ(test::read_text(one / "cells/vio/hofa/four/room/seed7/vio/trajectory.tum"),
+            test::read_text(two / "cells/vio/hofa/four/room/seed7/vio/trajectory.tum"));
 }
 
 TEST(StudySequences, ANewVariantRunsOnTheFinishedSequenceWithoutRenderingItAgain) {
@@ -118,7 +111,7 @@ TEST(StudySequences, ANewVariantRunsOnTheFinishedSequenceWithoutRenderingItAgain
   EXPECT_TRUE(second.cell("sequence/room/four/seed7").skipped);
   EXPECT_TRUE(second.cell("vio/hofa/pair/room/seed7").skipped);
   EXPECT_FALSE(second.cell("vio/tangent/pair/room/seed7").skipped);
-  EXPECT_NE(slurp(out / "cells/vio/tangent/pair/room/seed7/vio/vio.yaml").find("residual: tangent_2d"), std::string::npos);
+  EXPECT_NE(test::read_text(out / "cells/vio/tangent/pair/room/seed7/vio/vio.yaml").find("residual: tangent_2d"), std::string::npos);
 }
 
 TEST(StudySequences, AnEstimatorCellWhoseSequenceFailedSaysSo) {

@@ -25,13 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const fs::path kClusterScript = test::rigs_dir().parent_path() / "tools" / "slurm_local_cluster.sh";
 
 // Starts the cluster in `dir`, points SLURM_CONF at it, and stops it on destruction.
@@ -44,7 +37,7 @@ class LocalCluster {
     started_ = std::system(("bash '" + kClusterScript.string() + "' start '" + dir_.string() + "' > '" + log.string() +
                             "' 2>&1")
                                .c_str()) == 0;
-    message_ = slurp(log);
+    message_ = test::read_text(log);
     if (started_) ::setenv("SLURM_CONF", (dir_ / "slurm.conf").c_str(), 1);
   }
   ~LocalCluster() {
@@ -110,7 +103,7 @@ TEST(StudyOnSlurm, AJobArrayGivesByteForByteTheResultsOfTheLocalRun) {
   fs::remove_all(local.output_dir);
   const StudyResult here = run_study(study, local);
   ASSERT_EQ(here.cells.size(), 4u);
-  ASSERT_EQ(here.failed, 0) << slurp(local.output_dir / "summary.md");
+  ASSERT_EQ(here.failed, 0) << test::read_text(local.output_dir / "summary.md");
 
   LocalCluster cluster(test::temp_path("slurm_cluster"));
   if (!cluster.started()) GTEST_SKIP() << "skipped: the Slurm daemons did not start: " << cluster.message();
@@ -121,14 +114,14 @@ TEST(StudyOnSlurm, AJobArrayGivesByteForByteTheResultsOfTheLocalRun) {
   // Two arrays: the coverage and sequence cells, then the estimator cells after them.
   EXPECT_NE(r.err.find("submitted job array"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--dependency=afterany:"), std::string::npos) << r.err;
-  EXPECT_EQ(slurp(out / "slurm" / "cells-1.txt"), "coverage/seeker_omni4\nsequence/room/seeker_omni4/seed3\n");
-  EXPECT_EQ(slurp(out / "slurm" / "cells-2.txt"),
+  EXPECT_EQ(test::read_text(out / "slurm" / "cells-1.txt"), "coverage/seeker_omni4\nsequence/room/seeker_omni4/seed3\n");
+  EXPECT_EQ(test::read_text(out / "slurm" / "cells-2.txt"),
             "vio/backend/seeker_omni4/room/seed3\nvio/klt/seeker_omni4/room/seed3\n");
-  EXPECT_EQ(slurp(out / "results.csv"), slurp(local.output_dir / "results.csv"));
+  EXPECT_EQ(test::read_text(out / "results.csv"), test::read_text(local.output_dir / "results.csv"));
   // Collecting again reads the same cells back.
   const test::ProgramRun again = test::run_spherebench({"study", "--collect", out.string()});
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(slurp(out / "results.csv"), slurp(local.output_dir / "results.csv"));
+  EXPECT_EQ(test::read_text(out / "results.csv"), test::read_text(local.output_dir / "results.csv"));
 }
 
 }  // namespace

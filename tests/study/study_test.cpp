@@ -22,13 +22,6 @@ namespace fs = std::filesystem;
 
 fs::path shipped(const std::string& name) { return test::rigs_dir().parent_path() / "scenarios" / "studies" / name; }
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 double metric(const StudyResult& r, const std::string& id, const std::string& key) { return r.cell(id).metric(key); }
 
 TEST(PaperCoverageStudy, FourCamerasCoverTheHorizonAndEachStereoPairOnlyWhatBothItsCamerasSee) {
@@ -52,7 +45,7 @@ TEST(PaperCoverageStudy, FourCamerasCoverTheHorizonAndEachStereoPairOnlyWhatBoth
   // 36.3 %): more cameras, not more coverage.
   EXPECT_LT(metric(r, "coverage/hilti2022_alphasense", "horizon_fraction"), 0.5);
   // The summary ranks the four-camera rig first.
-  const std::string md = slurp(o.output_dir / "summary.md");
+  const std::string md = test::read_text(o.output_dir / "summary.md");
   EXPECT_NE(md.find("| 1 | seeker_omni4 | 4 | 100 % (360 deg)"), std::string::npos) << md;
   EXPECT_TRUE(fs::is_regular_file(o.output_dir / "cells" / "coverage" / "tumvi_stereo" / "coverage.png"));
 }
@@ -65,9 +58,9 @@ TEST(StudyRun, ResultsAreByteIdenticalForOneAndTwoJobs) {
   two.jobs = 2;
   run_study(study, one);
   run_study(study, two);
-  EXPECT_EQ(slurp(one.output_dir / "results.csv"), slurp(two.output_dir / "results.csv"));
-  EXPECT_EQ(slurp(one.output_dir / "cells/coverage/seeker_omni4/coverage.csv"),
-            slurp(two.output_dir / "cells/coverage/seeker_omni4/coverage.csv"));
+  EXPECT_EQ(test::read_text(one.output_dir / "results.csv"), test::read_text(two.output_dir / "results.csv"));
+  EXPECT_EQ(test::read_text(one.output_dir / "cells/coverage/seeker_omni4/coverage.csv"),
+            test::read_text(two.output_dir / "cells/coverage/seeker_omni4/coverage.csv"));
 }
 
 TEST(StudyRun, ARerunSkipsFinishedCellsUnlessTheirInputsChangedOrForced) {
@@ -76,11 +69,11 @@ TEST(StudyRun, ARerunSkipsFinishedCellsUnlessTheirInputsChangedOrForced) {
   o.output_dir = test::temp_path("out");
   fs::remove_all(o.output_dir);
   const StudyResult first = run_study(study, o);
-  const std::string csv = slurp(o.output_dir / "results.csv");
+  const std::string csv = test::read_text(o.output_dir / "results.csv");
   const StudyResult again = run_study(study, o);
   EXPECT_EQ(first.skipped, 0);
   EXPECT_EQ(again.skipped, 4);
-  EXPECT_EQ(slurp(o.output_dir / "results.csv"), csv);  // the skipped cells' figures read back exactly
+  EXPECT_EQ(test::read_text(o.output_dir / "results.csv"), csv);  // the skipped cells' figures read back exactly
   study.coverage_options.depth_m = 6.0;  // every cell's inputs change
   EXPECT_EQ(run_study(study, o).skipped, 0);
   o.force = true;
@@ -97,11 +90,11 @@ TEST(StudyRun, AFailedCellIsRecordedAndTheOthersGoOn) {
   EXPECT_FALSE(r.cell("coverage/hilti2022_alphasense").ok);
   EXPECT_NE(r.cell("coverage/hilti2022_alphasense").error.find("the rig has no cameras"), std::string::npos);
   EXPECT_TRUE(r.cell("coverage/tumvi_stereo").ok);
-  const std::string csv = slurp(o.output_dir / "results.csv");
+  const std::string csv = test::read_text(o.output_dir / "results.csv");
   EXPECT_NE(csv.find("coverage/hilti2022_alphasense,coverage,hilti2022_alphasense,hilti2022_alphasense,,0,,,,,failed,3,1,0.1,"),
             std::string::npos) << csv;
   EXPECT_NE(csv.find(",,,,,,coverage: the rig has no cameras"), std::string::npos) << csv;
-  EXPECT_NE(slurp(o.output_dir / "cells/coverage/hilti2022_alphasense/cell.yaml").find("status: failed"),
+  EXPECT_NE(test::read_text(o.output_dir / "cells/coverage/hilti2022_alphasense/cell.yaml").find("status: failed"),
             std::string::npos);
 }
 
@@ -124,7 +117,7 @@ TEST(CameraCountStudy, CoverageOfTheHorizonGrowsWithTheCameraCountUntilFourCamer
     EXPECT_EQ(metric(r, id, "horizon_fraction"), 1.0) << id;
   }
   // The ring's spec is the recorded rig source.
-  EXPECT_NE(slurp(o.output_dir / "results.csv").find("\"ring: {cameras: 3, yaw_spacing_deg: 120,"), std::string::npos);
+  EXPECT_NE(test::read_text(o.output_dir / "results.csv").find("\"ring: {cameras: 3, yaw_spacing_deg: 120,"), std::string::npos);
 }
 
 struct BadStudy {

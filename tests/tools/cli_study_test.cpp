@@ -17,13 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const fs::path kStudy = test::rigs_dir().parent_path() / "scenarios" / "studies" / "paper_coverage.yaml";
 
 TEST(CliStudy, TheShippedStudyWritesTheLibrarysResultsAndSaysWhatItDid) {
@@ -37,7 +30,7 @@ TEST(CliStudy, TheShippedStudyWritesTheLibrarysResultsAndSaysWhatItDid) {
   study::StudyRunOptions o;
   o.output_dir = test::temp_path("library");
   study::run_study(study::load_study(kStudy, test::rigs_dir()), o);
-  EXPECT_EQ(slurp(out / "results.csv"), slurp(o.output_dir / "results.csv"));
+  EXPECT_EQ(test::read_text(out / "results.csv"), test::read_text(o.output_dir / "results.csv"));
   // Run again: every cell is skipped.
   const test::ProgramRun again = test::run_spherebench({"study", kStudy.string(), "-o", out.string(), "--quiet"});
   ASSERT_EQ(again.exit_code, 0) << again.err;
@@ -75,9 +68,9 @@ TEST(CliStudy, OneCellRunsAloneAndCollectMergesTheFolderIntoTheReport) {
   const test::ProgramRun partial = test::run_spherebench({"study", "--collect", out.string()});
   EXPECT_EQ(partial.exit_code, 2);
   EXPECT_NE(partial.out.find("4 cells, 0 skipped, 0 failed, 3 missing"), std::string::npos) << partial.out;
-  EXPECT_NE(slurp(out / "results.csv").find("coverage/tumvi_stereo,coverage,tumvi_stereo,tumvi_stereo,,2,,,,,ok,"),
+  EXPECT_NE(test::read_text(out / "results.csv").find("coverage/tumvi_stereo,coverage,tumvi_stereo,tumvi_stereo,,2,,,,,ok,"),
             std::string::npos);
-  EXPECT_NE(slurp(out / "results.csv").find("coverage/seeker_omni4,coverage,seeker_omni4,seeker_omni4,,4,,,,,missing,"),
+  EXPECT_NE(test::read_text(out / "results.csv").find("coverage/seeker_omni4,coverage,seeker_omni4,seeker_omni4,,4,,,,,missing,"),
             std::string::npos);
 }
 
