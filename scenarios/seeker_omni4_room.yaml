@@ -10,6 +10,10 @@ rig: seeker_omni4              # a preset in rigs/ or a Kalibr camchain path rel
 # imu: path/to/imu.yaml        # Kalibr imu.yaml relative to this file (default: the preset's imu.yaml)
 camera_rate_hz: 20             # Hz; 1e9 / rate must be a whole number of ns (20 -> 50 000 000 ns)
 imu_rate_hz: 200               # Hz; same rule (200 -> 5 000 000 ns); default: the imu.yaml update_rate
+clearance_m: 0.1               # m >= 0: every camera centre stays this far from the scene's geometry (and inside a
+                               # closed scene) along the whole trajectory, checked at the IMU rate before anything is
+                               # written; a trajectory that does not is refused naming the time, camera and geom
+                               # (spherebench sim --allow-collisions renders it anyway)
 
 trajectory:                    # motion of the body (= IMU) frame in the world (z up)
   kind: circle                 # circle | figure8 | lissajous | waypoints

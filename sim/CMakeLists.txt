@@ -22,6 +22,7 @@ if(SPHEREBENCH_BUILD_SIM)
     spherebench/render/camera_renderer.cpp
     spherebench/render/face_plan.cpp
     spherebench/render/face_renderer.cpp
+    spherebench/render/clearance.cpp
     spherebench/render/landmarks.cpp
     spherebench/render/mj_scene.cpp
     spherebench/render/osmesa_context.cpp

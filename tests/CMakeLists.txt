@@ -84,6 +84,9 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/slot_pipeline_test.cpp LIBS sb::sim)
   sb_add_test(sequence_generator_test LABEL sim
     SOURCES sim/sequence_generator_test.cpp LIBS sb::sim)
+  sb_add_test(clearance_test LABEL sim
+    SOURCES sim/clearance_test.cpp LIBS sb::sim)
+  add_dependencies(clearance_test spherebench)
 endif()
 sb_add_test(uspm_test LABEL unit
   SOURCES panorama/uspm_test.cpp LIBS sb::vio)

@@ -62,11 +62,14 @@ Command add_sim_command(CLI::App& parent, Streams io) {
   options->run.program = "spherebench " SPHEREBENCH_VERSION;
   CLI::App* cmd = add_command(parent, "sim",
                               "generate a synthetic multi-camera sequence (EuRoC/ASL + Kalibr + truth)",
-                              {.arguments = "SCENARIO.yaml -o OUTDIR [--quiet]", .about = kAbout, .footer = kOutputs});
+                              {.arguments = "SCENARIO.yaml -o OUTDIR [--allow-collisions] [--quiet]", .about = kAbout, .footer = kOutputs});
   cmd->add_option("SCENARIO.yaml", options->run.scenario_file, "the scenario file (see scenarios/)")->required();
   cmd->add_option("-o,--output", options->run.output_dir, "output folder (created; existing files are overwritten)")
       ->type_name("OUTDIR")
       ->required();
+  cmd->add_flag("--allow-collisions", options->run.allow_collisions,
+                "render a trajectory that passes within the scenario's clearance_m of the\n"
+                "scene's geometry or leaves the scene (refused by default)");
   cmd->add_flag("--quiet", options->quiet, "no progress bar");
   auto run = [=] {
     sim::SimProgressFn progress;

@@ -359,7 +359,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   const YamlNode root = parse_yaml(text, source);
   if (!root.raw().IsMap()) root.fail("expected a scenario: a YAML mapping with keys name, scene, rig, trajectory, …");
   open_section(root, {"name", "seed", "scene", "rig", "imu", "camera_rate_hz", "imu_rate_hz", "trajectory",
-                      "render", "noise", "landmarks", "output", "software"});
+                      "render", "noise", "landmarks", "output", "software", "clearance_m"});
   Scenario s;
   s.source = source;
   {
@@ -408,6 +408,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   s.imu.rate_hz = s.imu_rate_hz;
 
   parse_trajectory(root.child("trajectory"), s.trajectory);
+  if (root.has("clearance_m")) s.clearance_m = non_negative(root.child("clearance_m"), "m");
   if (root.has("render")) parse_render(root.child("render"), s.rig.cameras.size(), s.render);
   if (root.has("noise")) parse_noise(root.child("noise"), s.noise);
   if (root.has("landmarks")) parse_landmarks(root.child("landmarks"), s.landmarks);
@@ -450,7 +451,8 @@ std::string format_scenario_echo(const Scenario& s, const std::string& software_
     os << "imu: " << quoted(std::filesystem::absolute(s.imu_file).string()) << "\n";
   }
   os << "camera_rate_hz: " << fmt(s.camera_rate_hz) << "\n"
-     << "imu_rate_hz: " << fmt(s.imu_rate_hz) << "\n";
+     << "imu_rate_hz: " << fmt(s.imu_rate_hz) << "\n"
+     << "clearance_m: " << fmt(s.clearance_m) << "\n";
   const TrajectorySpec& t = s.trajectory;
   os << "trajectory:\n"
      << "  kind: " << kind_name(t.kind) << "\n"

@@ -12,6 +12,9 @@
 //        imu.yaml beside a camchain file)
 //   camera_rate_hz (20), imu_rate_hz (the imu.yaml update_rate): each must give an integer period
 //        in ns (1e9 / rate exactly: 20, 200, 400 Hz yes, 30 Hz no)
+//   clearance_m (≥ 0, 0.1): every camera centre stays this far from the scene's geometry, and
+//        inside a closed scene, along the whole trajectory (render/clearance.h; checked before
+//        anything is written, unless spherebench sim --allow-collisions)
 //   trajectory: kind circle | figure8 | lissajous | waypoints;
 //        parametric kinds: duration_s (> 0), static_start_s (≥ 0), centre_m, amplitude_m (≥ 0),
 //        frequency_hz (≥ 0), phase_rad, attitude_amplitude_deg (≥ 0), attitude_frequency_hz (≥ 0),
@@ -102,6 +105,7 @@ struct Scenario {
   TimeNs camera_period_ns = 50'000'000;
   double imu_rate_hz = 200.0;
   TimeNs imu_period_ns = 5'000'000;
+  double clearance_m = 0.1;
   TrajectorySpec trajectory;
   RenderSettings render;
   NoiseSettings noise;

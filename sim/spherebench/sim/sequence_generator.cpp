@@ -2,14 +2,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <memory>
+#include <optional>
 
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include "spherebench/motion/imu_synth.h"
 #include "spherebench/motion/trajectory.h"
+#include "spherebench/core/common/error.h"
 #include "spherebench/render/camera_renderer.h"
+#include "spherebench/render/clearance.h"
 #include "spherebench/render/landmarks.h"
 #include "spherebench/sim/dataset_writer.h"
 #include "spherebench/sim/slot_pipeline.h"
@@ -20,6 +24,30 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+void refuse_collisions(const Scenario& sc, const MjScene& scene, const Trajectory& trajectory) {
+  const std::optional<ClearanceViolation> v =
+      find_clearance_violation(scene, trajectory, sc.rig, sc.clearance_m, sc.imu_period_ns);
+  if (!v) return;
+  char at[64];
+  std::snprintf(at, sizeof(at), "%.3f", static_cast<double>(v->t_ns) * 1e-9);
+  const std::string cam = sc.rig.cameras[v->camera].label;
+  std::string what;
+  if (v->outside) {
+    what = "at t = " + std::string(at) + " s the centre of " + cam + " is outside the " + sc.scene +
+           " scene (a ray from it escapes; every ray hits the scene at the start)";
+  } else {
+    char d[32];
+    std::snprintf(d, sizeof(d), "%.3f", v->distance_m);
+    char c[32];
+    std::snprintf(c, sizeof(c), "%g", sc.clearance_m);
+    what = "at t = " + std::string(at) + " s the centre of " + cam + " is " + d + " m from geom '" + v->geom +
+           "' of the " + sc.scene + " scene, within clearance_m " + c + " m";
+  }
+  throw InputError(sc.source + ": trajectory: " + what +
+                   " (expected a trajectory that keeps the rig inside the scene and clear of its geometry; "
+                   "lower clearance_m, or pass --allow-collisions to render it anyway)");
+}
 
 // IMU (measured and truth) and ground truth at the IMU rate.
 long write_imu_and_truth(const Scenario& sc, const Trajectory& trajectory, DatasetWriter* writer) {
@@ -77,14 +105,16 @@ struct WorkerTimes {
 }  // namespace
 
 GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::path& out_dir,
-                                  const std::string& software_versions, const ProgressFn& progress) {
+                                  const std::string& software_versions, const ProgressFn& progress,
+                                  bool check_clearance) {
   const auto t0 = Clock::now();
   GenerationStats stats;
   const Trajectory trajectory(sc.trajectory);
   stats.sequence_seconds = static_cast<double>(trajectory.duration_ns()) * 1e-9;
+  MjScene scene = MjScene::from_file(sc.scene_file.string());
+  if (check_clearance) refuse_collisions(sc, scene, trajectory);
   DatasetWriter writer(out_dir, sc.rig, sc.imu, sc.camera_rate_hz);
   stats.imu_samples = write_imu_and_truth(sc, trajectory, &writer);
-  MjScene scene = MjScene::from_file(sc.scene_file.string());
   const std::vector<Landmark> landmarks = write_landmarks(sc, scene, trajectory, &writer);
   stats.landmarks = static_cast<int>(landmarks.size());
 

@@ -33,7 +33,11 @@ struct GenerationStats {
 // Called after each frame instant: (frames done, frames in total, stats so far).
 using ProgressFn = std::function<void(int done, int total, const GenerationStats& stats)>;
 
+// check_clearance: first refuse (an InputError naming the scenario, the time, the camera and the
+// geom, before anything is written) a trajectory on which a camera centre comes closer than the
+// scenario's clearance_m to the scene or leaves a closed scene (render/clearance.h).
 GenerationStats generate_sequence(const Scenario& scenario, const std::filesystem::path& out_dir,
-                                  const std::string& software_versions, const ProgressFn& progress = {});
+                                  const std::string& software_versions, const ProgressFn& progress = {},
+                                  bool check_clearance = true);
 
 }  // namespace sb::sim

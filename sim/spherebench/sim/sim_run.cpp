@@ -44,7 +44,8 @@ GenerationStats run_sim(const SimRunOptions& options, const SimProgressFn& progr
     };
   }
   const GenerationStats stats =
-      generate_sequence(scenario, options.output_dir, software_versions(options.program), on_frame);
+      generate_sequence(scenario, options.output_dir, software_versions(options.program), on_frame,
+                        !options.allow_collisions);
   summary << format_summary(scenario, options, stats);
   return stats;
 }

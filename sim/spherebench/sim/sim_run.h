@@ -16,6 +16,7 @@ struct SimRunOptions {
   std::filesystem::path scenario_file;
   std::filesystem::path output_dir;  // created; existing files are overwritten
   std::string program;               // "spherebench <version>", recorded in sim.yaml
+  bool allow_collisions = false;     // skip the clearance check (sequence_generator.h)
 };
 
 // After each frame instant: frames done and in total, wall seconds so far and the scenario's
