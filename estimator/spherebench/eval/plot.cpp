@@ -242,7 +242,10 @@ cv::Mat render_bar_plot(const BarPlot& plot) {
     for (const double v : b.samples) yr.add(v);
   }
   const Range padded_y = padded(yr);
-  const double lo = std::min(0.0, padded_y.lo), hi = padded_y.hi;
+  // Headroom above the tallest bar for the legend (top right): a row per series.
+  const double legend_rows = static_cast<double>(series.size());
+  const double lo = std::min(0.0, padded_y.lo),
+               hi = padded_y.hi + (padded_y.hi - lo) * std::min(1.0, 0.06 * legend_rows + 0.04);
   draw_y_ticks(img, area, lo, hi);
   const auto py = [&](double y) {
     return area.y + static_cast<int>(std::lround((hi - std::clamp(y, lo, hi)) / (hi - lo) * area.height));
@@ -296,6 +299,15 @@ cv::Mat render_bar_plot(const BarPlot& plot) {
 
 void write_bar_plot_png(const std::filesystem::path& file, const BarPlot& plot) {
   if (!cv::imwrite(file.string(), render_bar_plot(plot))) throw InputError(file.string() + ": cannot write PNG");
+}
+
+void write_bar_plots_png(const std::filesystem::path& file, const std::vector<BarPlot>& plots) {
+  std::vector<cv::Mat> images;
+  for (const BarPlot& p : plots) images.push_back(render_bar_plot(p));
+  if (images.empty()) return;
+  cv::Mat stacked;
+  cv::vconcat(images, stacked);
+  if (!cv::imwrite(file.string(), stacked)) throw InputError(file.string() + ": cannot write PNG");
 }
 
 void write_plot_png(const std::filesystem::path& file, const LinePlot& plot) {

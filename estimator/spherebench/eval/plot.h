@@ -46,13 +46,15 @@ struct Bar {
 
 struct BarPlot {
   std::string title, y_label;
-  std::vector<Bar> bars;  // the y axis starts at 0
+  std::vector<Bar> bars;  // the y axis starts at 0, with headroom above the bars for the legend
   int width_px = 960;
   int height_px = 540;
 };
 
 cv::Mat render_bar_plot(const BarPlot& plot);
 void write_bar_plot_png(const std::filesystem::path& file, const BarPlot& plot);
+// Several bar plots stacked vertically (widths must agree) into one PNG.
+void write_bar_plots_png(const std::filesystem::path& file, const std::vector<BarPlot>& plots);
 
 // A CV_8UC3 image of the plot.
 cv::Mat render_line_plot(const LinePlot& plot);

@@ -227,11 +227,14 @@ void ratio_section(std::ostringstream& md, const StudyConfig& study, const std::
   md << "\n";
 }
 
+// One panel per scenario (each its own scale: scenes differ by orders of magnitude).
 void write_ate_plot(const StudyConfig& study, const std::vector<CellResult>& cells, const fs::path& file) {
-  eval::BarPlot plot;
-  plot.title = "Study " + study.name + ": ATE RMSE per rig (bar: mean over seeds, whisker: min-max, circles: seeds)";
-  plot.y_label = "ATE RMSE (m)";
+  std::vector<eval::BarPlot> panels;
   for (std::size_t s = 0; s < study.scenarios.size(); ++s) {
+    eval::BarPlot plot;
+    plot.title = study.name + ", " + study.scenarios[s].name + ": ATE RMSE (bar: seeds' mean, whisker: min-max, o: each seed)";
+    plot.y_label = "ATE RMSE (m)";
+    plot.height_px = 400;
     for (std::size_t r = 0; r < study.rigs.size(); ++r) {
       for (std::size_t v = 0; v < study.variants.size(); ++v) {
         std::vector<double> ate;
@@ -243,8 +246,8 @@ void write_ate_plot(const StudyConfig& study, const std::vector<CellResult>& cel
         if (ate.empty()) continue;
         const Spread sp = spread(ate);
         eval::Bar b;
-        b.group = study.scenarios[s].name;
-        b.series = study.rigs[r].name + (study.variants.size() > 1 ? " / " + study.variants[v].name : "");
+        b.group = study.variants.size() > 1 ? study.variants[v].name : study.scenarios[s].name;
+        b.series = study.rigs[r].name;
         b.value = sp.mean;
         b.low = sp.min;
         b.high = sp.max;
@@ -252,18 +255,28 @@ void write_ate_plot(const StudyConfig& study, const std::vector<CellResult>& cel
         plot.bars.push_back(b);
       }
     }
+    // Grouped by variant: bars of one variant side by side.
+    std::stable_sort(plot.bars.begin(), plot.bars.end(), [&](const eval::Bar& x, const eval::Bar& y) {
+      const auto rank = [&](const std::string& g) {
+        for (std::size_t v = 0; v < study.variants.size(); ++v) {
+          if (study.variants[v].name == g) return v;
+        }
+        return std::size_t{0};
+      };
+      return rank(x.group) < rank(y.group);
+    });
+    if (!plot.bars.empty()) panels.push_back(plot);
   }
-  if (!plot.bars.empty()) eval::write_bar_plot_png(file, plot);
+  if (!panels.empty()) eval::write_bar_plots_png(file, panels);
 }
 
 void write_time_plot(const StudyConfig& study, const std::vector<CellResult>& cells, const fs::path& file) {
   static const cv::Scalar kColours[] = {{180, 90, 30}, {40, 130, 230}, {60, 160, 60}, {50, 50, 200}, {170, 100, 150}};
   eval::LinePlot plot;
-  plot.title = "Study " + study.name + ": time per frame against camera count (median over frames, mean over cells)";
+  plot.title = study.name + ": time per frame against camera count (frames' median, cells' mean)";
   plot.x_label = "cameras";
   plot.y_label = "front-end + filter per frame (ms)";
   for (std::size_t v = 0; v < study.variants.size(); ++v) {
-    if (study.variants[v].mode != VariantMode::images) continue;
     std::map<std::size_t, std::vector<double>> by_count;
     for (const CellResult& c : cells) {
       if (c.ok && c.cell.kind == CellKind::estimator && c.cell.variant == v && c.timing.frame_median_ms >= 0.0) {
@@ -280,6 +293,11 @@ void write_time_plot(const StudyConfig& study, const std::vector<CellResult>& ce
     }
     plot.series.push_back(line);
   }
+  double top = 0.0;
+  for (const eval::PlotSeries& line : plot.series) {
+    for (const double y : line.y) top = std::max(top, y);
+  }
+  plot.y_range = eval::PlotRange{0.0, top > 0.0 ? 1.15 * top : 1.0};  // from zero: costs compared as ratios
   if (!plot.series.empty()) eval::write_plot_png(file, plot);
 }
 

@@ -7,9 +7,9 @@
 //   summary.md         coverage ranked per rig; per scenario and variant the rigs ranked by mean
 //                      ATE with the seeds' spread, NEES, tracking-loss events and time per frame;
 //                      the study's ATE ratios with their spread; failed and missing cells
-//   ate.png            estimator cells: mean ATE per rig and variant, grouped by scenario, with
-//                      the seeds' min-max and each seed's value
-//   time_per_frame.png estimator cells on images: median time per frame against camera count
+//   ate.png            estimator cells: a panel per scenario (its own scale), the mean ATE per
+//                      rig grouped by variant, with the seeds' min-max and each seed's value
+//   time_per_frame.png estimator cells: median time per frame against camera count, per variant
 #pragma once
 
 #include <filesystem>
