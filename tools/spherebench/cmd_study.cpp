@@ -100,11 +100,15 @@ void run(const StudyCommandOptions& o, Streams io) {
   const auto start = std::chrono::steady_clock::now();
   study::StudyProgress progress;
   if (!o.quiet) {
-    progress = [&io, start](std::size_t done, std::size_t total, const study::CellResult& c) {
+    // The ETA extrapolates the cells that ran (skipped ones take no time) over those left.
+    auto ran = std::make_shared<std::size_t>(0);
+    progress = [&io, start, ran](std::size_t done, std::size_t total, const study::CellResult& c) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!c.skipped) ++*ran;
+      const double per_cell = *ran > 0 ? s / static_cast<double>(*ran) : 0.0;
       char line[512];
       std::snprintf(line, sizeof(line), "study: %zu/%zu cells, %.0f s, ETA %.0f s: %s %s\n", done, total, s,
-                    s / static_cast<double>(done) * static_cast<double>(total - done), c.id.c_str(),
+                    per_cell * static_cast<double>(total - done), c.id.c_str(),
                     c.skipped ? "skipped (finished before)" : c.ok ? "done" : "FAILED");
       io.err << line << std::flush;
     };
