@@ -29,12 +29,8 @@ struct Hit {
 };
 
 Hit cast(const MjScene& scene, const Vec3& from, const Vec3& dir) {
-  const mjtNum pnt[3] = {from.x(), from.y(), from.z()};
-  const mjtNum vec[3] = {dir.x(), dir.y(), dir.z()};
-  mjtByte groups[mjNGROUP];
-  for (int g = 0; g < mjNGROUP; ++g) groups[g] = g == MjScene::kRigGeomGroup ? 0 : 1;
   Hit h;
-  h.distance_m = mj_ray(scene.model(), scene.data(), pnt, vec, groups, 1, -1, &h.geom);
+  h.distance_m = scene.cast_ray(scene.data(), from, dir, &h.geom);
   return h;
 }
 

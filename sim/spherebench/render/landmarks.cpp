@@ -6,19 +6,6 @@
 #include "spherebench/motion/sim_random.h"
 
 namespace sb::sim {
-namespace {
-
-// First scene hit along a unit direction, or −1; the rig's own geoms are not scene.
-double cast(const MjScene& scene, const mjData* data, const Vec3& from, const Vec3& dir) {
-  const mjtNum pnt[3] = {from.x(), from.y(), from.z()};
-  const mjtNum vec[3] = {dir.x(), dir.y(), dir.z()};
-  mjtByte groups[mjNGROUP];
-  for (int g = 0; g < mjNGROUP; ++g) groups[g] = g == MjScene::kRigGeomGroup ? 0 : 1;
-  int geom = -1;
-  return mj_ray(scene.model(), data, pnt, vec, groups, 1, -1, &geom);
-}
-
-}  // namespace
 
 std::vector<Landmark> sample_landmarks(const MjScene& scene, const Trajectory& trajectory, int count,
                                        double min_range_m, double max_range_m, std::uint64_t seed) {
@@ -37,7 +24,7 @@ std::vector<Landmark> sample_landmarks(const MjScene& scene, const Trajectory& t
       const double z = 2.0 * u1 - 1.0, phi = 2.0 * std::numbers::pi * u2;
       const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
       const Vec3 dir(s * std::cos(phi), s * std::sin(phi), z);
-      const double r = cast(scene, scene.data(), from, dir);
+      const double r = scene.cast_ray(scene.data(), from, dir);
       if (r < min_range_m || r > max_range_m) continue;
       out.push_back({i, from + r * dir});
       break;
@@ -59,7 +46,7 @@ void observe_landmarks(const MjScene& scene, const Camera& camera, const Transfo
     if (dist < min_range_m || dist > max_range_m) continue;
     Vec2 uv;
     if (!camera.project_to_image(p_cam, &uv)) continue;
-    const double hit = cast(scene, data, c, (l.p_world - c) / dist);
+    const double hit = scene.cast_ray(data, c, (l.p_world - c) / dist);
     if (hit < 0.0 || hit < dist - (1e-3 + 1e-3 * dist)) continue;  // occluded
     out->push_back({l.id, uv});
   }

@@ -106,4 +106,15 @@ MjScene MjScene::from_string(const std::string& mjcf, const std::string& name) {
   return load(mjcf, name, name);
 }
 
+double MjScene::cast_ray(const mjData* data, const Vec3& from, const Vec3& dir, int* geom) const {
+  const mjtNum pnt[3] = {from.x(), from.y(), from.z()};
+  const mjtNum vec[3] = {dir.x(), dir.y(), dir.z()};
+  mjtByte groups[mjNGROUP];
+  for (int g = 0; g < mjNGROUP; ++g) groups[g] = g == kRigGeomGroup ? 0 : 1;
+  int hit = -1;
+  const double d = mj_ray(model_.get(), data, pnt, vec, groups, 1, -1, &hit);
+  if (geom) *geom = hit;
+  return d;
+}
+
 }  // namespace sb::sim

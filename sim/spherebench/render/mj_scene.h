@@ -41,6 +41,11 @@ class MjScene {
   void set_rig_pose(const Transform& T_world_body);
   Transform rig_pose() const;
 
+  // The distance along the unit direction `dir` from `from` to the first scene geom hit (the rig's
+  // own geoms, group kRigGeomGroup, are not scene), or −1 when the ray hits nothing; `geom` gets
+  // the geom's id (−1: none). `data`: this scene's state or a copy_data() of it.
+  double cast_ray(const mjData* data, const Vec3& from, const Vec3& dir, int* geom = nullptr) const;
+
   // An independent mjData of the same model at the same state (for casting rays on another
   // thread while this one moves the rig).
   std::unique_ptr<mjData, MjDataDeleter> copy_data() const;
