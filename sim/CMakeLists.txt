@@ -23,6 +23,7 @@ if(SPHEREBENCH_BUILD_SIM)
     spherebench/render/face_plan.cpp
     spherebench/render/face_renderer.cpp
     spherebench/render/clearance.cpp
+    spherebench/render/exposure_renderer.cpp
     spherebench/render/landmarks.cpp
     spherebench/render/mj_scene.cpp
     spherebench/render/osmesa_context.cpp
@@ -32,9 +33,12 @@ if(SPHEREBENCH_BUILD_SIM)
     Threads::Threads)
 
   sb_add_library(sim
+    spherebench/sim/camera_effects.cpp
     spherebench/sim/dataset_writer.cpp
+    spherebench/sim/faults.cpp
     spherebench/sim/png_encoder.cpp
     spherebench/sim/scenario.cpp
+    spherebench/sim/scenario_fields.cpp
     spherebench/sim/sequence_generator.cpp
     spherebench/sim/sim_run.cpp
   )

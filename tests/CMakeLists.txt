@@ -57,6 +57,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)
   sb_add_test(camera_renderer_test LABEL sim
     SOURCES sim/camera_renderer_test.cpp LIBS sb::sim)
+  sb_add_test(exposure_renderer_test LABEL sim
+    SOURCES sim/exposure_renderer_test.cpp LIBS sb::sim)
   sb_add_test(alignment_truth_test LABEL sim
     SOURCES frontend/alignment_truth_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(hofa_tracking_truth_test LABEL sim

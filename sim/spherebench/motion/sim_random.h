@@ -29,7 +29,9 @@
 //   kStreamGyro  = 1    gyroscope:     axis 0–2 white noise x, y, z; axis 3–5 bias random walk
 //   kStreamAccel = 2    accelerometer: axis 0–2 white noise x, y, z; axis 3–5 bias random walk
 //   10–99               other simulator randomness (kStreamLandmarks = 10: map generation,
-//                       kStreamCalibrationPerturbation = 11: perturbed calibration)
+//                       kStreamCalibrationPerturbation = 11: perturbed calibration,
+//                       kStreamFrameJitter = 12: frame-time jitter, index = frame number,
+//                       axis = camera)
 //   100 + k             camera k (k < 100): pixel / image noise, index = frame number, axis free
 //                       for the camera's own layout (e.g. 2·feature + coordinate)
 #pragma once
@@ -44,6 +46,7 @@ inline constexpr std::uint64_t kStreamGyro = 1;
 inline constexpr std::uint64_t kStreamAccel = 2;
 inline constexpr std::uint64_t kStreamLandmarks = 10;
 inline constexpr std::uint64_t kStreamCalibrationPerturbation = 11;
+inline constexpr std::uint64_t kStreamFrameJitter = 12;
 inline constexpr std::uint64_t kStreamCameraBase = 100;
 
 // The stream of camera k (0 ≤ k < 100).

@@ -91,9 +91,10 @@ void CameraRenderer::render(FaceRenderer& gl, const Transform& T_world_cam, doub
 }
 
 void CameraRenderer::render_faces(FaceRenderer& gl, const Transform& T_world_cam, bool with_depth,
-                                  FaceMosaic* mosaic) {
+                                  FaceMosaic* mosaic, const std::vector<char>* only_faces) {
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < faces_.size(); ++i) {
+    if (only_faces && !(*only_faces)[i]) continue;
     const cv::Rect roi(0, face_row_[i], faces_[i].width_px, faces_[i].height_px);
     gl.render(T_world_cam, faces_[i], mosaic->gray(roi), with_depth ? mosaic->z_m(roi) : cv::Mat(),
               mosaic->bgr.empty() ? cv::Mat() : mosaic->bgr(roi));
@@ -135,8 +136,13 @@ void CameraRenderer::resample(const FaceMosaic& mosaic, double brightness, bool 
   if (!with_depth) return;
   out->range_m.create(h, w, CV_32FC1);
   out->valid.create(h, w, CV_8UC1);
+  resample_depth(mosaic, 0, h, out);
+}
+
+void CameraRenderer::resample_depth(const FaceMosaic& mosaic, int row_begin, int row_end, CameraImages* out) const {
+  const int w = camera_.width_px();
   const cv::Mat& mz = mosaic.z_m;
-  for (int v = 0; v < h; ++v) {
+  for (int v = row_begin; v < row_end; ++v) {
     const auto* lift = valid_.ptr<std::uint8_t>(v);
     const auto* xy = depth_xy_.ptr<cv::Vec2f>(v);
     const auto* rpz = range_per_z_.ptr<float>(v);
@@ -168,6 +174,64 @@ void CameraRenderer::resample(const FaceMosaic& mosaic, double brightness, bool 
       ok[u] = hit ? 255 : 0;
     }
   }
+}
+
+
+void CameraRenderer::accumulate(const FaceMosaic& mosaic, int row_begin, int row_end, ResampleScratch* scratch,
+                                cv::Mat* sum, cv::Mat* sum_bgr) const {
+  const cv::Range rows(row_begin, row_end);
+  for (std::size_t s = 0; s < map_xy_.size(); ++s) {
+    cv::remap(mosaic.gray, scratch->sample, map_xy_[s].rowRange(rows), map_frac_[s].rowRange(rows), cv::INTER_LINEAR,
+              cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::Mat dst = sum->rowRange(rows);
+    cv::add(dst, scratch->sample, dst, cv::noArray(), CV_16UC1);
+    if (sum_bgr && !mosaic.bgr.empty()) {
+      cv::remap(mosaic.bgr, scratch->sample_bgr, map_xy_[s].rowRange(rows), map_frac_[s].rowRange(rows),
+                cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+      cv::Mat dst_bgr = sum_bgr->rowRange(rows);
+      cv::add(dst_bgr, scratch->sample_bgr, dst_bgr, cv::noArray(), CV_16UC3);
+    }
+  }
+}
+
+void CameraRenderer::develop_image(const cv::Mat& sum, int samples, double gain, const cv::Mat& vignette,
+                                   cv::Mat* image) {
+  const int type = CV_MAKETYPE(CV_8U, sum.channels());
+  if (vignette.empty()) {
+    sum.convertTo(*image, type, gain / samples);
+    return;
+  }
+  cv::Mat f;
+  sum.convertTo(f, CV_MAKETYPE(CV_32F, sum.channels()), gain / samples);
+  if (sum.channels() == 1) {
+    cv::multiply(f, vignette, f);
+  } else {
+    cv::Mat v3;
+    cv::merge(std::vector<cv::Mat>(static_cast<std::size_t>(sum.channels()), vignette), v3);
+    cv::multiply(f, v3, f);
+  }
+  f.convertTo(*image, type);
+}
+
+std::vector<char> CameraRenderer::faces_of_rows(int row_begin, int row_end) const {
+  std::vector<char> used(faces_.size(), 0);
+  for (const cv::Mat& m : map_xy_) {
+    for (int v = row_begin; v < row_end; ++v) {
+      const auto* xy = m.ptr<cv::Vec2s>(v);
+      for (int u = 0; u < m.cols; ++u) {
+        const int y = xy[u][1];
+        if (y < 0) continue;  // a pixel that does not lift
+        // The faces whose mosaic rows hold the bilinear taps y and y + 1 (faces are stacked with
+        // one spare row below each, counted with the face above).
+        for (const int yy : {y, y + 1}) {
+          std::size_t f = 0;
+          while (f + 1 < faces_.size() && face_row_[f + 1] <= yy) ++f;
+          used[f] = 1;
+        }
+      }
+    }
+  }
+  return used;
 }
 
 }  // namespace sb::sim

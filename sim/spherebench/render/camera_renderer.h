@@ -58,9 +58,28 @@ class CameraRenderer {
   // the depth buffer is not read back and range_m and valid are left untouched (gray is the same
   // either way); pass the same flag to both halves.
   FaceMosaic make_mosaic() const;
-  void render_faces(FaceRenderer& gl, const Transform& T_world_cam, bool with_depth, FaceMosaic* mosaic);
+  // `only_faces` (one flag per face; nullptr: all) renders just those faces, for a row band.
+  void render_faces(FaceRenderer& gl, const Transform& T_world_cam, bool with_depth, FaceMosaic* mosaic,
+                    const std::vector<char>* only_faces = nullptr);
   void resample(const FaceMosaic& mosaic, double brightness, bool with_depth, ResampleScratch* scratch,
                 CameraImages* out) const;
+
+  // The pieces of resample() for images made of several renders (rolling-shutter bands, motion-blur
+  // sub-frames): accumulate() adds the samples_per_pixel() sub-ray samples of output rows
+  // [row_begin, row_end) of the mosaic to `sum` (CV_16UC1, the image size) and, with colour, to
+  // `sum_bgr` (CV_16UC3); resample_depth() sets those rows of out->range_m and out->valid
+  // (allocated by the caller at the image size). develop_image() turns a sum of `samples` samples
+  // per pixel into the 8-bit image: saturate(round(sum · gain / samples · vignette)), with
+  // `vignette` a CV_32FC1 factor per pixel or empty for none.
+  int samples_per_pixel() const { return static_cast<int>(map_xy_.size()); }
+  void accumulate(const FaceMosaic& mosaic, int row_begin, int row_end, ResampleScratch* scratch, cv::Mat* sum,
+                  cv::Mat* sum_bgr) const;
+  void resample_depth(const FaceMosaic& mosaic, int row_begin, int row_end, CameraImages* out) const;
+  static void develop_image(const cv::Mat& sum, int samples, double gain, const cv::Mat& vignette, cv::Mat* image);
+  // The faces that output rows [row_begin, row_end) sample (one flag per face).
+  std::vector<char> faces_of_rows(int row_begin, int row_end) const;
+  // 255 where a pixel lifts to a ray (the lens' image circle), else 0.
+  const cv::Mat& liftable() const { return valid_; }
   // Seconds the last render spent inside FaceRenderer::render (MuJoCo + OSMesa + read-back).
   double last_face_seconds() const { return last_face_seconds_; }
 

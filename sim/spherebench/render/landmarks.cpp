@@ -52,4 +52,20 @@ void observe_landmarks(const MjScene& scene, const Camera& camera, const Transfo
   }
 }
 
+bool project_at_row_time(const Camera& camera, const std::function<Transform(TimeNs)>& T_world_cam_at,
+                         const Vec3& p_world, TimeNs t_row0_ns, double line_delay_ns, Vec2* uv) {
+  constexpr int kSteps = 6;
+  constexpr double kSettledPx = 1e-6;
+  double step = 0.0;
+  for (int i = 0; i < kSteps; ++i) {
+    const auto t = t_row0_ns + static_cast<TimeNs>(std::llround(uv->y() * line_delay_ns));
+    Vec2 next;
+    if (!camera.project_to_image(T_world_cam_at(t).inverse() * p_world, &next)) return false;
+    step = (next - *uv).norm();
+    *uv = next;
+    if (step < kSettledPx) return true;
+  }
+  return step < 1e-3;
+}
+
 }  // namespace sb::sim

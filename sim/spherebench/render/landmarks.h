@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "spherebench/core/camera/camera.h"
@@ -32,5 +33,13 @@ struct Observation {
 void observe_landmarks(const MjScene& scene, const Camera& camera, const Transform& T_world_cam,
                        const std::vector<Landmark>& landmarks, double min_range_m, double max_range_m,
                        std::vector<Observation>* out, const mjData* data = nullptr);
+
+// Where a rolling-shutter camera images p_world: the pixel (u, v) with
+// (u, v) = project(T_world_cam_at(t_row0 + v · line_delay)⁻¹ · p_world), solved by fixed-point
+// iteration from `uv` (in: a first guess, e.g. the projection at mid readout; out: the solution).
+// The map contracts by line_delay · |dv/dt| (≈ 1e-2 at 30 µs per row and 700 px/s), so 6 steps
+// reach 1e-9 px. False when the point leaves the image or the iteration does not settle.
+bool project_at_row_time(const Camera& camera, const std::function<Transform(TimeNs)>& T_world_cam_at,
+                         const Vec3& p_world, TimeNs t_row0_ns, double line_delay_ns, Vec2* uv);
 
 }  // namespace sb::sim

@@ -160,6 +160,8 @@ DatasetWriter::DatasetWriter(const std::filesystem::path& root, const Rig& rig, 
     c->data_csv << "#timestamp [ns],filename\n";
     c->tracks_csv = open_out(c->dir / "tracks.csv");
     c->tracks_csv << "# t_ns, id, u [px], v [px]\n";
+    c->frames_truth_csv = open_out(c->dir / "frames_truth.csv");
+    c->frames_truth_csv << "# t_ns, t_capture_ns, exposure_ns, line_delay_ns, gain, fault\n";
     cameras_.push_back(std::move(c));
   }
   make_dirs(mav0_ / "imu0");
@@ -234,6 +236,67 @@ void DatasetWriter::write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray
   c.data_csv << name << ',' << name << ".png\n";
   c.has_frame = true;
   c.last_frame_ns = t_ns;
+}
+
+void DatasetWriter::write_camera_row_without_file(int cam, TimeNs t_ns) {
+  CameraOut& c = camera(cam);
+  if (t_ns < 0 || (c.has_frame && t_ns <= c.last_frame_ns)) {
+    throw std::invalid_argument("DatasetWriter: cam" + std::to_string(cam) + " row t_ns " + std::to_string(t_ns) +
+                                " is negative or not after the previous frame " + std::to_string(c.last_frame_ns));
+  }
+  const std::string name = frame_name(t_ns);
+  c.data_csv << name << ',' << name << ".png\n";
+  c.has_frame = true;
+  c.last_frame_ns = t_ns;
+}
+
+void DatasetWriter::write_frame_truth(int cam, const FrameTruth& t) {
+  CameraOut& c = camera(cam);
+  line_.clear();
+  append(line_, t.t_ns);
+  line_ += ',';
+  append(line_, t.t_capture_ns);
+  line_ += ',';
+  append(line_, t.exposure_ns);
+  line_ += ',';
+  append(line_, t.line_delay_ns);
+  line_ += ',';
+  append(line_, t.gain);
+  line_ += ',';
+  line_ += to_string(t.fault);
+  line_ += '\n';
+  c.frames_truth_csv << line_;
+}
+
+void DatasetWriter::write_imu_logged(const std::vector<ImuSample>& logged, const std::vector<ImuSample>& truth) {
+  check_open();
+  if (has_imu_) throw std::logic_error("DatasetWriter::write_imu_logged: the IMU was already written");
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const ImuSample& t = truth[i];
+    if (t.t_ns < 0 || (i > 0 && t.t_ns <= truth[i - 1].t_ns)) {
+      throw std::invalid_argument("DatasetWriter::write_imu_logged: true t_ns " + std::to_string(t.t_ns) +
+                                  " is negative or not after the previous sample");
+    }
+    check_finite(t.gyro_radps, "true gyro", t.t_ns);
+    check_finite(t.accel_mps2, "true accel", t.t_ns);
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const ImuSample& s : pass == 0 ? logged : truth) {
+      line_.clear();
+      append(line_, s.t_ns);
+      append_vec3(line_, s.gyro_radps);
+      append_vec3(line_, s.accel_mps2);
+      line_ += '\n';
+      (pass == 0 ? imu_csv_ : imu_truth_csv_) << line_;
+    }
+  }
+  has_imu_ = true;
+  if (!truth.empty()) last_imu_ns_ = truth.back().t_ns;
+}
+
+void DatasetWriter::write_faults(const std::vector<FaultEvent>& events) {
+  check_open();
+  write_faults_csv(root_ / "faults.csv", events);
 }
 
 void DatasetWriter::write_imu(const std::vector<ImuSample>& measured, const std::vector<ImuSample>& truth) {
@@ -390,6 +453,7 @@ void DatasetWriter::finish(const std::string& scenario_echo) {
   for (std::size_t k = 0; k < cameras_.size(); ++k) {
     close_checked(cameras_[k]->data_csv, cameras_[k]->dir / "data.csv");
     close_checked(cameras_[k]->tracks_csv, cameras_[k]->dir / "tracks.csv");
+    close_checked(cameras_[k]->frames_truth_csv, cameras_[k]->dir / "frames_truth.csv");
     write_camera_sensor_yaml(k);
   }
   close_checked(imu_csv_, mav0_ / "imu0" / "data.csv");

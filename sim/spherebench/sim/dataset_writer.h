@@ -13,6 +13,11 @@
 //   mav0/camK/depth/<t_ns>.pfm      range along the ray in metres, float32 (see write_pfm)
 //   mav0/camK/mask/<t_ns>.png       validity mask, 8-bit (non-zero = valid pixel)
 //   mav0/camK/tracks.csv            "# t_ns, id, u [px], v [px]": truth observations
+//   mav0/camK/frames_truth.csv      per frame: "# t_ns, t_capture_ns, exposure_ns, line_delay_ns,
+//                                   gain, fault" (the true capture instant of row 0 on the IMU
+//                                   clock, the exposure, the rolling-shutter line delay, the
+//                                   intensity gain applied, the injected fault or none;
+//                                   camera_effects.h, faults.h)
 //   mav0/imu0/data.csv              EuRoC header, gyro first: the measured (noisy) IMU
 //   mav0/imu0/truth.csv             the same columns, noise- and bias-free
 //   mav0/imu0/sensor.yaml           T_BS = I, rate_hz and the four Kalibr noise densities
@@ -20,6 +25,7 @@
 //                                   quaternion w first with w ≥ 0; sensor.yaml with T_BS = I
 //   mav0/body.yaml                  a comment naming the simulator
 //   landmarks.csv                   "# id, x [m], y [m], z [m]" in the world frame
+//   faults.csv                      "# sensor, kind, t_ns, detail": the injected faults (faults.h)
 //   camchain-imucam.yaml, imu.yaml  Kalibr, from the rig (save_kalibr_camchain / save_kalibr_imu)
 //   sim.yaml                        the resolved scenario echo passed to finish()
 // Every double is printed shortest round-trip and every timestamp as an integer, so the readers in
@@ -45,9 +51,19 @@
 #include "spherebench/sim/png_encoder.h"
 #include "spherebench/core/rig/rig.h"
 #include "spherebench/motion/motion_types.h"
+#include "spherebench/sim/faults.h"
 
 namespace sb::sim {
 
+// One row of camK/frames_truth.csv.
+struct FrameTruth {
+  TimeNs t_ns = 0;          // the stamp (data.csv)
+  TimeNs t_capture_ns = 0;  // mid exposure of row 0 on the IMU clock
+  TimeNs exposure_ns = 0;
+  double line_delay_ns = 0.0;
+  double gain = 1.0;
+  FrameFault fault = FrameFault::none;
+};
 
 class DatasetWriter {
  public:
@@ -65,9 +81,19 @@ class DatasetWriter {
   // optional; nullptr writes none.
   void write_camera_frame(int cam, TimeNs t_ns, const cv::Mat& gray8, const cv::Mat* range_m = nullptr,
                           const cv::Mat* valid_mask = nullptr, const cv::Mat* bgr8 = nullptr);
+  // A row of camK/data.csv whose image file is absent (a dropped frame); t_ns as for frames.
+  void write_camera_row_without_file(int cam, TimeNs t_ns);
+  // One row of camK/frames_truth.csv (t_ns non-decreasing per camera).
+  void write_frame_truth(int cam, const FrameTruth& truth);
   // Appends IMU rows: `measured` to imu0/data.csv and `truth` to imu0/truth.csv; both the same
   // length with the same timestamps, strictly increasing (also across calls).
   void write_imu(const std::vector<ImuSample>& measured, const std::vector<ImuSample>& truth);
+  // The faulty logger's rows: `logged` goes to imu0/data.csv exactly as given (repeated or
+  // decreasing stamps and nan readings included; faults.h), `truth` (checked as in write_imu) to
+  // imu0/truth.csv.
+  void write_imu_logged(const std::vector<ImuSample>& logged, const std::vector<ImuSample>& truth);
+  // faults.csv (once, before finish()).
+  void write_faults(const std::vector<FaultEvent>& events);
   // Appends ground-truth rows (timestamps strictly increasing, also across calls).
   void write_ground_truth(const std::vector<GroundTruthState>& states);
   // Appends landmarks; ids unique over the whole file.
@@ -85,6 +111,7 @@ class DatasetWriter {
     std::filesystem::path dir;  // mav0/camK
     std::ofstream data_csv;
     std::ofstream tracks_csv;
+    std::ofstream frames_truth_csv;
     bool has_frame = false;
     TimeNs last_frame_ns = 0;
     bool has_track = false;

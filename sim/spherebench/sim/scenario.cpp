@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/core/rig/rig_presets.h"
 #include "spherebench/core/io/yaml_writer.h"
+#include "spherebench/sim/scenario_fields.h"
 
 namespace sb::sim {
 namespace {
@@ -28,33 +30,11 @@ bool open_section(const YamlNode& node, std::initializer_list<std::string_view> 
   return node.open_section(allowed);
 }
 
-bool as_bool(const YamlNode& n) {
-  if (n.raw().IsScalar()) {
-    const std::string& s = n.raw().Scalar();
-    if (s == "true" || s == "True" || s == "TRUE") return true;
-    if (s == "false" || s == "False" || s == "FALSE") return false;
-  }
-  n.fail("expected true or false, got " + shown(n));
-}
-
-std::uint64_t as_uint64(const YamlNode& n) {
-  if (n.raw().IsScalar()) {
-    if (const std::optional<std::uint64_t> v = parse_integer<std::uint64_t>(n.raw().Scalar())) return *v;
-  }
-  n.fail("expected a non-negative integer below 2^64, got " + shown(n));
-}
-
-double positive(const YamlNode& n, const char* unit) {
-  const double v = n.as_double();
-  if (!(v > 0.0)) n.fail(std::string("expected a value > 0 ") + unit + ", got " + shown(n));
-  return v;
-}
-
-double non_negative(const YamlNode& n, const char* unit) {
-  const double v = n.as_double();
-  if (!(v >= 0.0)) n.fail(std::string("expected a value >= 0 ") + unit + ", got " + shown(n));
-  return v;
-}
+using fields::as_bool;
+using fields::as_uint64;
+using fields::list_item;
+using fields::non_negative;
+using fields::positive;
 
 int int_in(const YamlNode& n, int lo, int hi) { return n.as_int_in(lo, hi); }
 
@@ -75,9 +55,6 @@ Vec3 vec3(const YamlNode& n, const char* what, bool min_zero = false) {
   return Vec3(v[0], v[1], v[2]);
 }
 
-YamlNode list_item(const YamlNode& list, std::size_t i) {
-  return YamlNode(list.raw()[i], list.source(), list.path() + "[" + std::to_string(i) + "]");
-}
 
 void check_rate(const YamlNode& n, double rate, TimeNs* period) {
   if (!exact_period_ns(rate, period)) {
@@ -359,7 +336,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   const YamlNode root = parse_yaml(text, source);
   if (!root.raw().IsMap()) root.fail("expected a scenario: a YAML mapping with keys name, scene, rig, trajectory, …");
   open_section(root, {"name", "seed", "scene", "rig", "imu", "camera_rate_hz", "imu_rate_hz", "trajectory",
-                      "render", "noise", "landmarks", "output", "software", "clearance_m"});
+                      "render", "noise", "landmarks", "output", "software", "clearance_m", "cameras", "faults"});
   Scenario s;
   s.source = source;
   {
@@ -413,6 +390,18 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   if (root.has("noise")) parse_noise(root.child("noise"), s.noise);
   if (root.has("landmarks")) parse_landmarks(root.child("landmarks"), s.landmarks);
   if (root.has("output")) parse_output(root.child("output"), s.output);
+
+  std::vector<RigTiming> timing;
+  for (const RigCamera& c : s.rig.cameras) timing.push_back({c.timeshift_cam_imu_s, c.line_delay_s.value_or(0.0)});
+  s.effects = default_camera_effects(timing);
+  if (root.has("cameras")) parse_camera_effects(root.child("cameras"), s.render.supersample, &s.effects);
+  // The rig as the dataset's camchain describes it: the scenario's clock offsets and line delays.
+  for (std::size_t k = 0; k < s.rig.cameras.size(); ++k) {
+    s.rig.cameras[k].timeshift_cam_imu_s = s.effects.cameras[k].timeshift_cam_imu_s;
+    const double d = s.effects.cameras[k].line_delay_s;
+    s.rig.cameras[k].line_delay_s = d > 0.0 ? std::optional<double>(d) : std::nullopt;
+  }
+  if (root.has("faults")) parse_faults(root.child("faults"), s.rig.cameras.size(), &s.faults);
   return s;
 }
 
@@ -499,7 +488,8 @@ std::string format_scenario_echo(const Scenario& s, const std::string& software_
      << "output:\n"
      << "  depth: " << b(s.output.depth) << "\n"
      << "  masks: " << b(s.output.masks) << "\n"
-     << "  rgb: " << b(s.output.rgb) << "\n";
+     << "  rgb: " << b(s.output.rgb) << "\n"
+     << format_camera_effects(s.effects) << format_faults(s.faults);
   return os.str();
 }
 

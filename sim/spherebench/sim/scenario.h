@@ -32,6 +32,12 @@
 //   landmarks: count (int ≥ 0, 2000), min_depth_m (> 0, 0.1), max_depth_m (> min, 50)
 //   output: depth (bool, true), masks (bool, true)
 //   software: string (ignored; the echo in sim.yaml records the versions here)
+//   cameras: sensor effects, each one value or one per camera (camera_effects.h): timeshift_cam_imu_s
+//        (the rig's), frame_jitter_s (0), exposure_s (0), blur_samples (5), line_delay_s (the rig's,
+//        or 0), shutter_bands (16), vignetting (0), auto_exposure: {target_mean, time_constant_s,
+//        min_gain, max_gain} (off)
+//   faults: imu: {duplicate_at_s, out_of_order_at_s, nan_at_s, gaps, saturation}, cameras: [{camera,
+//        dropped_at_s, dead, black_at_s, saturated_at_s, delay_s}] (none; faults.h)
 // Unknown or repeated keys are errors. Every problem is an InputError "<file>: <section.key>: <what
 // was expected>"; a bad rig or imu file reports that file.
 #pragma once
@@ -43,6 +49,8 @@
 
 #include "spherebench/core/rig/rig.h"
 #include "spherebench/motion/motion_types.h"
+#include "spherebench/sim/camera_effects.h"
+#include "spherebench/sim/faults.h"
 
 namespace sb::sim {
 
@@ -111,6 +119,8 @@ struct Scenario {
   NoiseSettings noise;
   LandmarkSettings landmarks;
   OutputSettings output;
+  CameraEffects effects;  // one entry per rig camera (camera_effects.h)
+  Faults faults;          // faults.h
 };
 
 Scenario load_scenario(const std::filesystem::path& file, const ScenarioDirs& dirs);
