@@ -59,6 +59,9 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES sim/camera_renderer_test.cpp LIBS sb::sim)
   sb_add_test(exposure_renderer_test LABEL sim
     SOURCES sim/exposure_renderer_test.cpp LIBS sb::sim)
+  sb_add_test(sensor_faults_sequence_test LABEL sim
+    SOURCES sim/sensor_faults_sequence_test.cpp LIBS sb::sim)
+  add_dependencies(sensor_faults_sequence_test spherebench)
   sb_add_test(alignment_truth_test LABEL sim
     SOURCES frontend/alignment_truth_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(hofa_tracking_truth_test LABEL sim
