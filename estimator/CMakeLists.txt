@@ -69,6 +69,7 @@ sb_add_library(vio
   spherebench/vio/panorama/uspm.cpp
   spherebench/vio/pipeline/coverage_outputs.cpp
   spherebench/vio/pipeline/filter_run.cpp
+  spherebench/vio/pipeline/input_screening.cpp
   spherebench/vio/pipeline/pano_outputs.cpp
   spherebench/vio/pipeline/pano_run.cpp
   spherebench/vio/pipeline/track_run.cpp

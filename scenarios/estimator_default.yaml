@@ -101,3 +101,8 @@ zupt:                  # the zero-velocity update when the images stand still
   max_disparity_deg: 0.05          # deg, > 0: still when the median bearing change of the common features is below (EuRoC at rest: 0.003-0.1)
   min_features: 10                 # integer >= 1: common features needed to decide
   sigma_mps: 0.01                  # m/s, > 0: the pseudo-measurement's sigma per axis (the simulated start's speed when first judged moving: 0.017)
+
+inputs:                # what spherebench vio screens out of a recording, and reports
+  min_mid_tone_fraction: 0.01      # [0, 1): an image with fewer of its pixels at gray 4-251 is black or saturated, and absent from its frame (0: never)
+  gyro_range_radps: 0              # rad/s, >= 0: readings at or beyond it are counted as saturated (0: range unknown, not checked; +-2000 deg/s is 34.9)
+  accel_range_mps2: 0              # m/s^2, >= 0: as for the gyro (+-16 g is 156.9)

@@ -43,7 +43,49 @@ landmarks:
   max_depth_m: 20.0            # m > min_depth_m
 
 output:
+  images: true                 # false: tracks only (truth tracks, IMU, ground truth; nothing rendered or listed in
+                               # camK/data.csv): fast sequences for the back-end (vio --truth-features)
   depth: false                 # per-frame range depth, camK/depth/<t_ns>.pfm (off here: 1.2 MB per image,
                                # ~1.9 GB for this 20 s run; the other scenarios write it)
   masks: false                 # per-frame validity masks, camK/mask/<t_ns>.png
   rgb: false                   # true: also camK/rgb/<t_ns>.png (8-bit colour) beside the gray data/
+
+# Sensor effects: all off unless asked (an ideal global-shutter camera exposing for an instant at its
+# stamp). Each key takes one value for every camera or a list of one per camera. The truth of every
+# frame is written to mav0/camK/frames_truth.csv (t_ns, t_capture_ns on the IMU clock, exposure_ns,
+# line_delay_ns, gain, fault).
+# cameras:
+#   timeshift_cam_imu_s: 0.0   # s within +-1: Kalibr's t_imu = t_cam + shift, written to the camchain (default: the rig's)
+#   frame_jitter_s: 0.0        # s >= 0: sigma of a seeded Gaussian offset of each frame's true capture instant from
+#                              # its stamp (truncated at 3 sigma); the stamps stay on the 20 Hz grid
+#   exposure_s: 0.0            # s >= 0: motion blur, the mean of blur_samples sub-frames across the exposure; the
+#                              # stamp is the middle of the exposure
+#   blur_samples: 5            # odd 3-63 (the middle sub-frame lies at mid exposure and gives depth and mask)
+#   line_delay_s: 0.0          # s >= 0: rolling shutter, row v read out at t_capture + v * line_delay (row 0 at the
+#                              # stamp, Kalibr's convention); written to the camchain as line_delay (default: the rig's)
+#   shutter_bands: 16          # 1-256: row bands rendered at their own times (8 rows per band: < 0.1 px at 90 deg/s)
+#   vignetting: 0.0            # k in [0, 1]: each pixel times max(0, 1 - k rho^2), rho = distance from the principal
+#                              # point over that of the farthest image corner
+#   auto_exposure: {target_mean: 110, time_constant_s: 0.3, min_gain: 0.25, max_gain: 4}   # per-camera gain that
+#                              # follows target / (last frame's mean) with a lag (absent: off; the gains are truth)
+#
+# Faults, written as a faulty logger writes them and listed in faults.csv (sensor, kind, t_ns, detail). Times are
+# seconds from the start of the sequence; a fault at t hits the first IMU sample / camera frame at or after t.
+# faults:
+#   imu:
+#     duplicate_at_s: [4.0]            # the row written twice with the same stamp
+#     out_of_order_at_s: [5.0]         # the row and the next written in swapped order
+#     nan_at_s: [6.0]                  # the six readings written as nan
+#     gaps: [{at_s: 7.0, duration_s: 0.05}]   # the rows in [at, at + duration) not written
+#     saturation: {gyro_radps: 0.0, accel_mps2: 0.0}   # every reading clipped to +-range (0: no clip)
+#   cameras:
+#     - camera: 1
+#       dropped_at_s: [8.0]            # listed in data.csv, the image file absent
+#       dead: [{from_s: 9.0, to_s: 10.0}]   # no rows and no files in the span
+#       black_at_s: [11.0]             # the image all 0 (no truth tracks for it)
+#       saturated_at_s: [12.0]         # the image all 255 (no truth tracks)
+#       delay_s: 0.0                   # every frame captured this much later than its stamp and the camchain say
+# spherebench vio skips and counts each (see README, "Faults"): the IMU reader skips repeated, out-of-order and
+# non-finite rows; gaps are bridged with the covariance grown; readings at inputs.gyro_range_radps /
+# accel_range_mps2 are removed as saturated; black and saturated images are screened out; a frame goes on
+# without the cameras that have no image there.

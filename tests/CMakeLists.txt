@@ -147,6 +147,12 @@ if(SPHEREBENCH_BUILD_SIM)
   add_dependencies(cli_study_test spherebench)
   sb_add_test(vio_images_truth_test LABEL sim
     SOURCES pipeline/vio_images_truth_test.cpp LIBS sb::sim sb::vio)
+  sb_add_test(fault_matrix_test LABEL sim
+    SOURCES pipeline/fault_matrix_test.cpp LIBS sb::sim sb::vio)
+  add_dependencies(fault_matrix_test spherebench)
+  sb_add_test(vio_faults_images_test LABEL sim
+    SOURCES pipeline/vio_faults_images_test.cpp LIBS sb::sim sb::vio)
+  add_dependencies(vio_faults_images_test spherebench)
   add_dependencies(vio_images_truth_test spherebench)
 endif()
 # Exact motion and the filter: sb::vio and sb::motion only, never the renderer (checked at configure

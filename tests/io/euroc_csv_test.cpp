@@ -188,6 +188,29 @@ TEST(EurocCsvErrors, NonMonotonicTimestamps) {
                                                   {t.string() + ": line 2: timestamp 10 ns is less than"}));
 }
 
+TEST(EurocCsv, AnImuRowLoggedOutOfOrderIsSkippedAndCounted) {
+  // 10, 20, then 15 (the sample logged late) and 30: the late row is skipped, the stream goes on.
+  const auto i = write("imu.csv", std::string(kImuHeader) + "10,0,0,0,0,0,9.8\n20,0,0,0,0,0,9.8\n"
+                                                              "15,0,0,0,0,0,9.8\n30,0,0,0,0,0,9.8\n");
+  const ReadRows<ImuSample> r = read_imu_csv(i);
+  ASSERT_EQ(r.rows.size(), 3u);
+  EXPECT_EQ(r.rows[2].t_ns, 30);
+  EXPECT_EQ(r.report.out_of_order_rows_skipped, 1);
+  EXPECT_EQ(r.report.first_out_of_order_line, 4);
+  EXPECT_EQ(r.report.first_out_of_order_kept_line, 3);
+  const std::vector<std::string> w = read_warnings(r.report);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("1 row stamped before an earlier row skipped (the first at line 4, after line 3"),
+            std::string::npos) << w[0];
+}
+
+TEST(EurocCsvErrors, StrictRefusesAnImuRowLoggedOutOfOrder) {
+  const auto i = write("imu.csv", std::string(kImuHeader) + "10,0,0,0,0,0,9.8\n20,0,0,0,0,0,9.8\n15,0,0,0,0,0,9.8\n");
+  EXPECT_TRUE(test::throws_input_error_containing(
+      [&] { read_imu_csv(i, RepeatedStamps::refuse); },
+      {i.string() + ": line 4: timestamp 15 ns is less than timestamp 20 ns at line 3"}));
+}
+
 TEST(EurocCsvErrors, StrictRefusesARepeatedTimestampNamingBothLines) {
   const auto i = write("imu.csv", std::string(kImuHeader) + "5,0,0,0,0,0,9.8\n5,0,0,0,0,0,9.8\n");
   EXPECT_TRUE(test::throws_input_error_containing(

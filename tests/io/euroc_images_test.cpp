@@ -185,6 +185,34 @@ TEST(EurocImagesTemp, SynthesisedStereoLoadsAndDropsUnmatchedTimestamps) {
   EXPECT_EQ(EurocFrames(d.root / "mav0", rig_of(2, 16, 12)).size(), 3u);
 }
 
+TEST(EurocImagesTemp, WithMinCamerasAFrameMissingACameraGoesOnWithoutIt) {
+  // Three cameras, two needed: 200 lacks cam2 (kept, cam2 absent), 300 has only cam0 (dropped).
+  TempDataset d;
+  d.write_camera(0, {100, 200, 300, 400});
+  d.write_camera(1, {100, 200, 400});
+  d.write_camera(2, {100, 400});
+  EurocFrames frames(d.root, rig_of(3, 16, 12), RepeatedStamps::skip, 2);
+  EXPECT_EQ(frames.timestamps(), (std::vector<TimeNs>{100, 200, 400}));
+  EXPECT_EQ(frames.absent(0), 0u);
+  EXPECT_EQ(frames.absent(1), 0u);
+  EXPECT_EQ(frames.absent(2), 1u);  // 200
+  EXPECT_EQ(frames.unmatched(0), 1u);  // 300
+  EXPECT_TRUE(frames.image_file(1, 2).empty());
+  std::vector<cv::Mat> images;
+  frames.load(1, images);
+  ASSERT_EQ(images.size(), 3u);
+  EXPECT_FALSE(images[0].empty());
+  EXPECT_FALSE(images[1].empty());
+  EXPECT_TRUE(images[2].empty());  // the absent camera
+  bool warned = false;
+  for (const std::string& w : frames.warnings()) {
+    warned = warned || w.find("cam2/data.csv: 1 synchronised frame(s) without an image of cam2") != std::string::npos;
+  }
+  EXPECT_TRUE(warned);
+  // The default needs every camera: only 100 and 400.
+  EXPECT_EQ(EurocFrames(d.root, rig_of(3, 16, 12)).timestamps(), (std::vector<TimeNs>{100, 400}));
+}
+
 TEST(EurocImagesTemp, ToleratesCrlfSpacesAndBlankLines) {
   TempDataset d;
   d.write_camera(0, {1, 2});
@@ -319,7 +347,7 @@ TEST(EurocImagesTemp, NoCommonTimestampIsAnError) {
   d.write_camera(0, {1, 3});
   d.write_camera(1, {2, 4});
   EXPECT_TRUE(throws_input_error_containing([&] { EurocFrames f(d.root, rig_of(2, 16, 12)); },
-                                            {"mav0", "no timestamp is common to all 2 cameras",
+                                            {"mav0", "no timestamp is common to 2 of the 2 cameras",
                                              "expected identical t_ns"}));
 }
 

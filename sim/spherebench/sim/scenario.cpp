@@ -279,7 +279,8 @@ void parse_landmarks(const YamlNode& node, LandmarkSettings& l) {
 }
 
 void parse_output(const YamlNode& node, OutputSettings& o) {
-  if (!open_section(node, {"depth", "masks", "rgb"})) return;
+  if (!open_section(node, {"images", "depth", "masks", "rgb"})) return;
+  if (node.has("images")) o.images = as_bool(node.child("images"));
   if (node.has("depth")) o.depth = as_bool(node.child("depth"));
   if (node.has("masks")) o.masks = as_bool(node.child("masks"));
   if (node.has("rgb")) o.rgb = as_bool(node.child("rgb"));
@@ -486,6 +487,7 @@ std::string format_scenario_echo(const Scenario& s, const std::string& software_
      << "  min_depth_m: " << fmt(s.landmarks.min_depth_m) << "\n"
      << "  max_depth_m: " << fmt(s.landmarks.max_depth_m) << "\n"
      << "output:\n"
+     << "  images: " << b(s.output.images) << "\n"
      << "  depth: " << b(s.output.depth) << "\n"
      << "  masks: " << b(s.output.masks) << "\n"
      << "  rgb: " << b(s.output.rgb) << "\n"

@@ -30,7 +30,8 @@
 //        one per rig camera, a fixed exposure factor of each camera on top of brightness_at()
 //   noise: pixel_sigma_px (≥ 0, 0.0: tracks are exact truth), imu (bool, true: add Kalibr noise)
 //   landmarks: count (int ≥ 0, 2000), min_depth_m (> 0, 0.1), max_depth_m (> min, 50)
-//   output: depth (bool, true), masks (bool, true)
+//   output: images (bool, true; false: tracks only, nothing rendered), depth (bool, true), masks
+//        (bool, true), rgb (bool, false)
 //   software: string (ignored; the echo in sim.yaml records the versions here)
 //   cameras: sensor effects, each one value or one per camera (camera_effects.h): timeshift_cam_imu_s
 //        (the rig's), frame_jitter_s (0), exposure_s (0), blur_samples (5), line_delay_s (the rig's,
@@ -92,6 +93,7 @@ struct LandmarkSettings {
 };
 
 struct OutputSettings {
+  bool images = true;  // false: tracks only (no images rendered or listed; for back-end studies)
   bool depth = true;  // camK/depth/<t_ns>.pfm
   bool masks = true;  // camK/mask/<t_ns>.png
   bool rgb = false;   // camK/rgb/<t_ns>.png (8-bit BGR) beside the gray data/ images

@@ -185,11 +185,14 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
     const auto kk = static_cast<std::size_t>(k);
     const CameraEffect& effect = sc.effects.cameras[kk];
     const Camera& camera = sc.rig.cameras[kk].camera;
-    renderers.push_back(std::make_unique<CameraRenderer>(camera, sc.render.supersample, sc.output.rgb));
-    max_w = std::max(max_w, renderers.back()->max_face_width());
-    max_h = std::max(max_h, renderers.back()->max_face_height());
-    if (effect.rolling() || effect.blurred()) {
-      exposure_renderers[kk] = std::make_unique<ExposureRenderer>(*renderers.back(), camera.height_px(), effect.bands());
+    if (sc.output.images) {
+      renderers.push_back(std::make_unique<CameraRenderer>(camera, sc.render.supersample, sc.output.rgb));
+      max_w = std::max(max_w, renderers.back()->max_face_width());
+      max_h = std::max(max_h, renderers.back()->max_face_height());
+      if (effect.rolling() || effect.blurred()) {
+        exposure_renderers[kk] =
+            std::make_unique<ExposureRenderer>(*renderers.back(), camera.height_px(), effect.bands());
+      }
     }
     vignettes[kk] = vignette_factors(camera, effect.vignetting);
     developed[kk] = exposure_renderers[kk] || !vignettes[kk].empty() || sc.effects.auto_exposure.enabled;
@@ -220,7 +223,8 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
     n_frames = std::max(n_frames, frames[kk].size());
   }
   writer.write_faults(fault_events);
-  FaceRenderer gl(scene, max_w, max_h);
+  std::optional<FaceRenderer> gl_context;
+  if (sc.output.images) gl_context.emplace(scene, max_w, max_h);
   stats.seconds_setup = seconds_since(t0);
 
   // Rendering (OpenGL) stays on this thread and only fills face mosaics (or, for images spanning
@@ -230,7 +234,7 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
   // been processed.
   constexpr int kRing = 4;
   std::vector<std::vector<FaceMosaic>> mosaics(static_cast<std::size_t>(n_cams));
-  for (int k = 0; k < n_cams; ++k) {
+  for (int k = 0; k < n_cams && sc.output.images; ++k) {
     for (int j = 0; j < kRing; ++j) mosaics[k].push_back(renderers[k]->make_mosaic());
   }
   std::vector<long> images_of_camera(static_cast<std::size_t>(n_cams), 0);
@@ -249,11 +253,42 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
     const Transform T_body_cam = sc.rig.cameras[static_cast<std::size_t>(cam)].T_body_cam();
     return [&trajectory, T_body_cam](TimeNs t) { return trajectory.at(t).T_world_body * T_body_cam; };
   };
+  // The truth observations of a frame the camera saw (a clean, jittered or delayed one).
+  auto write_tracks = [&](const ImageJob& job) {
+    const auto kk = static_cast<std::size_t>(job.cam);
+    {
+      const Camera& camera = sc.rig.cameras[kk].camera;
+      observe_landmarks(scene, camera, job.T_world_cam, landmarks, sc.landmarks.min_depth_m,
+                        sc.landmarks.max_depth_m, &observations, ray_data.get());
+      const double line_delay_ns = job.truth.line_delay_ns;
+      const auto pose_at = pose_of(job.cam);
+      for (const Observation& o : observations) {
+        Vec2 uv = o.uv_px;
+        // A rolling shutter images each landmark at its own row's time.
+        if (line_delay_ns > 0.0 &&
+            !project_at_row_time(camera, pose_at, p_world_of_id[static_cast<std::size_t>(o.id)],
+                                 job.truth.t_capture_ns, line_delay_ns, &uv)) {
+          continue;
+        }
+        writer.write_track(job.cam, job.t_ns, o.id, uv);
+        ++worker.observations;
+      }
+    }
+  };
   auto process = [&](ImageJob& job) {
     const auto kk = static_cast<std::size_t>(job.cam);
     if (!job.rendered) {
       if (job.truth.fault == FrameFault::dropped) writer.write_camera_row_without_file(job.cam, job.t_ns);
       writer.write_frame_truth(job.cam, job.truth);
+      return;
+    }
+    if (!sc.output.images) {
+      // Tracks only: no image is rendered or listed.
+      job.truth.gain = job.schedule_gain;
+      writer.write_frame_truth(job.cam, job.truth);
+      const auto tr = Clock::now();
+      if (job.truth.fault == FrameFault::none) write_tracks(job);
+      worker.tracks_s += seconds_since(tr);
       return;
     }
     const auto ta = Clock::now();
@@ -308,24 +343,7 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
                               sc.output.rgb ? &job.images.bgr : nullptr);
     writer.write_frame_truth(job.cam, job.truth);
     const auto tr = Clock::now();
-    if (visible) {
-      const Camera& camera = sc.rig.cameras[kk].camera;
-      observe_landmarks(scene, camera, job.T_world_cam, landmarks, sc.landmarks.min_depth_m,
-                        sc.landmarks.max_depth_m, &observations, ray_data.get());
-      const double line_delay_ns = job.truth.line_delay_ns;
-      const auto pose_at = pose_of(job.cam);
-      for (const Observation& o : observations) {
-        Vec2 uv = o.uv_px;
-        // A rolling shutter images each landmark at its own row's time.
-        if (line_delay_ns > 0.0 &&
-            !project_at_row_time(camera, pose_at, p_world_of_id[static_cast<std::size_t>(o.id)],
-                                 job.truth.t_capture_ns, line_delay_ns, &uv)) {
-          continue;
-        }
-        writer.write_track(job.cam, job.t_ns, o.id, uv);
-        ++worker.observations;
-      }
-    }
+    if (visible) write_tracks(job);
     worker.remap_s += std::chrono::duration<double>(tw - ta).count();
     worker.write_s += std::chrono::duration<double>(tr - tw).count();
     worker.tracks_s += seconds_since(tr);
@@ -353,6 +371,17 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
         pipeline.submit(slot);
         continue;
       }
+      if (!sc.output.images) {
+        // Tracks only: the pose of mid readout for visibility and the first projection.
+        const Camera& camera = sc.rig.cameras[kk].camera;
+        const TimeNs t_mid = fr.timing.t_capture_ns + static_cast<TimeNs>(std::llround(
+                                                          0.5 * (camera.height_px() - 1) * fr.timing.line_delay_ns));
+        job.T_world_cam = trajectory.at(t_mid).T_world_body * sc.rig.cameras[kk].T_body_cam();
+        job.schedule_gain = brightness_at(sc.render, static_cast<double>(fr.time.t_scene_ns) * 1e-9) *
+                            camera_gain(sc.render, kk);
+        pipeline.submit(slot);
+        continue;
+      }
       const Camera& camera = sc.rig.cameras[kk].camera;
       // Visibility and the first projection of the truth tracks: the pose at mid readout.
       const TimeNs t_mid = fr.timing.t_capture_ns +
@@ -367,7 +396,7 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
           return scene.rig_pose() * T_body_cam;
         };
         job.T_world_cam = trajectory.at(t_mid).T_world_body * T_body_cam;
-        exposure_renderers[kk]->render(gl, *renderers[kk], fr.timing, pose_at, with_depth, sc.output.rgb,
+        exposure_renderers[kk]->render(*gl_context, *renderers[kk], fr.timing, pose_at, with_depth, sc.output.rgb,
                                        &job.exposure);
         stats.seconds_faces += exposure_renderers[kk]->last_face_seconds();
         stats.faces_rendered += exposure_renderers[kk]->last_faces_rendered();
@@ -375,7 +404,7 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
         scene.set_rig_pose(trajectory.at(fr.timing.t_capture_ns).T_world_body);
         job.T_world_cam = scene.rig_pose() * T_body_cam;
         job.mosaic = &mosaics[kk][static_cast<std::size_t>(images_of_camera[kk]++ % kRing)];
-        renderers[kk]->render_faces(gl, job.T_world_cam, with_depth, job.mosaic);
+        renderers[kk]->render_faces(*gl_context, job.T_world_cam, with_depth, job.mosaic);
         stats.seconds_faces += renderers[kk]->last_face_seconds();
         stats.faces_rendered += static_cast<int>(renderers[kk]->faces().size());
       }

@@ -66,7 +66,7 @@ ReadRows<ImuSample> read_imu_csv(const std::filesystem::path& file, RepeatedStam
     }
     s.gyro_radps = Vec3(v[0], v[1], v[2]);
     s.accel_mps2 = Vec3(v[3], v[4], v[5]);
-    if (csv.admit(s.t_ns, repeats, nonfinite)) out.push_back(s);
+    if (csv.admit(s.t_ns, repeats, nonfinite, Decreasing::skip)) out.push_back(s);
   }
   require_rows(csv, out.size(), "7-column IMU rows after the header");
   return {std::move(out), csv.report()};

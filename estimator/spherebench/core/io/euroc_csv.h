@@ -16,7 +16,9 @@
 //
 // Order: ground-truth and IMU timestamps increase; a row repeating the previous kept timestamp is
 // skipped and counted in the returned ReadReport (the first row of each timestamp is kept; its
-// repeats are still validated), or an error under RepeatedStamps::refuse (read_report.h); track rows are
+// repeats are still validated), or an error under RepeatedStamps::refuse (read_report.h). An IMU
+// row stamped before the last kept one (two samples logged out of order) is skipped and counted
+// too (an error under refuse); in the ground truth it is an error. Track rows are
 // grouped by frame, timestamps non-decreasing, and an id appears at most once per frame and camera;
 // landmark ids are unique. The quaternion is stored as read (not renormalised), but its norm must
 // be within 1e-3 of 1 (EuRoC prints 6 digits: |‖q‖ − 1| < 1e-6 there).

@@ -60,7 +60,8 @@ EurocCameraStream::EurocCameraStream(const std::filesystem::path& camera_dir, Re
   }
 }
 
-EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig, RepeatedStamps repeats) {
+EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig, RepeatedStamps repeats,
+                         int min_cameras) {
   if (rig.cameras.empty()) throw InputError(dataset.string() + ": the rig has no cameras");
   const std::filesystem::path mav0 = resolve_mav0(dataset);
   const std::size_t n = rig.cameras.size();
@@ -80,29 +81,37 @@ EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig, R
     warnings_.insert(warnings_.end(), w.begin(), w.end());
   }
 
-  // Intersection of the (sorted, strictly increasing) timestamp lists: advance a cursor per camera.
+  // The union of the (sorted, strictly increasing) timestamp lists, keeping the stamps at which at
+  // least min_cameras cameras have an image: advance a cursor per camera.
+  const std::size_t need = min_cameras == 0 ? n : std::min<std::size_t>(static_cast<std::size_t>(min_cameras), n);
   std::vector<std::size_t> pos(n, 0), matched(n, 0);
+  absent_.assign(n, 0);
   for (;;) {
-    bool done = false;
-    TimeNs t_max = 0;
+    bool any = false;
+    TimeNs t_min = 0;
     for (std::size_t k = 0; k < n; ++k) {
       const auto& e = streams_[k].entries();
-      if (pos[k] >= e.size()) { done = true; break; }
-      t_max = std::max(t_max, e[pos[k]].t_ns);
+      if (pos[k] >= e.size()) continue;
+      t_min = any ? std::min(t_min, e[pos[k]].t_ns) : e[pos[k]].t_ns;
+      any = true;
     }
-    if (done) break;
-    bool all_equal = true;
+    if (!any) break;
+    std::size_t present = 0;
     for (std::size_t k = 0; k < n; ++k) {
       const auto& e = streams_[k].entries();
-      while (pos[k] < e.size() && e[pos[k]].t_ns < t_max) ++pos[k];
-      if (pos[k] >= e.size() || e[pos[k]].t_ns != t_max) all_equal = false;
+      present += pos[k] < e.size() && e[pos[k]].t_ns == t_min;
     }
-    if (!all_equal) continue;
-    t_ns_.push_back(t_max);
+    const bool keep = present >= need;
+    if (keep) t_ns_.push_back(t_min);
     for (std::size_t k = 0; k < n; ++k) {
-      files_.push_back(streams_[k].entries()[pos[k]].file);
-      ++matched[k];
-      ++pos[k];
+      const auto& e = streams_[k].entries();
+      const bool here = pos[k] < e.size() && e[pos[k]].t_ns == t_min;
+      if (keep) {
+        files_.push_back(here ? e[pos[k]].file : std::filesystem::path());
+        if (here) ++matched[k];
+        else ++absent_[k];
+      }
+      if (here) ++pos[k];
     }
   }
   unmatched_.resize(n);
@@ -110,12 +119,18 @@ EurocFrames::EurocFrames(const std::filesystem::path& dataset, const Rig& rig, R
     unmatched_[k] = streams_[k].entries().size() - matched[k];
     if (unmatched_[k] > 0) {
       warnings_.push_back(streams_[k].csv_file().string() + ": " + std::to_string(unmatched_[k]) +
-                          " timestamp(s) not present in every camera; dropped from the synchronised frames");
+                          " timestamp(s) not present in enough cameras (" + std::to_string(need) + " of " +
+                          std::to_string(n) + "); dropped from the synchronised frames");
+    }
+    if (absent_[k] > 0) {
+      warnings_.push_back(streams_[k].csv_file().string() + ": " + std::to_string(absent_[k]) +
+                          " synchronised frame(s) without an image of " + cameras_[k].label +
+                          " (not listed, or the file is missing); those frames go on with the other cameras");
     }
   }
   if (t_ns_.empty()) {
-    std::string msg = mav0.string() + ": no timestamp is common to all " + std::to_string(n) +
-                      " cameras (expected identical t_ns in every camK/data.csv);";
+    std::string msg = mav0.string() + ": no timestamp is common to " + std::to_string(need) + " of the " +
+                      std::to_string(n) + " cameras (expected identical t_ns in every camK/data.csv);";
     for (std::size_t k = 0; k < n; ++k) {
       msg += " " + cameras_[k].label + " has " + std::to_string(streams_[k].entries().size()) + " images";
       msg += k + 1 < n ? "," : "";
@@ -173,6 +188,11 @@ void EurocFrames::load(std::size_t frame, std::vector<cv::Mat>& images) {
   // camera order, so what is reported does not depend on the thread count.
   cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& range) {
     for (int k = range.start; k < range.end; ++k) {
+      const std::filesystem::path& file = files_[frame * n + static_cast<std::size_t>(k)];
+      if (file.empty()) {
+        images[static_cast<std::size_t>(k)].release();  // no image of this camera in this frame
+        continue;
+      }
       try {
         converted_[static_cast<std::size_t>(k)] =
             decode(files_[frame * n + static_cast<std::size_t>(k)], cameras_[static_cast<std::size_t>(k)],

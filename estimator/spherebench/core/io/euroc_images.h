@@ -10,10 +10,12 @@
 // skipped and recorded as a warning (real recordings have such gaps: the EuRoC V1_01 slice lists
 // 4 cam1 rows without a file); warnings are collected for the caller to print, never logged.
 //
-// EurocFrames synchronises the cameras: a frame is a timestamp present in ALL cameras, matched
-// exactly (t_ns equality; EuRoC/ASL stereo and the SphereBench simulator write identical stamps
-// for all cameras). A timestamp missing from any camera is dropped; the drops are counted per
-// camera (unmatched()) and summarised in one warning per affected camera.
+// EurocFrames synchronises the cameras: a frame is a timestamp at which at least `min_cameras`
+// cameras have an image (0, the default: all of them), matched exactly (t_ns equality; EuRoC/ASL
+// stereo and the SphereBench simulator write identical stamps for all cameras). A camera without
+// an image at a kept frame (a dropped file, a dead span) is absent there: load() gives it an
+// empty Mat, counted per camera (absent()) and summarised in one warning. A timestamp in too few
+// cameras is dropped; the drops are counted per camera (unmatched()) and summarised likewise.
 //
 // Images are decoded with OpenCV's IMREAD_UNCHANGED (the file read into a reused byte buffer,
 // cv::imdecode into a fresh Mat — decoding straight into an existing Mat cannot report a corrupt
@@ -80,14 +82,16 @@ class EurocFrames {
   // Reads mav0/<label>/data.csv for each rig camera (Kalibr labels cam0, cam1, …; an empty label is
   // camK for rig camera k); the rig gives the expected
   // image sizes. `dataset` may be the folder holding mav0/ or mav0/ itself. Throws InputError when
-  // a camera folder or data.csv is missing or malformed, or when no timestamp is common to all
-  // cameras. `repeats` applies to every camera's data.csv.
-  EurocFrames(const std::filesystem::path& dataset, const Rig& rig, RepeatedStamps repeats = RepeatedStamps::skip);
+  // a camera folder or data.csv is missing or malformed, or when no timestamp has images in
+  // min_cameras cameras. `repeats` applies to every camera's data.csv.
+  EurocFrames(const std::filesystem::path& dataset, const Rig& rig, RepeatedStamps repeats = RepeatedStamps::skip,
+              int min_cameras = 0);
 
   int num_cameras() const { return static_cast<int>(streams_.size()); }
   std::size_t size() const { return t_ns_.size(); }
   TimeNs t_ns(std::size_t frame) const { return t_ns_.at(frame); }
   const std::vector<TimeNs>& timestamps() const { return t_ns_; }
+  // Empty when the camera is absent from the frame.
   const std::filesystem::path& image_file(std::size_t frame, int cam) const;
 
   // The frame with exactly this timestamp.
@@ -98,13 +102,15 @@ class EurocFrames {
 
   // Decodes frame `frame` of every camera into images[0 … N-1] (resized to N), reusing the Mats'
   // buffers when size and type match — so a Mat shared with images[k] is overwritten; clone() to
-  // keep a frame. Every image comes out CV_8UC1 at the rig camera's resolution, else InputError
-  // (after which the vector's contents are unspecified).
+  // keep a frame. Every image comes out CV_8UC1 at the rig camera's resolution (empty for a camera
+  // absent from the frame), else InputError (after which the vector's contents are unspecified).
   void load(std::size_t frame, std::vector<cv::Mat>& images);
 
   const EurocCameraStream& stream(int cam) const { return streams_.at(cam); }
   // Rows of camera `cam` (with an existing file) whose timestamp is not in every camera.
   std::size_t unmatched(int cam) const { return unmatched_.at(cam); }
+  // Kept frames without an image of camera `cam`.
+  std::size_t absent(int cam) const { return absent_.at(cam); }
   // Everything worth telling the user, in order: per camera the missing files and the repeated
   // timestamps, then unmatched timestamps, colour images converted to gray (added by load()).
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -121,6 +127,7 @@ class EurocFrames {
   // files_[frame * N + cam]
   std::vector<std::filesystem::path> files_;
   std::vector<std::size_t> unmatched_;
+  std::vector<std::size_t> absent_;
   std::vector<std::string> warnings_;
   static constexpr int kSixteenBit = 16;  // decode's code for an image scaled from 16 bits
   // Reads and decodes one image into `image` (8-bit gray); the channel count when it was converted

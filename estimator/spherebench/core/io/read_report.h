@@ -6,7 +6,9 @@
 // IMU logs a sample twice. Under RepeatedStamps::skip a reader keeps the FIRST row of each
 // timestamp and counts the rows repeating it; under RepeatedStamps::refuse such a row is an
 // InputError naming the line (strict mode). A decreasing timestamp is always an error. The IMU
-// reader also skips and counts rows with a non-finite reading (NaN, inf), as a gap in the stream.
+// reader also skips and counts rows with a non-finite reading (NaN, inf), as a gap in the stream,
+// and (under skip) rows stamped before the last kept row (a logger that wrote two samples out of
+// order: the late one is skipped, its place in the stream has passed).
 #pragma once
 
 #include <filesystem>
@@ -23,11 +25,16 @@ struct ReadReport {
   long repeated_stamps_skipped = 0;
   int first_repeated_line = 0;       // the first skipped row (0: none)
   int first_repeated_kept_line = 0;  // the kept row whose timestamp it repeats
+  long out_of_order_rows_skipped = 0;
+  int first_out_of_order_line = 0;       // 0: none
+  int first_out_of_order_kept_line = 0;  // the kept row it comes after
   long nonfinite_rows_skipped = 0;
   int first_nonfinite_line = 0;      // 0: none
   std::string first_nonfinite_field;  // e.g. "column 3: 'nan'"
 
-  bool any_skipped() const { return repeated_stamps_skipped > 0 || nonfinite_rows_skipped > 0; }
+  bool any_skipped() const {
+    return repeated_stamps_skipped > 0 || out_of_order_rows_skipped > 0 || nonfinite_rows_skipped > 0;
+  }
 };
 
 // The rows a reader kept, and what it skipped.

@@ -145,13 +145,22 @@ void TextTableReader::fail(const std::string& what) const {
   throw InputError(file_.string() + ": line " + std::to_string(line_) + ": " + what);
 }
 
-bool TextTableReader::admit(TimeNs t, RepeatedStamps repeats, std::optional<std::size_t> nonfinite_field) {
+bool TextTableReader::admit(TimeNs t, RepeatedStamps repeats, std::optional<std::size_t> nonfinite_field,
+                            Decreasing decreasing) {
   auto out_of_order = [&](const char* relation, TimeNs other, int other_line) {
     std::ostringstream os;
     os << "timestamp " << t << " ns " << relation << " timestamp " << other << " ns at line " << other_line
        << " (expected strictly increasing timestamps)";
     fail(os.str());
   };
+  if (decreasing == Decreasing::skip && repeats == RepeatedStamps::skip && have_kept_ && t < last_kept_t_) {
+    // A row logged out of order: its place in the stream has passed.
+    if (report_.out_of_order_rows_skipped++ == 0) {
+      report_.first_out_of_order_line = line_;
+      report_.first_out_of_order_kept_line = last_kept_line_;
+    }
+    return false;
+  }
   if (have_seen_ && t < last_seen_t_) out_of_order("is less than", last_seen_t_, last_seen_line_);
   if (repeats == RepeatedStamps::refuse && have_seen_ && t == last_seen_t_) {
     out_of_order("repeats", last_seen_t_, last_seen_line_);

@@ -8,9 +8,10 @@
 // (CSV) or at runs of spaces and tabs (TUM text). The number formatters of the tables SphereBench
 // writes are in number_text.h, included here.
 //
-// Timestamp order (admit): a decreasing timestamp is an error naming both lines; a repeated one is
-// skipped and counted (the first row of each timestamp kept) or, under RepeatedStamps::refuse, an
-// error naming both lines; see read_report.h.
+// Timestamp order (admit): a decreasing timestamp is an error naming both lines (or, where the
+// reader allows it, a row skipped and counted: Decreasing::skip); a repeated one is skipped and
+// counted (the first row of each timestamp kept) or, under RepeatedStamps::refuse, an error naming
+// both lines; see read_report.h.
 #pragma once
 
 #include <filesystem>
@@ -27,6 +28,8 @@
 namespace sb {
 
 enum class FieldSeparator { comma, whitespace };
+// What admit() does with a row stamped before the last kept one (under RepeatedStamps::skip).
+enum class Decreasing { refuse, skip };
 
 class TextTableReader {
  public:
@@ -66,7 +69,8 @@ class TextTableReader {
   // or, under `refuse`, fails — `refuse` also fails on t equal to a skipped row's. Otherwise the
   // row is kept (true) unless `nonfinite_field` names a field with a non-finite value: then the
   // row is skipped and counted as such (false).
-  bool admit(TimeNs t, RepeatedStamps repeats, std::optional<std::size_t> nonfinite_field = std::nullopt);
+  bool admit(TimeNs t, RepeatedStamps repeats, std::optional<std::size_t> nonfinite_field = std::nullopt,
+             Decreasing decreasing = Decreasing::refuse);
   // What admit() kept and skipped so far.
   const ReadReport& report() const { return report_; }
 

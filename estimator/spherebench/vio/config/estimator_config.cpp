@@ -306,10 +306,27 @@ void parse_zupt(const YamlNode& node, eskf::ZeroVelocityOptions& c) {
   if (node.has("sigma_mps")) c.sigma_mps = positive(node.child("sigma_mps"), "a velocity (m/s)");
 }
 
+void parse_inputs(const YamlNode& node, InputsConfig& c) {
+  if (!open_section(node, {"min_mid_tone_fraction", "gyro_range_radps", "accel_range_mps2"})) return;
+  if (node.has("min_mid_tone_fraction")) {
+    const YamlNode n = node.child("min_mid_tone_fraction");
+    const double v = n.as_double();
+    if (!(v >= 0.0 && v < 1.0)) n.fail("expected a fraction in [0, 1), got " + shown(n));
+    c.min_mid_tone_fraction = v;
+  }
+  for (const char* key : {"gyro_range_radps", "accel_range_mps2"}) {
+    if (!node.has(key)) continue;
+    const YamlNode n = node.child(key);
+    const double v = n.as_double();
+    if (!(v >= 0.0)) n.fail("expected a sensor range >= 0 (0: unknown), got " + shown(n));
+    (std::string_view(key) == "gyro_range_radps" ? c.gyro_range_radps : c.accel_range_mps2) = v;
+  }
+}
+
 // Applies every key present in `root` over `c`.
 void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (!root.raw().IsDefined() || root.raw().IsNull()) return;  // empty document: all defaults
-  if (!open_section(root, {"panorama", "features", "eskf", "frontend", "health", "init", "zupt"})) return;
+  if (!open_section(root, {"panorama", "features", "eskf", "frontend", "health", "init", "zupt", "inputs"})) return;
   if (root.has("panorama")) parse_panorama(root.child("panorama"), c.panorama);
   if (root.has("features")) parse_features(root.child("features"), c.features);
   if (root.has("eskf")) parse_eskf(root.child("eskf"), c.eskf);
@@ -317,6 +334,7 @@ void parse_into(const YamlNode& root, EstimatorConfig& c) {
   if (root.has("health")) parse_health(root.child("health"), c.health);
   if (root.has("init")) parse_init(root.child("init"), c.init, c.dynamic_init);
   if (root.has("zupt")) parse_zupt(root.child("zupt"), c.zupt);
+  if (root.has("inputs")) parse_inputs(root.child("inputs"), c.inputs);
 }
 
 }  // namespace
@@ -342,7 +360,8 @@ bool operator==(const PanoramaConfig& a, const PanoramaConfig& b) {
 
 bool operator==(const EstimatorConfig& a, const EstimatorConfig& b) {
   return a.panorama == b.panorama && a.features == b.features && a.eskf == b.eskf && a.frontend == b.frontend &&
-         a.health == b.health && a.init == b.init && a.dynamic_init == b.dynamic_init && a.zupt == b.zupt;
+         a.health == b.health && a.init == b.init && a.dynamic_init == b.dynamic_init && a.zupt == b.zupt &&
+         a.inputs == b.inputs;
 }
 
 std::string_view to_string(FrontendKind kind) { return kind == FrontendKind::klt ? "klt" : "hofa"; }
@@ -468,6 +487,10 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  max_disparity_deg: " << fmt(z.max_disparity_deg) << "\n"
      << "  min_features: " << z.min_features << "\n"
      << "  sigma_mps: " << fmt(z.sigma_mps) << "\n";
+  os << "inputs:\n"
+     << "  min_mid_tone_fraction: " << fmt(config.inputs.min_mid_tone_fraction) << "\n"
+     << "  gyro_range_radps: " << fmt(config.inputs.gyro_range_radps) << "\n"
+     << "  accel_range_mps2: " << fmt(config.inputs.accel_range_mps2) << "\n";
   return os.str();
 }
 

@@ -25,6 +25,8 @@
 //              dynamic_min_observations, dynamic_max_residual_deg (eskf/dynamic_init.h)
 //   zupt:      enabled, span_s, max_disparity_deg, min_features, sigma_mps (the zero-velocity
 //              update, eskf/zero_velocity.h)
+//   inputs:    min_mid_tone_fraction, gyro_range_radps, accel_range_mps2 (what the image mode
+//              screens out of the recording and reports, InputsConfig)
 //
 // Defaults are allowed for whole keys only: a missing section or key keeps its in-class default
 // (an empty document or an empty section `panorama:` means "all defaults"), but a present key must
@@ -106,6 +108,18 @@ struct HealthConfig {
   friend bool operator==(const HealthConfig&, const HealthConfig&) = default;
 };
 
+// The screening of the recording (pipeline/input_screening.h): a camera image with fewer than
+// min_mid_tone_fraction of its pixels at mid tones (gray 4–251) is black or saturated and is
+// treated as absent from its frame; IMU readings at or beyond the sensor's range (0: unknown, not
+// checked) are counted as saturated (and used as logged: the true value is unknown).
+struct InputsConfig {
+  double min_mid_tone_fraction = 0.01;  // [0, 1); 0: never screen an image out
+  double gyro_range_radps = 0.0;        // ≥ 0, e.g. 34.9 for ±2000 °/s
+  double accel_range_mps2 = 0.0;        // ≥ 0, e.g. 156.9 for ±16 g
+
+  friend bool operator==(const InputsConfig&, const InputsConfig&) = default;
+};
+
 struct EstimatorConfig {
   PanoramaConfig panorama;
   FeatureConfig features;
@@ -115,6 +129,7 @@ struct EstimatorConfig {
   eskf::StaticInitOptions init;  // gravity_mps2 is not read: the filter's eskf.gravity_mps2 is used
   eskf::DynamicInitOptions dynamic_init;  // the init section's dynamic_* keys (gravity as above)
   eskf::ZeroVelocityOptions zupt;
+  InputsConfig inputs;
 
   // The tracker's options: the frontend section with the features section as its detector.
   frontend::HofaOptions hofa_options() const;

@@ -203,6 +203,13 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     for (int k = 0; k < frontend::kRejectionCount; ++k) {
       y << "    " << frontend::to_string(static_cast<frontend::Rejection>(k)) << ": " << c.rejected[k] << "\n";
     }
+    y << "inputs:   # what the recording held and what was screened out (the inputs section)\n"
+      << "  cameras:\n";
+    for (const CameraInputCounts& c : inputs.camera_inputs) {
+      y << "    - {label: " << c.label << ", rows_listed: " << c.rows_listed << ", missing_files: " << c.missing_files
+        << ", absent_frames: " << c.absent_frames << ", black_frames: " << c.black_frames
+        << ", saturated_frames: " << c.saturated_frames << "}\n";
+    }
     const std::vector<TrackingLossEvent> none;
     const std::vector<TrackingLossEvent>& events = inputs.tracking_loss ? *inputs.tracking_loss : none;
     y << "tracking_loss:   # the health section's test; the front-end is reset at each event\n"
@@ -234,6 +241,9 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     << st.landmarks_rejected_chi2 << "\n  observations_rejected: " << st.observations_rejected
     << "\n  pixels_not_lifted: " << st.pixels_not_lifted << "\n  imu_steps: " << st.propagation.steps
     << "\n  imu_repeated_stamps_skipped: " << inputs.imu_read.repeated_stamps_skipped + st.propagation.duplicates_skipped
+    << "\n  imu_out_of_order_rows_skipped: " << inputs.imu_read.out_of_order_rows_skipped
+    << "\n  imu_saturated_samples_removed: " << inputs.imu_saturated_samples
+    << "   # at inputs.gyro_range_radps / accel_range_mps2 (0: not checked)"
     << "\n  imu_nonfinite_rows_skipped: " << inputs.imu_read.nonfinite_rows_skipped + st.propagation.non_finite_skipped
     << "\n  ground_truth_repeated_stamps_skipped: " << inputs.ground_truth_read.repeated_stamps_skipped
     << "\n  imu_gaps_substepped: " << st.propagation.gaps_substepped
@@ -268,6 +278,36 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
   y << "config:\n";
   std::istringstream cfg(format_estimator_config(config));
   for (std::string line; std::getline(cfg, line);) y << "  " << line << "\n";
+}
+
+std::string format_input_summary(const VioRunInputs& in, const eskf::EskfStats& st) {
+  std::vector<std::string> parts;
+  auto count = [&](long n, const std::string& what) {
+    if (n > 0) parts.push_back(std::to_string(n) + " " + what);
+  };
+  count(in.imu_read.repeated_stamps_skipped + st.propagation.duplicates_skipped, "IMU rows with a repeated stamp");
+  count(in.imu_read.out_of_order_rows_skipped, "IMU rows out of order");
+  count(in.imu_read.nonfinite_rows_skipped + st.propagation.non_finite_skipped, "IMU rows with non-finite readings");
+  if (!st.propagation.gaps.empty()) {
+    parts.push_back(std::to_string(st.propagation.gaps.size()) + " IMU gaps (longest " +
+                    fixed(longest_gap_s(st.propagation) * 1e3, "%.0f") + " ms)");
+  }
+  count(in.imu_saturated_samples, "saturated IMU samples");
+  for (const CameraInputCounts& c : in.camera_inputs) {
+    std::vector<std::string> cam;
+    if (c.missing_files > 0) cam.push_back(std::to_string(c.missing_files) + " missing files");
+    if (c.absent_frames > 0) cam.push_back(std::to_string(c.absent_frames) + " frames absent");
+    if (c.black_frames > 0) cam.push_back(std::to_string(c.black_frames) + " black");
+    if (c.saturated_frames > 0) cam.push_back(std::to_string(c.saturated_frames) + " saturated");
+    if (cam.empty()) continue;
+    std::string p = c.label + ":";
+    for (std::size_t i = 0; i < cam.size(); ++i) p += (i ? ", " : " ") + cam[i];
+    parts.push_back(p);
+  }
+  if (parts.empty()) return "";
+  std::string s = "vio: inputs skipped or screened out:";
+  for (std::size_t i = 0; i < parts.size(); ++i) s += (i ? "; " : " ") + parts[i];
+  return s + " (see the warnings and vio.yaml)\n";
 }
 
 std::string format_vio_summary(const eskf::EskfStats& st, const VioRunFigures& f, bool has_truth) {

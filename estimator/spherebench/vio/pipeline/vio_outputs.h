@@ -65,6 +65,15 @@ struct TrackingLossEvent {
   std::string reason;
 };
 
+// Per camera, what the recording held and what the image mode screened out (input_screening.h).
+struct CameraInputCounts {
+  std::string label;
+  long rows_listed = 0;     // data.csv rows with their own timestamp
+  long missing_files = 0;   // listed without an image file
+  long absent_frames = 0;   // synchronised frames without an image of this camera
+  long black_frames = 0, saturated_frames = 0;  // screened out (then absent from their frame)
+};
+
 // What vio.yaml echoes about the run's inputs.
 struct VioRunInputs {
   std::string sequence;
@@ -83,10 +92,17 @@ struct VioRunInputs {
   std::string init_choice;  // VioRunResult::init_choice
   long observations_in_tracks = 0;
   long observations_dropped_outside_image = 0;
+  std::vector<CameraInputCounts> camera_inputs;  // image mode
+  long imu_saturated_samples = 0;  // readings at the configured sensor range (inputs section)
   ReadReport imu_read;           // rows mav0/imu0/data.csv's reader skipped
   ReadReport ground_truth_read;  // rows the ground truth's reader skipped
   std::string ground_truth;      // image mode: which ground truth was read (empty: not echoed)
 };
+
+// One line "vio: inputs: …" with every non-zero count of what the readers skipped and the
+// screening found (IMU rows, gaps and saturated samples; per camera missing files, absent, black
+// and saturated frames), or "" when the recording was clean.
+std::string format_input_summary(const VioRunInputs& inputs, const eskf::EskfStats& stats);
 
 void write_covariance_diag_csv(const std::filesystem::path& file, const VioRunResult& run);
 void write_nees_csv(const std::filesystem::path& file, const VioRunResult& run);

@@ -12,6 +12,7 @@
 #include "spherebench/core/rig/euroc_io.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/eval/eval_report.h"
+#include "spherebench/vio/pipeline/input_screening.h"
 #include "spherebench/eval/pose_covariance.h"
 #include "spherebench/eval/trajectory.h"
 #include "spherebench/vio/config/make_frontend.h"
@@ -106,6 +107,18 @@ GroundTruthFile read_dataset_ground_truth(const fs::path& mav0, RepeatedStamps r
   return out;
 }
 
+// Removes the saturated IMU samples (input_screening.h), with a warning.
+ImuSaturation screen_saturated_imu(std::vector<ImuSample>* imu, const InputsConfig& config, const fs::path& file,
+                                   std::ostream& warnings) {
+  const ImuSaturation s = remove_saturated_imu(imu, config.gyro_range_radps, config.accel_range_mps2);
+  if (s.samples > 0) {
+    warnings << "spherebench vio: warning: " << file.string() << ": " << s.samples
+             << " IMU sample(s) at the sensor's range (inputs.gyro_range_radps / accel_range_mps2; the first at t_ns "
+             << s.first_t_ns << "): saturated, removed and bridged as IMU gaps\n";
+  }
+  return s;
+}
+
 void warn_gaps(const eskf::EskfStats& stats, std::ostream& warnings) {
   for (const eskf::ImuGap& g : stats.propagation.gaps) {
     warnings << "spherebench vio: warning: no IMU samples for " << g.length_s() << " s (t_ns " << g.t_begin_ns
@@ -138,8 +151,12 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   TruthVioResult result;
   result.config = resolve_config(options);
 
-  const TruthFeatureSequence seq = load_truth_feature_sequence(options.sequence_dir, options.rig_file, options.repeats, options.cameras);
+  TruthFeatureSequence seq = load_truth_feature_sequence(options.sequence_dir, options.rig_file, options.repeats, options.cameras);
   VioRunInputs inputs;
+  inputs.imu_saturated_samples =
+      screen_saturated_imu(&seq.imu, result.config.inputs, resolve_mav0(options.sequence_dir) / "imu0" / "data.csv",
+                           warnings)
+          .samples;
   inputs.sequence = options.sequence_dir.string();
   for (const RigCamera& c : seq.rig.cameras) inputs.cameras += (inputs.cameras.empty() ? "" : ", ") + c.label;
   inputs.pixel_sigma_px = options.pixel_sigma_px.value_or(kDefaultPixelSigmaPx);
@@ -173,7 +190,8 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   write_vio_yaml(options.output_dir / "vio.yaml", inputs, result.config, result.run.stats, result.figures);
   warn_gaps(result.run.stats, warnings);
 
-  summary << format_vio_summary(result.run.stats, result.figures) << "vio: wrote " << options.output_dir.string()
+  summary << format_input_summary(inputs, result.run.stats) << format_vio_summary(result.run.stats, result.figures)
+          << "vio: wrote " << options.output_dir.string()
           << "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, updates.csv, vio.yaml, eval/}\n";
   return result;
 }
@@ -193,7 +211,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
                                  : load_euroc_imu(options.dataset_dir);
   const fs::path imu_file = mav0 / "imu0" / "data.csv";
   if (!fs::is_regular_file(imu_file)) throw InputError(imu_file.string() + ": missing (vio needs the IMU)");
-  const ReadRows<ImuSample> imu = read_imu_csv(imu_file, options.repeats);
+  ReadRows<ImuSample> imu = read_imu_csv(imu_file, options.repeats);
   const GroundTruthFile truth = read_dataset_ground_truth(mav0, options.repeats);
   const bool have_truth = !truth.file.empty();
   const fs::path gt_file = have_truth ? truth.file : mav0 / "state_groundtruth_estimate0" / "data.csv";
@@ -203,8 +221,11 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
              << (mav0 / "mocap0" / "data.csv").string()
              << "): the estimate is written without errors, NEES or eval/\n";
   }
-  EurocFrames frames(options.dataset_dir, rig, options.repeats);
-  for (const ReadReport* r : {&imu.report, &gt.report}) {
+  // A frame goes on when at least half of the cameras have an image (the rest are absent there).
+  const int n_cameras = static_cast<int>(rig.cameras.size());
+  EurocFrames frames(options.dataset_dir, rig, options.repeats, (n_cameras + 1) / 2);
+  const ImuSaturation saturation = screen_saturated_imu(&imu.rows, result.config.inputs, imu_file, warnings);
+  for (const ReadReport* r : {static_cast<const ReadReport*>(&imu.report), &gt.report}) {
     for (const std::string& w : read_warnings(*r)) warnings << "spherebench vio: warning: " << w << "\n";
   }
   for (const std::string& w : frames.warnings()) warnings << "spherebench vio: warning: " << w << "\n";
@@ -231,6 +252,28 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
 
   const std::unique_ptr<frontend::Frontend> tracker = make_frontend(rig, result.config);
   std::vector<cv::Mat> images;
+  // Black and saturated images are absent from their frame; each frame is screened (and counted)
+  // once, whichever tracker loads it first.
+  std::vector<CameraInputCounts> camera_inputs(static_cast<std::size_t>(n_cameras));
+  std::vector<char> screened(frames.size(), 0);
+  const auto load_screened = [&](std::size_t frame) {
+    frames.load(frame, images);
+    for (int k = 0; k < n_cameras; ++k) {
+      cv::Mat& img = images[static_cast<std::size_t>(k)];
+      const ImageContent c = screen_image(img, result.config.inputs.min_mid_tone_fraction);
+      if (c == ImageContent::usable) continue;
+      if (!screened[frame]) {
+        CameraInputCounts& n = camera_inputs[static_cast<std::size_t>(k)];
+        ++(c == ImageContent::black ? n.black_frames : n.saturated_frames);
+        warnings << "spherebench vio: warning: " << frames.image_file(frame, k).string() << ": "
+                 << (c == ImageContent::black ? "black" : "saturated")
+                 << " image (fewer than inputs.min_mid_tone_fraction of its pixels at mid tones); "
+                 << rig.cameras[static_cast<std::size_t>(k)].label << " is absent from this frame\n";
+      }
+      img.release();
+    }
+    screened[frame] = 1;
+  };
   frontend::FrontendOutput out;
   TrackingHealth health(result.config.health);
   bool lost_now = false;  // a loss at this frame: the filter re-initialises from the next one
@@ -243,7 +286,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   };
   const ObservationSource front_end = [&](std::size_t i, TimeNs t, const eskf::ImuState& predicted,
                                           std::vector<PixelObservation>* observations) {
-    frames.load(frame_index[i], images);
+    load_screened(frame_index[i]);
     Transform T_world_body = Transform::Identity();
     T_world_body.linear() = predicted.R_world_body;
     T_world_body.translation() = predicted.p_world;
@@ -276,7 +319,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
     if (!init_tracker) init_tracker = std::make_unique<frontend::KltTracker>(rig, result.config.frontend.klt);
     if (i != init_next_frame) init_tracker->reset();
     init_next_frame = i + 1;
-    frames.load(frame_index[i], images);
+    load_screened(frame_index[i]);
     init_tracker->process(t, images, Transform::Identity(), &init_out);
     for (PixelObservation o : init_out.observations) {
       o.id += kInitTrackIdOffset;
@@ -312,6 +355,15 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   echo.rig_source = loaded.source.string();
   for (const RigCamera& c : rig.cameras) echo.cameras += (echo.cameras.empty() ? "" : ", ") + c.label;
   echo.images_missing = missing;
+  for (int k = 0; k < n_cameras; ++k) {
+    CameraInputCounts& c = camera_inputs[static_cast<std::size_t>(k)];
+    c.label = rig.cameras[static_cast<std::size_t>(k)].label;
+    c.rows_listed = static_cast<long>(frames.stream(k).rows_listed());
+    c.missing_files = static_cast<long>(frames.stream(k).missing_files());
+    c.absent_frames = static_cast<long>(frames.absent(k));
+  }
+  echo.camera_inputs = camera_inputs;
+  echo.imu_saturated_samples = saturation.samples;
   echo.init = options.init;
   echo.init_choice = result.run.init_choice;
   echo.imu_read = imu.report;
@@ -329,6 +381,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
           << std::round(result.figures.source_median_ms * 100) / 100 << " ms/frame median, "
           << result.tracking_loss.size() << " tracking-loss events, " << reinitialized(result.run)
           << " re-initialisations\n"
+          << format_input_summary(echo, result.run.stats)
           << format_vio_summary(result.run.stats, result.figures, result.run.has_truth) << "vio: wrote "
           << options.output_dir.string()
           << (result.run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "
