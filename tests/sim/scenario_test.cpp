@@ -436,5 +436,142 @@ TEST(ScenarioErrors, OutOfRangeValues) {
                          {"trajectory.kind: expected one of: circle figure8 lissajous waypoints, got 'spiral'"}));
 }
 
+TEST(Scenario, CameraEffectsAreReadPerCameraAndEchoLosslessly) {
+  const Scenario s = load_text(std::string(kMinimal) +
+                               "cameras:\n  timeshift_cam_imu_s: [0.001, -0.002]\n  frame_jitter_s: 0.0001\n"
+                               "  exposure_s: [0.004, 0]\n  blur_samples: 7\n  line_delay_s: [3.0e-5, 0]\n"
+                               "  shutter_bands: 32\n  vignetting: 0.25\n"
+                               "  auto_exposure: {target_mean: 90, time_constant_s: 0.2}\n"
+                               "faults:\n  imu:\n    nan_at_s: [1.5, 2.5]\n    gaps: [{at_s: 3, duration_s: 0.05}]\n"
+                               "  cameras:\n    - {camera: 1, dropped_at_s: [2], delay_s: 0.003, dead: [{from_s: 4, to_s: 5}]}\n");
+  ASSERT_EQ(s.effects.cameras.size(), 2u);
+  EXPECT_EQ(s.effects.cameras[0].exposure_s, 0.004);
+  EXPECT_EQ(s.effects.cameras[1].exposure_s, 0.0);
+  EXPECT_EQ(s.effects.cameras[1].blur_samples, 7);  // a scalar applies to every camera
+  EXPECT_EQ(s.effects.cameras[1].frame_jitter_s, 0.0001);
+  EXPECT_TRUE(s.effects.auto_exposure.enabled);
+  EXPECT_EQ(s.effects.auto_exposure.target_mean, 90.0);
+  EXPECT_EQ(s.effects.auto_exposure.max_gain, 4.0);  // the default
+  // The rig as the written camchain will describe it.
+  EXPECT_EQ(s.rig.cameras[1].timeshift_cam_imu_s, -0.002);
+  ASSERT_TRUE(s.rig.cameras[0].line_delay_s.has_value());
+  EXPECT_EQ(*s.rig.cameras[0].line_delay_s, 3.0e-5);
+  EXPECT_FALSE(s.rig.cameras[1].line_delay_s.has_value());
+  EXPECT_EQ(s.faults.imu.nan_at_s, (std::vector<double>{1.5, 2.5}));
+  ASSERT_NE(s.faults.camera(1), nullptr);
+  EXPECT_EQ(s.faults.camera(1)->delay_s, 0.003);
+  EXPECT_EQ(s.faults.camera(0), nullptr);
+  const std::string echo = format_scenario_echo(s, "v1");
+  const Scenario b = parse_scenario(echo, s.source, "/nonexistent", dirs());
+  EXPECT_EQ(format_scenario_echo(b, "v1"), echo);
+  EXPECT_EQ(b.effects.cameras[0].line_delay_s, 3.0e-5);
+  EXPECT_EQ(b.faults.camera(1)->dead.size(), 1u);
+}
+
+TEST(Scenario, WithoutTheSectionsEveryEffectAndFaultIsOff) {
+  const Scenario s = load_text(kMinimal);
+  for (const CameraEffect& c : s.effects.cameras) {
+    EXPECT_FALSE(c.blurred());
+    EXPECT_FALSE(c.rolling());
+    EXPECT_EQ(c.frame_jitter_s, 0.0);
+    EXPECT_EQ(c.vignetting, 0.0);
+  }
+  EXPECT_FALSE(s.effects.auto_exposure.enabled);
+  EXPECT_FALSE(s.faults.any());
+  EXPECT_TRUE(s.output.images);
+}
+
+TEST(ScenarioErrors, BadCameraEffectsNameTheKey) {
+  const std::string m = kMinimal;
+  EXPECT_TRUE(fails_with(m + "cameras:\n  blur_samples: 4\n", {"cameras.blur_samples: expected an odd number"}));
+  EXPECT_TRUE(fails_with(m + "cameras:\n  exposure_s: [0.001, 0.002, 0.003]\n",
+                         {"cameras.exposure_s: expected one value, or a list of one value per rig camera (2)"}));
+  EXPECT_TRUE(fails_with(m + "cameras:\n  exposure_s: [0.001, -1]\n",
+                         {"cameras.exposure_s[1]: expected a value >= 0 seconds"}));
+  EXPECT_TRUE(fails_with(m + "cameras:\n  vignetting: 2\n", {"cameras.vignetting: expected a falloff k in [0, 1]"}));
+  EXPECT_TRUE(fails_with(m + "render:\n  supersample: 4\ncameras:\n  exposure_s: 0.01\n  blur_samples: 21\n",
+                         {"cameras.blur_samples: expected supersample² × blur_samples ≤ 256"}));
+  EXPECT_TRUE(fails_with(m + "cameras:\n  auto_exposure: {min_gain: 2, max_gain: 1}\n",
+                         {"cameras.auto_exposure.max_gain: expected max_gain (1) >= min_gain (2)"}));
+  EXPECT_TRUE(fails_with(m + "cameras:\n  shutter: rolling\n", {"cameras", "shutter"}));
+  EXPECT_TRUE(fails_with(m + "cameras:\n  timeshift_cam_imu_s: 5\n",
+                         {"cameras.timeshift_cam_imu_s: expected a clock offset in seconds within ±1 s"}));
+}
+
+TEST(ScenarioErrors, BadFaultsNameTheKey) {
+  const std::string m = kMinimal;
+  EXPECT_TRUE(fails_with(m + "faults:\n  cameras:\n    - {camera: 2}\n",
+                         {"faults.cameras[0].camera: expected an integer in [0, 1], got '2'"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  imu:\n    nan_at_s: [3, 2]\n",
+                         {"faults.imu.nan_at_s[1]: expected strictly increasing times"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  imu:\n    gaps: [{at_s: 1, duration_s: 0}]\n",
+                         {"faults.imu.gaps[0].duration_s: expected a value > 0 seconds"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  cameras:\n    - {camera: 1}\n    - {camera: 1}\n",
+                         {"faults.cameras[1].camera: camera 1 has a second entry"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  cameras:\n    - {camera: 0, dead: [{from_s: 3, to_s: 2}]}\n",
+                         {"faults.cameras[0].dead[0].to_s: expected to_s >= from_s (3)"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  imu:\n    jitter: 1\n", {"faults.imu", "jitter"}));
+}
+
+ImuSample sample(TimeNs t) {
+  ImuSample s;
+  s.t_ns = t;
+  s.gyro_radps = Vec3(0.1, -0.2, 0.3);
+  s.accel_mps2 = Vec3(0.0, 0.0, 9.81);
+  return s;
+}
+
+TEST(FaultInjection, ImuFaultsOutsideTheStreamOrOverlappingAreErrors) {
+  std::vector<ImuSample> m;
+  for (int i = 0; i < 10; ++i) m.push_back(sample(i * 5'000'000));
+  std::vector<FaultEvent> events;
+  ImuFaults f;
+  f.nan_at_s = {1.0};
+  EXPECT_TRUE(test::throws_input_error_containing([&] { apply_imu_faults(m, f, &events); },
+                                                  {"faults: imu.nan_at_s: t = 1 s is after the last sample"}));
+  ImuFaults g;
+  g.out_of_order_at_s = {0.045};
+  EXPECT_TRUE(test::throws_input_error_containing([&] { apply_imu_faults(m, g, &events); },
+                                                  {"the last sample has no successor"}));
+  ImuFaults h;
+  h.gaps = {{0.01, 0.01}};
+  h.duplicate_at_s = {0.01};
+  EXPECT_TRUE(test::throws_input_error_containing([&] { apply_imu_faults(m, h, &events); }, {"lies in a gap"}));
+}
+
+TEST(FaultInjection, ImuFaultsRewriteTheStreamAsTheLoggerWould) {
+  std::vector<ImuSample> m;
+  for (int i = 0; i < 10; ++i) m.push_back(sample(i * 5'000'000));
+  ImuFaults f;
+  f.duplicate_at_s = {0.006};    // hits 10 ms
+  f.out_of_order_at_s = {0.02};  // 20 ms and 25 ms swapped
+  f.gaps = {{0.035, 0.01}};      // 35 and 40 ms not written
+  f.gyro_range_radps = 0.25;     // 0.3 clipped
+  std::vector<FaultEvent> events;
+  const std::vector<ImuSample> out = apply_imu_faults(m, f, &events);
+  std::vector<TimeNs> t;
+  for (const ImuSample& s : out) t.push_back(s.t_ns / 1'000'000);
+  EXPECT_EQ(t, (std::vector<TimeNs>{0, 5, 10, 10, 15, 25, 20, 30, 45}));
+  for (const ImuSample& s : out) EXPECT_EQ(s.gyro_radps, Vec3(0.1, -0.2, 0.25));
+  ASSERT_EQ(events.size(), 4u);  // duplicate, out_of_order, gap, saturation (by time)
+  EXPECT_EQ(events[0].kind, "saturation");
+  EXPECT_EQ(events[0].t_ns, 0);
+}
+
+TEST(FaultInjection, TwoFaultsOnOneFrameAreAnError) {
+  CameraFaults f;
+  f.camera = 1;
+  f.black_at_s = {0.1};
+  f.dropped_at_s = {0.1};
+  const std::vector<TimeNs> stamps = {0, 50'000'000, 100'000'000, 150'000'000};
+  EXPECT_TRUE(test::throws_input_error_containing([&] { camera_frame_faults(&f, stamps); },
+                                                  {"the frame stamped 0.1 s is already dropped"}));
+  CameraFaults g;
+  g.dead = {{0.05, 0.1}};
+  g.saturated_at_s = {0.12};
+  const std::vector<FrameFault> v = camera_frame_faults(&g, stamps);
+  EXPECT_EQ(v, (std::vector<FrameFault>{FrameFault::none, FrameFault::dead, FrameFault::dead, FrameFault::saturated}));
+}
+
 }  // namespace
 }  // namespace sb::sim

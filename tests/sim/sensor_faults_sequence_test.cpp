@@ -17,6 +17,7 @@
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/motion/trajectory.h"
 #include "spherebench/render/landmarks.h"
+#include "spherebench/sim/sequence_generator.h"
 #include "support/generated_sequence.h"
 #include "support/temp_files.h"
 
@@ -277,6 +278,23 @@ TEST(Faults, FaultsCsvListsEveryInjectedFault) {
   EXPECT_EQ(frame_faults["dead"], 3);
   EXPECT_EQ(frame_faults["black"], 1);
   EXPECT_EQ(frame_faults["saturated"], 1);
+}
+
+TEST(SensorEffects, TheSameScenarioAndSeedGiveByteIdenticalFiles) {
+  // Blur, rolling shutter, jitter, auto-exposure and every fault rendered again: the same bytes.
+  const fs::path again = test::temp_path("sensor_faults_again");
+  fs::remove_all(again);
+  generate_sequence(scenario(), again, "test");
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(sequence())) {
+    if (!e.is_regular_file() || e.path().filename() == "sim.yaml") continue;  // the echo names its source
+    const fs::path rel = fs::relative(e.path(), sequence());
+    ASSERT_TRUE(fs::exists(again / rel)) << rel;
+    EXPECT_EQ(test::read_text(e.path()), test::read_text(again / rel)) << rel;
+    ++files;
+  }
+  EXPECT_GT(files, 60);
+  fs::remove_all(again);
 }
 
 TEST(SensorEffects, AutoExposureDrivesEachCamerasMeanToTheTarget) {
