@@ -66,6 +66,8 @@ output:
 #   shutter_bands: 16          # 1-256: row bands rendered at their own times (8 rows per band: < 0.1 px at 90 deg/s)
 #   vignetting: 0.0            # k in [0, 1]: each pixel times max(0, 1 - k rho^2), rho = distance from the principal
 #                              # point over that of the farthest image corner
+#   gain_schedules: [[], [{t_s: 5, gain: 1}, {t_s: 6, gain: 1.5}], [], []]   # one schedule per camera ([]: none),
+#                              # its exposure gain over time on top of render.brightness_schedule and camera_gains
 #   auto_exposure: {target_mean: 110, time_constant_s: 0.3, min_gain: 0.25, max_gain: 4}   # per-camera gain that
 #                              # follows target / (last frame's mean) with a lag (absent: off; the gains are truth)
 #

@@ -468,6 +468,25 @@ TEST(Scenario, CameraEffectsAreReadPerCameraAndEchoLosslessly) {
   EXPECT_EQ(b.faults.camera(1)->dead.size(), 1u);
 }
 
+TEST(Scenario, PerCameraGainSchedulesInterpolateAndEchoLosslessly) {
+  const Scenario s = load_text(std::string(kMinimal) +
+                               "cameras:\n  gain_schedules: [[], [{t_s: 1, gain: 1}, {t_s: 3, gain: 0.5}]]\n");
+  EXPECT_TRUE(s.effects.cameras[0].gain_schedule.empty());
+  EXPECT_EQ(interpolate_gain(s.effects.cameras[0].gain_schedule, 2.0), 1.0);
+  const std::vector<GainKey>& g = s.effects.cameras[1].gain_schedule;
+  EXPECT_EQ(interpolate_gain(g, 0.0), 1.0);   // held before the first key
+  EXPECT_EQ(interpolate_gain(g, 2.0), 0.75);  // linear between keys
+  EXPECT_EQ(interpolate_gain(g, 9.0), 0.5);   // held after the last
+  const Scenario b = parse_scenario(format_scenario_echo(s, "v1"), s.source, "/nonexistent", dirs());
+  EXPECT_EQ(b.effects.cameras[1].gain_schedule.size(), 2u);
+  EXPECT_EQ(b.effects.cameras[1].gain_schedule[1].gain, 0.5);
+  EXPECT_TRUE(fails_with(std::string(kMinimal) + "cameras:\n  gain_schedules: [[]]\n",
+                         {"cameras.gain_schedules: expected a list of one schedule per rig camera (2)"}));
+  EXPECT_TRUE(fails_with(std::string(kMinimal) +
+                             "cameras:\n  gain_schedules: [[], [{t_s: 2, gain: 1}, {t_s: 1, gain: 1}]]\n",
+                         {"cameras.gain_schedules[1][1].t_s: expected strictly increasing t_s"}));
+}
+
 TEST(Scenario, WithoutTheSectionsEveryEffectAndFaultIsOff) {
   const Scenario s = load_text(kMinimal);
   for (const CameraEffect& c : s.effects.cameras) {

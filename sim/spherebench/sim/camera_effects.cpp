@@ -32,6 +32,45 @@ std::string list_of(const std::vector<CameraEffect>& cams, Get get) {
 
 }  // namespace
 
+double interpolate_gain(const std::vector<GainKey>& k, double t_s) {
+  if (k.empty()) return 1.0;
+  if (t_s <= k.front().t_s) return k.front().gain;
+  if (t_s >= k.back().t_s) return k.back().gain;
+  std::size_t i = 1;
+  while (k[i].t_s < t_s) ++i;
+  const double a = (t_s - k[i - 1].t_s) / (k[i].t_s - k[i - 1].t_s);
+  return k[i - 1].gain + a * (k[i].gain - k[i - 1].gain);
+}
+
+std::vector<GainKey> parse_gain_schedule(const YamlNode& list) {
+  if (!list.raw().IsSequence()) list.fail("expected a list of {t_s, gain}, got " + list.shown());
+  std::vector<GainKey> out;
+  for (std::size_t i = 0; i < list.raw().size(); ++i) {
+    const YamlNode k = fields::list_item(list, i);
+    k.expect_map();
+    k.open_section({"t_s", "gain"});
+    GainKey key;
+    const YamlNode tn = k.child("t_s");
+    key.t_s = non_negative(tn, "seconds");
+    if (i > 0 && !(key.t_s > out.back().t_s)) {
+      tn.fail("expected strictly increasing t_s (greater than " + fmt(out.back().t_s) + " of the previous key), got " +
+              tn.shown());
+    }
+    key.gain = positive(k.child("gain"), "(a gain)");
+    out.push_back(key);
+  }
+  return out;
+}
+
+std::string format_gain_schedule(const std::vector<GainKey>& keys) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    s += (i ? ", " : "");
+    s += "{t_s: " + fmt(keys[i].t_s) + ", gain: " + fmt(keys[i].gain) + "}";
+  }
+  return s + "]";
+}
+
 CameraEffects default_camera_effects(const std::vector<RigTiming>& rig_cameras) {
   CameraEffects e;
   for (const RigTiming& r : rig_cameras) {
@@ -45,7 +84,7 @@ CameraEffects default_camera_effects(const std::vector<RigTiming>& rig_cameras) 
 
 void parse_camera_effects(const YamlNode& node, int supersample, CameraEffects* effects) {
   if (!node.open_section({"timeshift_cam_imu_s", "frame_jitter_s", "exposure_s", "blur_samples", "line_delay_s",
-                          "shutter_bands", "vignetting", "auto_exposure"})) {
+                          "shutter_bands", "vignetting", "gain_schedules", "auto_exposure"})) {
     return;
   }
   std::vector<CameraEffect>& cams = effects->cameras;
@@ -81,6 +120,15 @@ void parse_camera_effects(const YamlNode& node, int supersample, CameraEffects* 
     if (!(k >= 0.0 && k <= 1.0)) v.fail("expected a falloff k in [0, 1] (V = 1 - k rho^2), got " + v.shown());
     return k;
   }, [](CameraEffect& c, double v) { c.vignetting = v; });
+  if (node.has("gain_schedules")) {
+    const YamlNode list = node.child("gain_schedules");
+    if (!list.raw().IsSequence() || list.raw().size() != n) {
+      list.fail("expected a list of one schedule per rig camera (" + std::to_string(n) +
+                "), each a list of {t_s, gain} ([] for none), got " +
+                (list.raw().IsSequence() ? "a list of " + std::to_string(list.raw().size()) : list.shown()));
+    }
+    for (std::size_t k = 0; k < n; ++k) cams[k].gain_schedule = parse_gain_schedule(fields::list_item(list, k));
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const CameraEffect& c = cams[k];
     if (c.blurred() && supersample * supersample * c.blur_samples > 256) {
@@ -125,7 +173,10 @@ std::string format_camera_effects(const CameraEffects& e) {
      << "  blur_samples: " << list_of<int>(c, [](const CameraEffect& x) { return x.blur_samples; }) << "\n"
      << "  line_delay_s: " << list_of<double>(c, [](const CameraEffect& x) { return x.line_delay_s; }) << "\n"
      << "  shutter_bands: " << list_of<int>(c, [](const CameraEffect& x) { return x.shutter_bands; }) << "\n"
-     << "  vignetting: " << list_of<double>(c, [](const CameraEffect& x) { return x.vignetting; }) << "\n";
+     << "  vignetting: " << list_of<double>(c, [](const CameraEffect& x) { return x.vignetting; }) << "\n"
+     << "  gain_schedules: [";
+  for (std::size_t k = 0; k < c.size(); ++k) os << (k ? ", " : "") << format_gain_schedule(c[k].gain_schedule);
+  os << "]\n";
   if (e.auto_exposure.enabled) {
     const AutoExposure& a = e.auto_exposure;
     os << "  auto_exposure: {target_mean: " << fmt(a.target_mean) << ", time_constant_s: " << fmt(a.time_constant_s)

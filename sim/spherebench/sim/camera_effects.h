@@ -31,6 +31,18 @@
 
 namespace sb::sim {
 
+// A gain schedule's key: at t_s seconds from the start of the sequence, the gain.
+struct GainKey {
+  double t_s = 0.0;
+  double gain = 1.0;
+};
+// The schedule's gain at t_s: linear between keys, held before the first and after the last; 1 for
+// an empty schedule.
+double interpolate_gain(const std::vector<GainKey>& keys, double t_s);
+// Reads a list of {t_s ≥ 0 strictly increasing, gain > 0}.
+std::vector<GainKey> parse_gain_schedule(const YamlNode& list);
+std::string format_gain_schedule(const std::vector<GainKey>& keys);
+
 struct CameraEffect {
   double timeshift_cam_imu_s = 0.0;  // the value written to the camchain
   double frame_jitter_s = 0.0;       // σ of the Gaussian capture-time jitter (truncated at 3σ)
@@ -39,6 +51,7 @@ struct CameraEffect {
   double line_delay_s = 0.0;         // 0: global shutter
   int shutter_bands = 16;            // used when line_delay_s > 0
   double vignetting = 0.0;           // k in V(ρ) = max(0, 1 − k·ρ²), 0 ≤ k ≤ 1
+  std::vector<GainKey> gain_schedule;  // this camera's exposure gain over time (empty: 1)
 
   bool blurred() const { return exposure_s > 0.0; }
   bool rolling() const { return line_delay_s > 0.0; }
@@ -68,6 +81,7 @@ CameraEffects default_camera_effects(const std::vector<RigTiming>& rig_cameras);
 // The `cameras:` section: every key is one value (all cameras) or a list of one per camera:
 //   timeshift_cam_imu_s (within ±1 s), frame_jitter_s (≥ 0), exposure_s (≥ 0), blur_samples (odd
 //   3–63), line_delay_s (≥ 0), shutter_bands (1–256), vignetting (0–1),
+//   gain_schedules: [[{t_s, gain}, …], …] (exactly one schedule per camera, [] for none),
 //   auto_exposure: {target_mean (1–254), time_constant_s (> 0), min_gain (> 0), max_gain (≥ min)}
 // `supersample` bounds the samples per pixel: supersample² · blur_samples ≤ 256 (the 16-bit
 // accumulator of the renderer).

@@ -228,25 +228,7 @@ void parse_render(const YamlNode& node, std::size_t n_cameras, RenderSettings& r
   if (!open_section(node, {"supersample", "brightness", "brightness_schedule", "camera_gains"})) return;
   if (node.has("supersample")) r.supersample = int_in(node.child("supersample"), 1, 4);
   if (node.has("brightness")) r.brightness = positive(node.child("brightness"), "(a gain)");
-  if (node.has("brightness_schedule")) {
-    const YamlNode list = node.child("brightness_schedule");
-    if (!list.raw().IsSequence()) list.fail("expected a list of {t_s, gain}, got " + shown(list));
-    r.brightness_schedule.clear();
-    for (std::size_t i = 0; i < list.raw().size(); ++i) {
-      const YamlNode k = list_item(list, i);
-      k.expect_map();
-      open_section(k, {"t_s", "gain"});
-      BrightnessKey key;
-      const YamlNode tn = k.child("t_s");
-      key.t_s = non_negative(tn, "seconds");
-      if (i > 0 && !(key.t_s > r.brightness_schedule.back().t_s)) {
-        tn.fail("expected strictly increasing t_s (greater than " + fmt(r.brightness_schedule.back().t_s) +
-                " of the previous key), got " + shown(tn));
-      }
-      key.gain = positive(k.child("gain"), "(a gain)");
-      r.brightness_schedule.push_back(key);
-    }
-  }
+  if (node.has("brightness_schedule")) r.brightness_schedule = parse_gain_schedule(node.child("brightness_schedule"));
   if (node.has("camera_gains")) {
     const YamlNode list = node.child("camera_gains");
     if (!list.raw().IsSequence()) list.fail("expected a list of one gain > 0 per camera, got " + shown(list));
@@ -322,14 +304,7 @@ double camera_gain(const RenderSettings& render, std::size_t cam) {
 }
 
 double brightness_at(const RenderSettings& render, double t_s) {
-  const std::vector<BrightnessKey>& k = render.brightness_schedule;
-  if (k.empty()) return render.brightness;
-  if (t_s <= k.front().t_s) return render.brightness * k.front().gain;
-  if (t_s >= k.back().t_s) return render.brightness * k.back().gain;
-  std::size_t i = 1;
-  while (k[i].t_s < t_s) ++i;
-  const double a = (t_s - k[i - 1].t_s) / (k[i].t_s - k[i - 1].t_s);
-  return render.brightness * (k[i - 1].gain + a * (k[i].gain - k[i - 1].gain));
+  return render.brightness * interpolate_gain(render.brightness_schedule, t_s);
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& source,

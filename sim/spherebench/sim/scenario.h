@@ -69,10 +69,7 @@ struct ScenarioDirs {
   std::filesystem::path models_dir;  // models/<scene>.xml
 };
 
-struct BrightnessKey {
-  double t_s = 0.0;
-  double gain = 1.0;
-};
+using BrightnessKey = GainKey;  // camera_effects.h
 
 struct RenderSettings {
   int supersample = 2;    // k × k samples per output pixel

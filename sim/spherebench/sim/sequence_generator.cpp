@@ -378,7 +378,9 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
                                                           0.5 * (camera.height_px() - 1) * fr.timing.line_delay_ns));
         job.T_world_cam = trajectory.at(t_mid).T_world_body * sc.rig.cameras[kk].T_body_cam();
         job.schedule_gain = brightness_at(sc.render, static_cast<double>(fr.time.t_scene_ns) * 1e-9) *
-                            camera_gain(sc.render, kk);
+                            camera_gain(sc.render, kk) *
+                          interpolate_gain(sc.effects.cameras[kk].gain_schedule,
+                                           static_cast<double>(fr.time.t_scene_ns) * 1e-9);
         pipeline.submit(slot);
         continue;
       }
@@ -388,7 +390,9 @@ GenerationStats generate_sequence(const Scenario& sc, const std::filesystem::pat
                            static_cast<TimeNs>(std::llround(0.5 * (camera.height_px() - 1) * fr.timing.line_delay_ns));
       const Transform T_body_cam = sc.rig.cameras[kk].T_body_cam();
       job.schedule_gain = brightness_at(sc.render, static_cast<double>(fr.time.t_scene_ns) * 1e-9) *
-                          camera_gain(sc.render, kk);
+                          camera_gain(sc.render, kk) *
+                          interpolate_gain(sc.effects.cameras[kk].gain_schedule,
+                                           static_cast<double>(fr.time.t_scene_ns) * 1e-9);
       if (job.exposed) {
         // The rig moves as MuJoCo's mocap body; its cameras are posed from the body's pose.
         auto pose_at = [&](TimeNs t) {
