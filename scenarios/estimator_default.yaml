@@ -40,6 +40,9 @@ eskf:                  # the filter (spherebench/vio/eskf/eskf.h)
   imu_gap_gyro_noise: 0.3          # rad/s/sqrt(Hz), >= 0: extra gyro noise density over a gap (unseen rotation)
   imu_gap_accel_noise: 0.3         # m/s^2/sqrt(Hz), >= 0: extra accelerometer noise density over a gap
   gravity_mps2: 9.81               # m/s^2, > 0: gravity is (0, 0, -gravity_mps2) in the world
+  estimate_time_offset: false      # true | false: estimate one camera-IMU time offset of the rig's images online (in the state; OpenVINS' calib_cam_timeoffset)
+  time_offset_sigma_s: 0.005       # s, > 0: its prior standard deviation around the calibration's timeshift
+  rolling_shutter: true            # true | false: time each observation at its row for cameras whose camchain gives a line_delay (row 0 at the stamp)
 
 frontend:              # the image front-end; HOFA's keys unprefixed (detector: features), KLT's prefixed klt_
   kind: hofa                       # hofa | klt: HOFA on the panorama (frontend/hofa_tracker.h) or KLT per camera (frontend/klt_tracker.h)

@@ -144,5 +144,61 @@ TEST(FaultMatrix, AnUndeclaredCameraDelayDegradesTheEstimate) {
   EXPECT_LT(a, 3.0);
 }
 
+// The online time offset (eskf.estimate_time_offset): every camera 5 ms late and the camchain not
+// saying so. The truth is +5 ms (t_imu = t_stamp + 5 ms); the estimate must come within 1 ms of it,
+// and the truth must lie within 3σ of the estimate.
+constexpr const char* kRigDelay = R"(faults:
+  cameras:
+    - {camera: 0, delay_s: 0.005}
+    - {camera: 1, delay_s: 0.005}
+    - {camera: 2, delay_s: 0.005}
+    - {camera: 3, delay_s: 0.005}
+)";
+
+TEST(TimeOffset, AnUndeclaredRigDelayIsEstimatedOnlineWithinAMillisecond) {
+  const FaultRun off = run("rig_delay", kRigDelay);
+  const FaultRun on = run("rig_delay", kRigDelay, {"eskf.estimate_time_offset=true"});
+  const double td = on.result.figures.time_offset_s, sigma = on.result.figures.time_offset_sigma_s;
+  std::printf("[ figures  ] 5 ms undeclared delay: estimated %.3f ms (sigma %.3f ms); ATE %.4f m estimated, %.4f m "
+              "not, clean %.4f m\n",
+              td * 1e3, sigma * 1e3, on.ate_m, off.ate_m, clean().ate_m);
+  EXPECT_NEAR(td, 0.005, 0.001);  // measured 4.90 ms
+  EXPECT_LT(std::abs(td - 0.005), 3.0 * sigma);
+  EXPECT_GT(sigma, 0.0);
+  // With the offset estimated the run is as good as the clean one (measured 0.0098 m against
+  // 0.0120 m without, clean 0.0098 m; within 10 %).
+  EXPECT_LT(on.ate_m, 1.1 * clean().ate_m);
+  EXPECT_LT(on.ate_m, off.ate_m);
+  EXPECT_EQ(off.result.figures.time_offset_sigma_s, 0.0);  // not estimated unless asked
+}
+
+TEST(TimeOffset, OnACleanRecordingTheEstimatedOffsetStaysAtZero) {
+  const FaultRun on = run("clean", "", {"eskf.estimate_time_offset=true"});
+  std::printf("[ figures  ] clean: estimated offset %.3f ms (sigma %.3f ms)\n", on.result.figures.time_offset_s * 1e3,
+              on.result.figures.time_offset_sigma_s * 1e3);
+  EXPECT_LT(std::abs(on.result.figures.time_offset_s), 0.001);
+  EXPECT_LT(on.ate_m, 1.1 * clean().ate_m);
+}
+
+// Rolling shutter (eskf.rolling_shutter): every camera reads its 480 rows out over 14.4 ms (30 µs
+// per row, a typical CMOS readout), the truth tracks at their row times and the line delay in the
+// camchain. Timed at their rows the observations give the global-shutter run's accuracy; taken at
+// the frame time (the option off) they are up to 14 ms late, a few pixels at the rig's turn rate.
+constexpr const char* kRollingShutter = "cameras:\n  line_delay_s: 3.0e-5\n";
+
+TEST(RollingShutter, ObservationsTimedAtTheirRowsAreAsAccurateAsAGlobalShutter) {
+  const FaultRun on = run("rolling_shutter", kRollingShutter);
+  const FaultRun off = run("rolling_shutter", kRollingShutter, {"eskf.rolling_shutter=false"});
+  std::printf("[ figures  ] rolling shutter 30 us/row: ATE %.4f m rows timed, %.4f m at the frame time, global "
+              "shutter %.4f m\n",
+              on.ate_m, off.ate_m, clean().ate_m);
+  EXPECT_TRUE(on.result.config.eskf.rolling_shutter);  // the default
+  // Measured 0.0101 m timed at the rows against 0.0098 m global shutter (1.03): within 10 %.
+  EXPECT_LT(on.ate_m, 1.1 * clean().ate_m);
+  // At the frame time the rows are 7 ms late on average, as the 5 ms rig delay above (1.22× the
+  // clean run): measured 0.0124 m, 1.23× the rows-timed run; above 1.15× it.
+  EXPECT_GT(off.ate_m, 1.15 * on.ate_m);
+}
+
 }  // namespace
 }  // namespace sb::vio

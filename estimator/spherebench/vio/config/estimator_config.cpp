@@ -68,12 +68,26 @@ double positive(const YamlNode& n, const std::string& what) {
   return v;
 }
 
+bool boolean(const YamlNode& n) {
+  const std::string v = n.as_string();
+  if (v == "true") return true;
+  if (v == "false") return false;
+  n.fail("expected true or false, got " + shown(n));
+  return false;
+}
+
 void parse_eskf(const YamlNode& node, EskfConfig& c) {
   if (!open_section(node, {"window", "policy", "residual", "pixel_sigma_px", "chi2_probability",
                            "post_update_outlier_sigma", "min_parallax_deg", "min_depth_m", "max_depth_m",
                            "triangulation_outlier_sigma", "max_landmarks_per_update", "max_imu_step_s",
-                           "max_imu_gap_s", "imu_gap_gyro_noise", "imu_gap_accel_noise", "gravity_mps2"})) {
+                           "max_imu_gap_s", "imu_gap_gyro_noise", "imu_gap_accel_noise", "gravity_mps2",
+                           "estimate_time_offset", "time_offset_sigma_s", "rolling_shutter"})) {
     return;
+  }
+  if (node.has("estimate_time_offset")) c.estimate_time_offset = boolean(node.child("estimate_time_offset"));
+  if (node.has("rolling_shutter")) c.rolling_shutter = boolean(node.child("rolling_shutter"));
+  if (node.has("time_offset_sigma_s")) {
+    c.time_offset_sigma_s = positive(node.child("time_offset_sigma_s"), "a standard deviation (s)");
   }
   if (node.has("window")) c.window = int_in(node.child("window"), 2, 32);
   if (node.has("policy")) {
@@ -145,13 +159,6 @@ void parse_eskf(const YamlNode& node, EskfConfig& c) {
   }
 }
 
-bool boolean(const YamlNode& n) {
-  const std::string v = n.as_string();
-  if (v == "true") return true;
-  if (v == "false") return false;
-  n.fail("expected true or false, got " + shown(n));
-  return false;
-}
 
 // The klt_ keys of the frontend section (its keys were checked by parse_frontend).
 void parse_klt(const YamlNode& node, frontend::KltOptions& k) {
@@ -425,7 +432,10 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  max_imu_gap_s: " << fmt(e.propagation.max_gap_s) << "\n"
      << "  imu_gap_gyro_noise: " << fmt(e.propagation.gap_gyro_noise_radps_per_rthz) << "\n"
      << "  imu_gap_accel_noise: " << fmt(e.propagation.gap_accel_noise_mps2_per_rthz) << "\n"
-     << "  gravity_mps2: " << fmt(-e.propagation.gravity_world.z()) << "\n";
+     << "  gravity_mps2: " << fmt(-e.propagation.gravity_world.z()) << "\n"
+     << "  estimate_time_offset: " << (e.estimate_time_offset ? "true" : "false") << "\n"
+     << "  time_offset_sigma_s: " << fmt(e.time_offset_sigma_s) << "\n"
+     << "  rolling_shutter: " << (e.rolling_shutter ? "true" : "false") << "\n";
   const frontend::HofaOptions& h = config.frontend.hofa;
   os << "frontend:\n"
      << "  kind: " << to_string(config.frontend.kind) << "\n"

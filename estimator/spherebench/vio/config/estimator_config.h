@@ -6,7 +6,8 @@
 //   eskf:      window, policy, residual, pixel_sigma_px, chi2_probability, post_update_outlier_sigma,
 //              min_parallax_deg, min_depth_m, max_depth_m, triangulation_outlier_sigma,
 //              max_landmarks_per_update, max_imu_step_s, max_imu_gap_s, imu_gap_gyro_noise,
-//              imu_gap_accel_noise, gravity_mps2
+//              imu_gap_accel_noise, gravity_mps2, estimate_time_offset, time_offset_sigma_s,
+//              rolling_shutter
 //   frontend:  kind (hofa | klt: which front-end runs, make_frontend.h);
 //              HOFA's: pyramid_levels, cell_px, max_features, max_failures, max_elevation_deg,
 //              keyframe_min_tracked, keyframe_min_angle_deg, min_depth_m,

@@ -30,6 +30,8 @@ bool operator==(const EskfOptions& a, const EskfOptions& b) {
          a.max_landmarks_per_update == b.max_landmarks_per_update &&
          a.eigen_rel_eps == b.eigen_rel_eps && a.propagation.max_step_s == b.propagation.max_step_s &&
          a.propagation.max_gap_s == b.propagation.max_gap_s &&
+         a.estimate_time_offset == b.estimate_time_offset && a.time_offset_sigma_s == b.time_offset_sigma_s &&
+         a.rolling_shutter == b.rolling_shutter &&
          a.propagation.gap_gyro_noise_radps_per_rthz == b.propagation.gap_gyro_noise_radps_per_rthz &&
          a.propagation.gap_accel_noise_mps2_per_rthz == b.propagation.gap_accel_noise_mps2_per_rthz &&
          a.propagation.gravity_world == b.propagation.gravity_world;
@@ -48,8 +50,11 @@ Eskf::Eskf(const Rig& rig, const ImuNoise& imu_noise, const EskfOptions& options
 
 void Eskf::initialize(const ImuState& x, const Mat15& P0) {
   x_ = x;
-  P_ = P0;
-  P_ = 0.5 * (P_ + P_.transpose());
+  const int n = clone_base();
+  P_ = MatX::Zero(n, n);
+  P_.topLeftCorner<15, 15>() = 0.5 * (P0 + P0.transpose());
+  // A re-initialisation keeps the offset learnt so far, with its prior σ again.
+  if (options_.estimate_time_offset) P_(kImuDim, kImuDim) = options_.time_offset_sigma_s * options_.time_offset_sigma_s;
   clones_.clear();
   tracks_.clear();
   map_.clear();
@@ -81,20 +86,46 @@ void Eskf::augment(TimeNs t_ns) {
   const int n = static_cast<int>(P_.rows());
   MatX P(n + kCloneDim, n + kCloneDim);
   P.topLeftCorner(n, n) = P_;
-  P.topRightCorner(n, kCloneDim) = P_.leftCols(kCloneDim);  // [δθ, δp] of the IMU are columns 0–5
-  P.bottomLeftCorner(kCloneDim, n) = P_.topRows(kCloneDim);
-  P.bottomRightCorner(kCloneDim, kCloneDim) = P_.topLeftCorner(kCloneDim, kCloneDim);
+  Vec3 gyro, accel;
+  imu_.reading_at(t_ns, &gyro, &accel);
+  const Vec3 omega_body = gyro - x_.gyro_bias;
+  if (!options_.estimate_time_offset) {
+    P.topRightCorner(n, kCloneDim) = P_.leftCols(kCloneDim);  // [δθ, δp] of the IMU are columns 0–5
+    P.bottomLeftCorner(kCloneDim, n) = P_.topRows(kCloneDim);
+    P.bottomRightCorner(kCloneDim, kCloneDim) = P_.topLeftCorner(kCloneDim, kCloneDim);
+    P_ = std::move(P);
+    clones_.push_back({frame_counter_, t_ns, x_.R_world_body, x_.p_world, omega_body, x_.v_world});
+    return;
+  }
+  // The clone is the pose at t + td (imu_state.h pose_at_offset), its rows of P through J.
+  const PoseAtOffset c = pose_at_offset(x_, omega_body, time_offset_s_);
+  // J covers [δx, δtd], the first 16 rows of the state: J P over the whole state, J P Jᵀ its corner.
+  const MatX JP = c.J * P_.topRows(kImuDim + 1);
+  P.bottomLeftCorner(kCloneDim, n) = JP;
+  P.topRightCorner(n, kCloneDim) = JP.transpose();
+  P.bottomRightCorner(kCloneDim, kCloneDim) = JP.leftCols(kImuDim + 1) * c.J.transpose();
   P_ = std::move(P);
-  clones_.push_back({frame_counter_, t_ns, x_.R_world_body, x_.p_world});
+  clones_.push_back({frame_counter_, t_ns, c.R_world_body, c.p_world, omega_body, x_.v_world});
+}
+
+ShiftedPose Eskf::observation_pose(const TrackObservation& o) const {
+  const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
+  if (o.row_dt_s == 0.0) return {c.R_world_body, c.p_world, Mat3::Identity()};
+  return shift_pose(c.R_world_body, c.p_world, c.omega_body, c.v_world, o.row_dt_s);
+}
+
+double Eskf::time_offset_sigma_s() const {
+  return options_.estimate_time_offset && P_.rows() > kImuDim ? std::sqrt(P_(kImuDim, kImuDim)) : 0.0;
 }
 
 void Eskf::marginalize_oldest() {
   const int n = static_cast<int>(P_.rows());
-  const int keep = n - kImuDim - kCloneDim;
+  const int base = clone_base();
+  const int keep = n - base - kCloneDim;
   MatX P(n - kCloneDim, n - kCloneDim);
-  P.topLeftCorner(kImuDim, kImuDim) = P_.topLeftCorner(kImuDim, kImuDim);
-  P.topRightCorner(kImuDim, keep) = P_.topRightCorner(kImuDim, keep);
-  P.bottomLeftCorner(keep, kImuDim) = P_.bottomLeftCorner(keep, kImuDim);
+  P.topLeftCorner(base, base) = P_.topLeftCorner(base, base);
+  P.topRightCorner(base, keep) = P_.topRightCorner(base, keep);
+  P.bottomLeftCorner(keep, base) = P_.bottomLeftCorner(keep, base);
   P.bottomRightCorner(keep, keep) = P_.bottomRightCorner(keep, keep);
   P_ = std::move(P);
   const long frame = clones_.front().frame;
@@ -116,8 +147,9 @@ int Eskf::slot_of(long frame) const {
 
 void Eskf::inject(const VecX& dx) {
   x_ = boxplus(x_, dx.head<15>());
+  if (options_.estimate_time_offset) time_offset_s_ += dx[kImuDim];
   for (std::size_t i = 0; i < clones_.size(); ++i) {
-    const auto d = dx.segment<6>(kImuDim + kCloneDim * static_cast<int>(i));
+    const auto d = dx.segment<6>(clone_base() + kCloneDim * static_cast<int>(i));
     clones_[i].R_world_body = clones_[i].R_world_body * so3_exp(d.head<3>());
     clones_[i].p_world += d.tail<3>();
   }
@@ -204,8 +236,11 @@ void Eskf::add_observations(long frame, TimeNs t_ns, const std::vector<PixelObse
       ++stats_.pixels_not_lifted;
       continue;
     }
+    // Row 0 at the frame time; a row's time is its (continuous) pixel row times the line delay.
+    const std::optional<double>& line_delay_s = rig_.cameras[static_cast<std::size_t>(o.cam)].line_delay_s;
+    const double row_dt_s = options_.rolling_shutter && line_delay_s ? o.uv_px.y() * *line_delay_s : 0.0;
     Track& t = tracks_[o.id];
-    t.observations.push_back({frame, t_ns, b});
+    t.observations.push_back({frame, t_ns, b, row_dt_s});
     t.last_frame = frame;
   }
 }
@@ -251,7 +286,7 @@ Eskf::FrameSystem Eskf::linearize_and_gate(const std::vector<int>& selected, Fra
     Track& track = tracks_[id];
     rays.clear();
     for (const TrackObservation& o : track.observations) {
-      const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
+      const ShiftedPose c = observation_pose(o);
       const Transform& T_bc = T_body_cam_[static_cast<std::size_t>(o.bearing.cam)];
       TriangulationObservation& ray = rays.emplace_back();
       ray.T_ref_cam.linear() = c.R_world_body * T_bc.linear();
@@ -287,12 +322,14 @@ Eskf::FrameSystem Eskf::linearize_and_gate(const std::vector<int>& selected, Fra
         continue;
       }
       const int slot = slot_of(o.frame);
-      const Clone& c = clones_[static_cast<std::size_t>(slot)];
+      const ShiftedPose c = observation_pose(o);
       WhitenedResidual w;
       if (!whitened_residual(o.bearing, options_.residual, c.R_world_body, c.p_world,
                              T_body_cam_[static_cast<std::size_t>(o.bearing.cam)], p_world, &w)) {
         continue;
       }
+      // Back to the clone's attitude error (the row's is exp(−[ω dt]×) δθ; δp is the same).
+      if (o.row_dt_s != 0.0) w.H_pose.leftCols<3>() = (w.H_pose.leftCols<3>() * c.dtheta_dtheta).eval();
       sys.clone.push_back(slot);
       sys.rows.push_back(w);
       used.push_back(i);
@@ -351,7 +388,7 @@ void Eskf::update(const FrameSystem& system, FrameResult* result) {
   result->update_rank = m.rank;
   if (m.rank == 0) return;
   const int nx = static_cast<int>(system.A.rows());
-  const VecX dx = joseph_update(m, kImuDim, &P_);
+  const VecX dx = joseph_update(m, clone_base(), &P_);
   inject(dx);
   ++stats_.updates;
   const VecX dx_c = dx.tail(nx);
@@ -376,7 +413,7 @@ void Eskf::reject_post_update_outliers(std::size_t landmark, const std::vector<s
   std::vector<bool> drop(track.observations.size(), false);
   for (const std::size_t i : used) {
     const TrackObservation& o = track.observations[i];
-    const Clone& c = clones_[static_cast<std::size_t>(slot_of(o.frame))];
+    const ShiftedPose c = observation_pose(o);
     Vec3 p_body, p_cam;
     predict_point_cam(c.R_world_body, c.p_world, T_body_cam_[static_cast<std::size_t>(o.bearing.cam)], p_world,
                       &p_body, &p_cam);

@@ -52,6 +52,18 @@ struct EskfOptions {
   int max_landmarks_per_update = 0;       // 0: all; else the first ones by id
   double eigen_rel_eps = 1e-10;           // A' eigenvalues kept above this × λ_max
   PropagatorOptions propagation;
+  // Online camera–IMU time offset (OpenVINS' calib_cam_timeoffset): one offset td of the rig's
+  // images against the frame times the filter is given, in the state after the IMU error
+  // (index 15, clones after it). A frame's clone is the pose at t + td: R exp(ω̂ td), p + v td, with
+  // ω̂ = gyro(t) − b_g, and its augmentation Jacobian carries ∂clone/∂td = [ω̂; v]. Prior σ below.
+  bool estimate_time_offset = false;
+  double time_offset_sigma_s = 0.005;
+  // Rolling-shutter-aware timing: an observation at row v of a camera whose calibration gives a
+  // line delay d (RigCamera::line_delay_s, Kalibr's line_delay; row 0 at the frame time) is
+  // predicted from its clone moved to v·d later (imu_state.h shift_pose, at the clone's bias-
+  // corrected rate and velocity, held fixed: their errors over ≤ a readout time are second order).
+  // Cameras without a line delay are global shutter either way.
+  bool rolling_shutter = true;
 };
 
 bool operator==(const EskfOptions& a, const EskfOptions& b);
@@ -117,6 +129,9 @@ class Eskf {
   bool update_zero_velocity(double sigma_mps, double* chi2 = nullptr);
 
   const ImuState& state() const { return x_; }
+  // The estimated time offset (0 unless estimate_time_offset) and its standard deviation.
+  double time_offset_s() const { return time_offset_s_; }
+  double time_offset_sigma_s() const;
   const MatX& covariance() const { return P_; }
   Mat15 imu_covariance() const { return P_.topLeftCorner<15, 15>(); }
   int num_clones() const { return static_cast<int>(clones_.size()); }
@@ -130,12 +145,17 @@ class Eskf {
     TimeNs t_ns = 0;
     Mat3 R_world_body = Mat3::Identity();
     Vec3 p_world = Vec3::Zero();
+    Vec3 omega_body = Vec3::Zero();  // bias-corrected rate and velocity at the clone's time, for
+    Vec3 v_world = Vec3::Zero();     // rolling-shutter rows (not corrected by updates)
   };
   struct TrackObservation {
     long frame = 0;
     TimeNs t_ns = 0;
     BearingObservation bearing;
+    double row_dt_s = 0.0;  // its row's time after the clone's (rolling shutter; 0 global)
   };
+  // The pose an observation was taken from: its clone, moved to its row's time.
+  ShiftedPose observation_pose(const TrackObservation& o) const;
   struct Track {
     std::vector<TrackObservation> observations;
     long last_frame = -1;
@@ -165,6 +185,8 @@ class Eskf {
   void add_to_stats(const FrameResult& result);
 
   int slot_of(long frame) const;
+  // First row of the clones in the error state: 15, or 16 with the time offset.
+  int clone_base() const { return kImuDim + (options_.estimate_time_offset ? 1 : 0); }
   void inject(const VecX& dx);
 
   const Rig& rig_;
@@ -173,6 +195,7 @@ class Eskf {
   ImuBuffer imu_;
   bool initialized_ = false;
   ImuState x_;
+  double time_offset_s_ = 0.0;
   MatX P_;
   std::deque<Clone> clones_;
   long frame_counter_ = 0;

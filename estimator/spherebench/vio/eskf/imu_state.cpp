@@ -43,4 +43,27 @@ double block_nees(const Vec15& e, const Mat15& P, int at, int n) {
   return e_b.dot(P_bb.ldlt().solve(e_b));
 }
 
+ShiftedPose shift_pose(const Mat3& R_world_body, const Vec3& p_world, const Vec3& omega_body, const Vec3& v_world,
+                       double dt_s) {
+  ShiftedPose out;
+  const Mat3 turn = so3_exp(omega_body * dt_s);
+  out.R_world_body = R_world_body * turn;
+  out.p_world = p_world + v_world * dt_s;
+  out.dtheta_dtheta = turn.transpose();
+  return out;
+}
+
+PoseAtOffset pose_at_offset(const ImuState& x, const Vec3& omega_body, double td_s) {
+  const ShiftedPose s = shift_pose(x.R_world_body, x.p_world, omega_body, x.v_world, td_s);
+  PoseAtOffset out;
+  out.R_world_body = s.R_world_body;
+  out.p_world = s.p_world;
+  out.J.block<3, 3>(0, kTheta) = s.dtheta_dtheta;
+  out.J.block<3, 1>(0, kImuDim) = omega_body;
+  out.J.block<3, 3>(3, kPos).setIdentity();
+  out.J.block<3, 3>(3, kVel) = td_s * Mat3::Identity();
+  out.J.block<3, 1>(3, kImuDim) = x.v_world;
+  return out;
+}
+
 }  // namespace sb::eskf

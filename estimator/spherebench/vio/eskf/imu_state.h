@@ -39,6 +39,28 @@ ImuState boxplus(const ImuState& x, const Vec15& dx);
 // The error δx = x_true ⊟ x_est (inverse of boxplus).
 Vec15 boxminus(const ImuState& x_true, const ImuState& x_est);
 
+// The pose at t + td of the state x at t, turning at ω (body frame, bias-corrected) and moving at
+// v: R exp(ω td), p + v td (constant rates over td), and its Jacobian J (6 × 16) of the clone's
+// error [δθ_c, δp_c] over [δx (15, order above), δtd]: δθ_c = exp(−[ω td]×) δθ + ω δtd (since
+// J_r(ω td) ω = ω), δp_c = δp + td δv + v δtd. The filter's clones with an estimated time offset.
+// The pose dt after (R, p) at constant body rate ω and world velocity v: R exp(ω dt), p + v dt,
+// and ∂δθ_shifted/∂δθ = exp(−[ω dt]×) for a right attitude error (δp carries over unchanged).
+// With ω and v held fixed it times a rolling-shutter row (dt = v_row · line_delay) from its clone.
+struct ShiftedPose {
+  Mat3 R_world_body = Mat3::Identity();
+  Vec3 p_world = Vec3::Zero();
+  Mat3 dtheta_dtheta = Mat3::Identity();
+};
+ShiftedPose shift_pose(const Mat3& R_world_body, const Vec3& p_world, const Vec3& omega_body, const Vec3& v_world,
+                       double dt_s);
+
+struct PoseAtOffset {
+  Mat3 R_world_body = Mat3::Identity();
+  Vec3 p_world = Vec3::Zero();
+  Eigen::Matrix<double, 6, 16> J = Eigen::Matrix<double, 6, 16>::Zero();
+};
+PoseAtOffset pose_at_offset(const ImuState& x, const Vec3& omega_body, double td_s);
+
 // The NEES of one block of that error, e_bᵀ P_bb⁻¹ e_b, with e_b = e.segment(at, n) and P_bb the
 // matching diagonal block of the error covariance P (e.g. at = kTheta, n = 3 for the orientation;
 // at = 0, n = kImuDim for the whole IMU state). e must be boxminus(truth, estimate): the

@@ -259,6 +259,8 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     }
     r.seconds += std::chrono::duration<double>(clock::now() - a).count();
     r.state = filter.state();
+    r.time_offset_s = filter.time_offset_s();
+    r.time_offset_sigma_s = filter.time_offset_sigma_s();
     r.P = filter.imu_covariance();
     if (!out.has_truth) {
       const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -63,6 +63,7 @@ struct VioFrameRecord {
   double seconds = 0.0;                 // the filter's wall time (predict + process_frame)
   double source_seconds = 0.0;          // the observation source's (the front-end's) wall time
   int observations = 0;                 // handed to the filter
+  double time_offset_s = 0.0, time_offset_sigma_s = 0.0;  // eskf.estimate_time_offset (else 0)
   eskf::FrameResult result;
   eskf::StillnessDecision stillness;    // the zero-velocity test on this frame's observations
   bool zero_velocity = false;           // the zero-velocity update was applied

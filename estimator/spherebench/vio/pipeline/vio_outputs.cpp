@@ -96,6 +96,10 @@ std::vector<eval::PoseCovariance> pose_covariances(const VioRunResult& run) {
 VioRunFigures vio_run_figures(const VioRunResult& run, const eval::EvalResult* evaluation) {
   VioRunFigures f;
   f.frames = run.frames.size();
+  if (!run.frames.empty()) {
+    f.time_offset_s = run.frames.back().time_offset_s;
+    f.time_offset_sigma_s = run.frames.back().time_offset_sigma_s;
+  }
   std::vector<double> ms, source_ms, total_ms;
   for (const VioFrameRecord& r : run.frames) {
     ms.push_back(1e3 * r.seconds);
@@ -205,10 +209,10 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
     }
     y << "inputs:   # what the recording held and what was screened out (the inputs section)\n"
       << "  cameras:\n";
-    for (const CameraInputCounts& c : inputs.camera_inputs) {
-      y << "    - {label: " << c.label << ", rows_listed: " << c.rows_listed << ", missing_files: " << c.missing_files
-        << ", absent_frames: " << c.absent_frames << ", black_frames: " << c.black_frames
-        << ", saturated_frames: " << c.saturated_frames << "}\n";
+    for (const CameraInputCounts& cam : inputs.camera_inputs) {
+      y << "    - {label: " << cam.label << ", rows_listed: " << cam.rows_listed << ", missing_files: "
+        << cam.missing_files << ", absent_frames: " << cam.absent_frames << ", black_frames: " << cam.black_frames
+        << ", saturated_frames: " << cam.saturated_frames << "}\n";
     }
     const std::vector<TrackingLossEvent> none;
     const std::vector<TrackingLossEvent>& events = inputs.tracking_loss ? *inputs.tracking_loss : none;
@@ -258,6 +262,9 @@ void write_vio_yaml(const std::filesystem::path& file, const VioRunInputs& input
       << "}\n";
   }
   y
+    << "time_offset:   # eskf.estimate_time_offset: the images' offset beyond the camchain's timeshift\n"
+    << "  estimated: " << (config.eskf.estimate_time_offset ? "true" : "false") << "\n  final_s: "
+    << shortest(f.time_offset_s) << "\n  sigma_s: " << shortest(f.time_offset_sigma_s) << "\n"
     << "time_per_frame_ms:\n  median: " << shortest(f.time_median_ms) << "\n  mean: " << shortest(f.time_mean_ms)
     << "\n  p95: " << shortest(f.time_p95_ms) << "\n  max: " << shortest(f.time_max_ms)
     << "   # the filter (predict + update)\n"
@@ -319,6 +326,10 @@ std::string format_vio_summary(const eskf::EskfStats& st, const VioRunFigures& f
   if (st.zero_velocity_updates + st.zero_velocity_rejected > 0) {
     s << "vio: " << st.zero_velocity_updates << " zero-velocity updates (the images still), "
       << st.zero_velocity_rejected << " refused by the chi-square gate\n";
+  }
+  if (f.time_offset_sigma_s > 0.0) {
+    s << "vio: camera-IMU time offset estimated: " << fixed(f.time_offset_s * 1e3, "%.3f") << " ms (sigma "
+      << fixed(f.time_offset_sigma_s * 1e3, "%.3f") << " ms) beyond the calibration's timeshift\n";
   }
   if (!has_truth) {
     s << "vio: no ground truth in the dataset: no errors or NEES\n";

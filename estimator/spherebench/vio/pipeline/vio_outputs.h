@@ -52,6 +52,8 @@ struct VioRunFigures {
   double mean_nees_orientation = 0.0, mean_nees_position = 0.0, mean_nees_full = 0.0;
   double final_position_error_m = 0.0, final_orientation_error_deg = 0.0;
   double ate_rmse_m = 0.0;
+  // eskf.estimate_time_offset: the final estimate and its σ (σ 0: not estimated).
+  double time_offset_s = 0.0, time_offset_sigma_s = 0.0;
 };
 // `run` has at least one frame; `evaluation` is the run's against its truth (null without truth:
 // the error figures are NaN).
