@@ -14,6 +14,7 @@ option(SPHEREBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPHEREBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SPHEREBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPHEREBENCH_WERROR "Treat warnings as errors" OFF)
+option(SPHEREBENCH_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang, with SPHEREBENCH_SANITIZE)" OFF)
 
 include(GNUInstallDirs)
 
@@ -75,6 +76,9 @@ add_subdirectory(tools)
 if(SPHEREBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SPHEREBENCH_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(tools/cmake/SphereBenchLayers.cmake)

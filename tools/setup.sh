@@ -14,14 +14,22 @@ SB_PACKAGES=(
   libgtest-dev libbenchmark-dev
   slurm-wlm munge
 )
+# Only for tools/run_fuzz.sh (the libFuzzer targets of tests/fuzz/ are built with clang, whose
+# libFuzzer runtime is libfuzzer-14-dev / libclang-rt-14-dev); passed to sb_install_packages by
+# that script, never installed by the default paths.
+# shellcheck disable=SC2034  # read by tools/run_fuzz.sh, which sources this file
+SB_FUZZ_PACKAGES=(clang libclang-rt-14-dev libfuzzer-14-dev)
 
+# Installs the missing ones of SB_PACKAGES and of any packages named as arguments.
+# shellcheck disable=SC2120  # the arguments come from tools/run_fuzz.sh
 sb_install_packages() {
+  local wanted=("${SB_PACKAGES[@]}" "$@")
   local missing=()
-  for p in "${SB_PACKAGES[@]}"; do
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -eq 0 ]; then
-    echo "[setup] all ${#SB_PACKAGES[@]} Debian packages present"
+    echo "[setup] all ${#wanted[@]} Debian packages present"
     return
   fi
   local sudo=""
