@@ -28,5 +28,19 @@ TEST(YamlWriter, NumbersReadBackExactlyAndNonFiniteAsYamlSpecialValues) {
   EXPECT_EQ(doc.child("c").raw().as<double>(), -std::numeric_limits<double>::infinity());
 }
 
+// A sequence used as a mapping key is legal YAML but names no field: the reader refuses it with
+// the file and the section named (it escaped as a yaml-cpp conversion error before; found by
+// fuzz_scenario).
+TEST(YamlReader, ASequenceUsedAsAKeyIsRefusedNamingTheFileAndSection) {
+  const YamlNode doc = parse_yaml("render:\n  [0.04, 0.2]: 1\n", "scenario.yaml");
+  try {
+    doc.child("render").open_section({"width_px"});
+    FAIL() << "accepted a sequence as a key";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("scenario.yaml: render: a key that is a sequence or a map"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace sb

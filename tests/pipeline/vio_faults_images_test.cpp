@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "spherebench/vio/pipeline/track_run.h"
 #include "spherebench/vio/pipeline/vio_run.h"
 #include "support/generated_sequence.h"
 #include "support/temp_files.h"
@@ -35,12 +36,16 @@ struct FaultyImageRun {
   std::string summary, warnings, vio_yaml;
 };
 
+fs::path faulty_sequence() {
+  const std::string text = test::edited_scenario(
+      "seeker_omni4_room.yaml", {{"static_start_s", "1.5"}, {"duration_s", "2.5"}, {"count", "1500"}});
+  return test::generated_sequence("vio_faults_images", text + kFaults);
+}
+
 const FaultyImageRun& faulty_run() {
   static const FaultyImageRun r = [] {
-    const std::string text = test::edited_scenario(
-        "seeker_omni4_room.yaml", {{"static_start_s", "1.5"}, {"duration_s", "2.5"}, {"count", "1500"}});
     ImageVioOptions o;
-    o.dataset_dir = test::generated_sequence("vio_faults_images", text + kFaults);
+    o.dataset_dir = faulty_sequence();
     o.output_dir = test::temp_path("vio_faults_images");
     fs::remove_all(o.output_dir);
     std::ostringstream summary, warnings;
@@ -94,6 +99,46 @@ TEST(VioFaultsImages, EveryFaultIsCountedInTheSummaryAndVioYaml) {
   // Each screened image is named in a warning.
   EXPECT_NE(r.warnings.find("2000000000.png: black image"), std::string::npos) << r.warnings;
   EXPECT_NE(r.warnings.find("2200000000.png: saturated image"), std::string::npos) << r.warnings;
+}
+
+// The front-end alone (spherebench track) on the same recording follows the same camera policy:
+// every frame is tracked, the frames without cam1 with the other three cameras, and cam1's faults
+// are counted as vio counts them.
+TEST(TrackFaultsImages, TheFrontEndAloneGoesOnWithTheOtherCamerasAndCountsEachFault) {
+  TrackRunOptions o;
+  o.dataset_dir = faulty_sequence();
+  o.output_dir = test::temp_path("track_faults_images");
+  fs::remove_all(o.output_dir);
+  o.overlay_every = 0;
+  std::ostringstream summary, warnings;
+  const TrackRunResult r = run_track(o, {}, summary, warnings);
+  EXPECT_EQ(r.frames, faulty_run().result.run.frames.size());  // no frame lost to cam1's faults
+  ASSERT_EQ(r.camera_inputs.size(), 4u);
+  const CameraInputCounts& cam1 = r.camera_inputs[1];
+  EXPECT_EQ(cam1.missing_files, 1);
+  EXPECT_EQ(cam1.absent_frames, 6);
+  EXPECT_EQ(cam1.black_frames, 1);
+  EXPECT_EQ(cam1.saturated_frames, 1);
+  EXPECT_EQ(r.camera_inputs[0].absent_frames + r.camera_inputs[0].black_frames, 0);
+  EXPECT_NE(summary.str().find("track: inputs skipped or screened out: cam1: 1 missing files, 6 frames absent, 1 "
+                               "black, 1 saturated"),
+            std::string::npos)
+      << summary.str();
+  EXPECT_NE(warnings.str().find("2000000000.png: black image"), std::string::npos) << warnings.str();
+  // While cam1 is dead (2.60–2.80 s) the other cameras go on being tracked and cam1 has nothing.
+  std::istringstream obs(test::read_text(o.output_dir / "observations.csv"));
+  long dead_others = 0, dead_cam1 = 0;
+  for (std::string line; std::getline(obs, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const long long t_ns = std::stoll(line.substr(0, line.find(',')));
+    const int cam = std::stoi(line.substr(line.find(',') + 1));
+    if (t_ns > 2'600'000'000LL && t_ns < 2'800'000'000LL) ++(cam == 1 ? dead_cam1 : dead_others);
+  }
+  std::printf("[ figures  ] track on the faulty images: %zu frames, %ld observations by the other cameras while "
+              "cam1 is dead\n",
+              r.frames, dead_others);
+  EXPECT_EQ(dead_cam1, 0);
+  EXPECT_GT(dead_others, 100);  // three cameras' tracks over three frames
 }
 
 }  // namespace

@@ -85,7 +85,11 @@ YamlNode YamlNode::child(std::string_view key) const {
 std::vector<std::string> YamlNode::keys() const {
   expect_map();
   std::vector<std::string> out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) {
+    // A complex key (a sequence or a map used as a key, legal YAML) names no field.
+    if (!kv.first.IsScalar()) fail("a key that is a sequence or a map (expected field names)");
+    out.push_back(kv.first.Scalar());
+  }
   return out;
 }
 

@@ -20,6 +20,7 @@
 #include "spherebench/core/io/pfm.h"
 #include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/euroc_io.h"
+#include "spherebench/vio/pipeline/input_screening.h"
 #include "spherebench/core/rig/kalibr_io.h"
 #include "spherebench/vio/config/make_frontend.h"
 #include "spherebench/vio/eskf/imu_propagator.h"
@@ -136,7 +137,13 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   const DatasetRig loaded = load_dataset_rig(options.dataset_dir, options.rig);
   const Rig& rig = loaded.rig;
   const fs::path mav0 = resolve_mav0(options.dataset_dir);
-  EurocFrames frames(options.dataset_dir, rig, options.repeats);
+  // The image modes' camera policy (input_screening.h): a frame goes on with half of the cameras,
+  // black and saturated images screened out and counted.
+  EurocFrames frames(options.dataset_dir, rig, options.repeats,
+                     min_cameras_per_frame(static_cast<int>(rig.cameras.size())));
+  std::vector<std::string> labels;
+  for (const RigCamera& c : rig.cameras) labels.push_back(c.label);
+  FrameScreening screening(frames, config.inputs.min_mid_tone_fraction, "spherebench track", labels);
   for (const std::string& w : frames.warnings()) warnings << "spherebench track: warning: " << w << "\n";
   const std::size_t warnings_before_decoding = frames.warnings().size();
   const fs::path gt_file = mav0 / "state_groundtruth_estimate0" / "data.csv";
@@ -211,7 +218,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
       result.imu_final_orientation_error_deg =
           Eigen::AngleAxisd(imu_state->R_world_body.transpose() * x.R_world_body).angle() * 180.0 / std::numbers::pi;
     }
-    frames.load(f, images);
+    screening.load(f, images, warnings);
     tracker->process(t_cam, images, T_world_body_used, &out);
     ++result.frames;
 
@@ -295,6 +302,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   for (std::size_t w = warnings_before_decoding; w < frames.warnings().size(); ++w) {
     warnings << "spherebench track: warning: " << frames.warnings()[w] << "\n";
   }
+  result.camera_inputs = screening.counts();
   if (frames_without_truth > 0) {
     warnings << "spherebench track: warning: " << frames_without_truth
              << " frames outside the ground truth's (or, with --poses imu, the IMU's) time span skipped\n";
@@ -374,7 +382,13 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     y << "  " << frontend::to_string(static_cast<frontend::Rejection>(r)) << ": " << c.rejected[r] << "\n";
   }
   y << "frames_without_images: " << c.frames_without_images << "\nframes_without_ground_truth: "
-    << frames_without_truth << "\n";
+    << frames_without_truth << "\n"
+    << "inputs:   # per camera: what the recording held and what was screened out\n";
+  for (const CameraInputCounts& cam : result.camera_inputs) {
+    y << "  - {label: " << cam.label << ", rows_listed: " << cam.rows_listed << ", missing_files: " << cam.missing_files
+      << ", absent_frames: " << cam.absent_frames << ", black_frames: " << cam.black_frames
+      << ", saturated_frames: " << cam.saturated_frames << "}\n";
+  }
   if (options.poses == PoseSource::imu) {
     y << "imu_prediction:   # drift of the IMU-only poses from the ground truth at the last frame\n"
       << "  final_position_error_m: " << num(result.imu_final_position_error_m)
@@ -405,6 +419,11 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
           << " observations of " << observations_per_point.size() << " points (median lifetime "
           << num(result.median_lifetime) << " frames), " << c.seeds_converged << " of " << c.seeds_created
           << " seeds converged; " << num(result.stage_ms_median[5]) << " ms/frame median\n";
+  if (const std::vector<std::string> parts = format_camera_counts(result.camera_inputs); !parts.empty()) {
+    summary << "track: inputs skipped or screened out:";
+    for (std::size_t i = 0; i < parts.size(); ++i) summary << (i ? "; " : " ") << parts[i];
+    summary << " (see the warnings and tracks.yaml)\n";
+  }
   if (result.truth) {
     summary << "track: against truth: median " << num(result.truth->median_px) << " px, p95 "
             << num(result.truth->p95_px) << " px over " << result.truth->observations << " observations\n";

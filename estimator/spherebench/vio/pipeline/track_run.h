@@ -20,6 +20,8 @@
 //                      depth truth; nan at a depth edge)
 //   overlays/<t_ns>.png  every N frames: the camera images side by side with the observations,
 //                      coloured by track age
+// Cameras: as in vio (input_screening.h), a frame goes on with half of the rig's cameras, black
+// and saturated images screened out; tracks.yaml's inputs and the summary count them per camera.
 // Truth errors: a point's 3-D position is its first observation's pixel lifted by the camera
 // model and placed at the rendered range there (bilinear in the four neighbours, only where they
 // agree within 1 %: no depth edge), in the world by the ground-truth pose; each later observation
@@ -39,6 +41,7 @@
 #include "spherebench/core/io/read_report.h"
 #include "spherebench/vio/config/estimator_config.h"
 #include "spherebench/vio/frontend/frontend.h"
+#include "spherebench/vio/pipeline/input_screening.h"
 
 namespace sb::vio {
 
@@ -87,6 +90,7 @@ struct TrackRunResult {
   std::optional<TrackTruthFigures> truth;
   // --poses imu: how far the IMU-only prediction had drifted from the ground truth at the last frame.
   double imu_final_position_error_m = 0.0, imu_final_orientation_error_deg = 0.0;
+  std::vector<CameraInputCounts> camera_inputs;  // per camera (input_screening.h)
 };
 
 // The rendered range (a depth map of range along each pixel's ray) at a sub-pixel position:

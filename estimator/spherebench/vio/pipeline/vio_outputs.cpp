@@ -300,17 +300,7 @@ std::string format_input_summary(const VioRunInputs& in, const eskf::EskfStats& 
                     fixed(longest_gap_s(st.propagation) * 1e3, "%.0f") + " ms)");
   }
   count(in.imu_saturated_samples, "saturated IMU samples");
-  for (const CameraInputCounts& c : in.camera_inputs) {
-    std::vector<std::string> cam;
-    if (c.missing_files > 0) cam.push_back(std::to_string(c.missing_files) + " missing files");
-    if (c.absent_frames > 0) cam.push_back(std::to_string(c.absent_frames) + " frames absent");
-    if (c.black_frames > 0) cam.push_back(std::to_string(c.black_frames) + " black");
-    if (c.saturated_frames > 0) cam.push_back(std::to_string(c.saturated_frames) + " saturated");
-    if (cam.empty()) continue;
-    std::string p = c.label + ":";
-    for (std::size_t i = 0; i < cam.size(); ++i) p += (i ? ", " : " ") + cam[i];
-    parts.push_back(p);
-  }
+  for (std::string& p : format_camera_counts(in.camera_inputs)) parts.push_back(std::move(p));
   if (parts.empty()) return "";
   std::string s = "vio: inputs skipped or screened out:";
   for (std::size_t i = 0; i < parts.size(); ++i) s += (i ? "; " : " ") + parts[i];

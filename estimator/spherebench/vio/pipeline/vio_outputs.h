@@ -26,6 +26,7 @@
 #include "spherebench/vio/config/estimator_config.h"
 #include "spherebench/vio/frontend/frontend.h"
 #include "spherebench/core/io/read_report.h"
+#include "spherebench/vio/pipeline/input_screening.h"
 #include "spherebench/vio/pipeline/truth_feature_run.h"
 
 namespace sb::vio {
@@ -67,14 +68,6 @@ struct TrackingLossEvent {
   std::string reason;
 };
 
-// Per camera, what the recording held and what the image mode screened out (input_screening.h).
-struct CameraInputCounts {
-  std::string label;
-  long rows_listed = 0;     // data.csv rows with their own timestamp
-  long missing_files = 0;   // listed without an image file
-  long absent_frames = 0;   // synchronised frames without an image of this camera
-  long black_frames = 0, saturated_frames = 0;  // screened out (then absent from their frame)
-};
 
 // What vio.yaml echoes about the run's inputs.
 struct VioRunInputs {

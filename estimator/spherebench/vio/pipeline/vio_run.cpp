@@ -223,7 +223,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   }
   // A frame goes on when at least half of the cameras have an image (the rest are absent there).
   const int n_cameras = static_cast<int>(rig.cameras.size());
-  EurocFrames frames(options.dataset_dir, rig, options.repeats, (n_cameras + 1) / 2);
+  EurocFrames frames(options.dataset_dir, rig, options.repeats, min_cameras_per_frame(n_cameras));
   const ImuSaturation saturation = screen_saturated_imu(&imu.rows, result.config.inputs, imu_file, warnings);
   for (const ReadReport* r : {static_cast<const ReadReport*>(&imu.report), &gt.report}) {
     for (const std::string& w : read_warnings(*r)) warnings << "spherebench vio: warning: " << w << "\n";
@@ -254,26 +254,10 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   std::vector<cv::Mat> images;
   // Black and saturated images are absent from their frame; each frame is screened (and counted)
   // once, whichever tracker loads it first.
-  std::vector<CameraInputCounts> camera_inputs(static_cast<std::size_t>(n_cameras));
-  std::vector<char> screened(frames.size(), 0);
-  const auto load_screened = [&](std::size_t frame) {
-    frames.load(frame, images);
-    for (int k = 0; k < n_cameras; ++k) {
-      cv::Mat& img = images[static_cast<std::size_t>(k)];
-      const ImageContent c = screen_image(img, result.config.inputs.min_mid_tone_fraction);
-      if (c == ImageContent::usable) continue;
-      if (!screened[frame]) {
-        CameraInputCounts& n = camera_inputs[static_cast<std::size_t>(k)];
-        ++(c == ImageContent::black ? n.black_frames : n.saturated_frames);
-        warnings << "spherebench vio: warning: " << frames.image_file(frame, k).string() << ": "
-                 << (c == ImageContent::black ? "black" : "saturated")
-                 << " image (fewer than inputs.min_mid_tone_fraction of its pixels at mid tones); "
-                 << rig.cameras[static_cast<std::size_t>(k)].label << " is absent from this frame\n";
-      }
-      img.release();
-    }
-    screened[frame] = 1;
-  };
+  std::vector<std::string> labels;
+  for (const RigCamera& c : rig.cameras) labels.push_back(c.label);
+  FrameScreening screening(frames, result.config.inputs.min_mid_tone_fraction, "spherebench vio", labels);
+  const auto load_screened = [&](std::size_t frame) { screening.load(frame, images, warnings); };
   frontend::FrontendOutput out;
   TrackingHealth health(result.config.health);
   bool lost_now = false;  // a loss at this frame: the filter re-initialises from the next one
@@ -355,14 +339,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   echo.rig_source = loaded.source.string();
   for (const RigCamera& c : rig.cameras) echo.cameras += (echo.cameras.empty() ? "" : ", ") + c.label;
   echo.images_missing = missing;
-  for (int k = 0; k < n_cameras; ++k) {
-    CameraInputCounts& c = camera_inputs[static_cast<std::size_t>(k)];
-    c.label = rig.cameras[static_cast<std::size_t>(k)].label;
-    c.rows_listed = static_cast<long>(frames.stream(k).rows_listed());
-    c.missing_files = static_cast<long>(frames.stream(k).missing_files());
-    c.absent_frames = static_cast<long>(frames.absent(k));
-  }
-  echo.camera_inputs = camera_inputs;
+  echo.camera_inputs = screening.counts();
   echo.imu_saturated_samples = saturation.samples;
   echo.init = options.init;
   echo.init_choice = result.run.init_choice;
