@@ -41,7 +41,8 @@ TEST(RingRig, TheImageWidthSpansTheAskedFieldOfView) {
     RingRigSpec s;
     s.cameras = 1;
     s.fov_deg = fov;
-    const Camera& c = make_ring_rig(s).cameras[0].camera;
+    const Rig rig = make_ring_rig(s);  // kept: a reference into the temporary would dangle
+    const Camera& c = rig.cameras[0].camera;
     // r = f·θ with f = (w/2)/(fov/2): the edge pixel centres at (w − 1)/2 from the centre lie half
     // a pixel, 0.5/f rad, inside fov/2 on each side.
     const double f = c.focal_center().fx();
