@@ -6,9 +6,21 @@
 
 #include "spherebench/core/io/number_text.h"
 #include "spherebench/core/io/yaml_reader.h"
+#include "spherebench/core/io/yaml_writer.h"
 
 namespace sb {
 namespace {
+
+// A topic as Kalibr writes it (plain) when it is a plain ROS name, else quoted so that any text
+// reads back unchanged.
+std::string topic_text(const std::string& topic) {
+  bool plain = !topic.empty();
+  for (const char ch : topic) {
+    plain = plain && ((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
+                      ch == '/' || ch == '_' || ch == '-' || ch == '.');
+  }
+  return plain && topic[0] != '-' ? topic : yaml_quoted(topic);
+}
 
 std::string fmt(double v) { return format_shortest(v); }
 
@@ -160,7 +172,7 @@ std::string format_kalibr_camchain(const Rig& rig) {
     os << "  timeshift_cam_imu: " << fmt(c.timeshift_cam_imu_s) << "\n";
     os << "  cam_overlaps: " << fmt_list(c.overlaps) << "\n";
     if (c.line_delay_s) os << "  line_delay: " << fmt(*c.line_delay_s) << "\n";
-    os << "  rostopic: " << (c.rostopic.empty() ? "/cam" + std::to_string(i) + "/image_raw" : c.rostopic)
+    os << "  rostopic: " << (c.rostopic.empty() ? "/cam" + std::to_string(i) + "/image_raw" : topic_text(c.rostopic))
        << "\n";
   }
   return os.str();
@@ -205,7 +217,7 @@ std::string format_kalibr_imu(const ImuNoise& imu) {
      << "accelerometer_random_walk: " << fmt(imu.accel_walk_mps3_per_rthz) << "  # m/s^3/sqrt(Hz)\n"
      << "gyroscope_noise_density: " << fmt(imu.gyro_white_radps_per_rthz) << "  # rad/s/sqrt(Hz)\n"
      << "gyroscope_random_walk: " << fmt(imu.gyro_walk_radps2_per_rthz) << "  # rad/s^2/sqrt(Hz)\n"
-     << "rostopic: " << imu.rostopic << "\n"
+     << "rostopic: " << (imu.rostopic.empty() ? std::string() : topic_text(imu.rostopic)) << "\n"
      << "update_rate: " << fmt(imu.rate_hz) << "  # Hz\n";
   return os.str();
 }
