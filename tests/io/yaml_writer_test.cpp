@@ -17,6 +17,18 @@ TEST(YamlWriter, QuotedStringsReadBackWithQuotesBackslashesAndControlCharacters)
   EXPECT_EQ(doc.child("s").as_string(), text);
 }
 
+// Every byte below 0x20 (NUL included), DEL, and UTF-8 text: the control bytes are escaped as \xNN
+// and come back as the same bytes; UTF-8 is written as it is.
+TEST(YamlWriter, QuotedStringsReadBackEveryControlByteAndUtf8) {
+  std::string text;
+  for (int b = 0; b < 0x20; ++b) text += static_cast<char>(b);
+  text += "\x7f/kamera/b\xc3\xbcro";
+  const std::string quoted = yaml_quoted(text);
+  EXPECT_EQ(quoted.find('\0'), std::string::npos);
+  const YamlNode doc = parse_yaml("s: " + quoted + "\n", "written.yaml");
+  EXPECT_EQ(doc.child("s").as_string(), text);
+}
+
 TEST(YamlWriter, NumbersReadBackExactlyAndNonFiniteAsYamlSpecialValues) {
   const double v = 0.1 + 0.2;
   const YamlNode doc = parse_yaml("a: " + yaml_number(v) + "\nb: " + yaml_number(std::nan("")) + "\nc: " +

@@ -102,6 +102,35 @@ TEST(KalibrCamchain, MissingRostopicDefaultsAndRoundTrips) {
   EXPECT_TRUE(test::rigs_bitwise_equal(read, parse_kalibr_camchain(format_kalibr_camchain(read), "again.yaml")));
 }
 
+// Topics are free text to the reader: one that is not a plain ROS name (spaces, a YAML indicator, a
+// comment sign, quotes, a backslash, a NUL byte) is written quoted and reads back unchanged, while a
+// plain name stays unquoted as Kalibr writes it.
+const std::vector<std::string>& awkward_topics() {
+  static const std::vector<std::string> topics = {
+      "/cam0/image raw", "a: b", "/cam0 # not a comment", "'single'", "\"double\"", "back\\slash",
+      "-leading-dash", std::string("nul\0byte", 8), "tab\tand\nnewline"};
+  return topics;
+}
+
+TEST(KalibrCamchain, AwkwardRostopicsRoundTrip) {
+  for (const std::string& topic : awkward_topics()) {
+    Rig rig = test::load_preset_rig("euroc_stereo");
+    rig.cameras[1].rostopic = topic;
+    const Rig read = parse_kalibr_camchain(format_kalibr_camchain(rig), "awkward_topic.yaml");
+    EXPECT_EQ(read.cameras[1].rostopic, topic);
+  }
+  EXPECT_NE(format_kalibr_camchain(test::load_preset_rig("euroc_stereo")).find("rostopic: /cam1/image_raw\n"),
+            std::string::npos);
+}
+
+TEST(KalibrImu, AwkwardRostopicsRoundTrip) {
+  for (const std::string& topic : awkward_topics()) {
+    ImuNoise imu = test::load_preset_imu("euroc_stereo");
+    imu.rostopic = topic;
+    EXPECT_EQ(parse_kalibr_imu(format_kalibr_imu(imu), "awkward_imu.yaml").rostopic, topic);
+  }
+}
+
 TEST(KalibrCamchain, LineDelayIsKeptOnRoundTrip) {
   Rig rig = test::load_preset_rig("euroc_stereo");
   rig.cameras[1].line_delay_s = 2.9e-05;

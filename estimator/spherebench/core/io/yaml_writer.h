@@ -9,8 +9,9 @@
 
 namespace sb {
 
-// `s` as a YAML double-quoted string: '"' and '\' escaped, and newline, tab and carriage return as
-// \n, \t and \r.
+// `s` as a YAML double-quoted string: '"' and '\' escaped, newline, tab and carriage return as
+// \n, \t and \r, and the other control bytes (NUL included) as \xNN, so any byte string reads back
+// unchanged; bytes from 0x80 up (UTF-8) are written as they are.
 std::string yaml_quoted(std::string_view s);
 
 // `v` as a YAML number: the shortest text that reads back as v; .nan, .inf and -.inf.
