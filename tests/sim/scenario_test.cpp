@@ -530,6 +530,12 @@ TEST(ScenarioErrors, BadFaultsNameTheKey) {
   EXPECT_TRUE(fails_with(m + "faults:\n  cameras:\n    - {camera: 0, dead: [{from_s: 3, to_s: 2}]}\n",
                          {"faults.cameras[0].dead[0].to_s: expected to_s >= from_s (3)"}));
   EXPECT_TRUE(fails_with(m + "faults:\n  imu:\n    jitter: 1\n", {"faults.imu", "jitter"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  imu:\n    gaps: {at_s: 1, duration_s: 0.1}\n",
+                         {"faults.imu.gaps: expected a list of {at_s, duration_s}"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  imu:\n    gaps: [{at_s: 1, length_s: 0.1}]\n",
+                         {"faults.imu.gaps[0]", "length_s"}));
+  EXPECT_TRUE(fails_with(m + "faults:\n  cameras:\n    - {camera: 0, dead: [3, 4]}\n",
+                         {"faults.cameras[0].dead[0]"}));
 }
 
 ImuSample sample(TimeNs t) {

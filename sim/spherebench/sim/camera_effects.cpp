@@ -43,16 +43,12 @@ double interpolate_gain(const std::vector<GainKey>& k, double t_s) {
 }
 
 std::vector<GainKey> parse_gain_schedule(const YamlNode& list) {
-  if (!list.raw().IsSequence()) list.fail("expected a list of {t_s, gain}, got " + list.shown());
   std::vector<GainKey> out;
-  for (std::size_t i = 0; i < list.raw().size(); ++i) {
-    const YamlNode k = fields::list_item(list, i);
-    k.expect_map();
-    k.open_section({"t_s", "gain"});
+  for (const YamlNode& k : fields::map_items(list, "{t_s, gain}", {"t_s", "gain"})) {
     GainKey key;
     const YamlNode tn = k.child("t_s");
     key.t_s = non_negative(tn, "seconds");
-    if (i > 0 && !(key.t_s > out.back().t_s)) {
+    if (!out.empty() && !(key.t_s > out.back().t_s)) {
       tn.fail("expected strictly increasing t_s (greater than " + fmt(out.back().t_s) + " of the previous key), got " +
               tn.shown());
     }

@@ -33,6 +33,15 @@ void append_vec3(std::string& s, const Vec3& v) {
   }
 }
 
+// One imu0/data.csv row: "t_ns,w_x,w_y,w_z,a_x,a_y,a_z\n", into the reused buffer `line`.
+void format_imu_row(std::string& line, const ImuSample& s) {
+  line.clear();
+  append(line, s.t_ns);
+  append_vec3(line, s.gyro_radps);
+  append_vec3(line, s.accel_mps2);
+  line += '\n';
+}
+
 std::string fmt(double v) { return format_shortest(v); }
 
 template <typename T>
@@ -280,15 +289,13 @@ void DatasetWriter::write_imu_logged(const std::vector<ImuSample>& logged, const
     check_finite(t.gyro_radps, "true gyro", t.t_ns);
     check_finite(t.accel_mps2, "true accel", t.t_ns);
   }
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const ImuSample& s : pass == 0 ? logged : truth) {
-      line_.clear();
-      append(line_, s.t_ns);
-      append_vec3(line_, s.gyro_radps);
-      append_vec3(line_, s.accel_mps2);
-      line_ += '\n';
-      (pass == 0 ? imu_csv_ : imu_truth_csv_) << line_;
-    }
+  for (const ImuSample& s : logged) {
+    format_imu_row(line_, s);
+    imu_csv_ << line_;
+  }
+  for (const ImuSample& s : truth) {
+    format_imu_row(line_, s);
+    imu_truth_csv_ << line_;
   }
   has_imu_ = true;
   if (!truth.empty()) last_imu_ns_ = truth.back().t_ns;
@@ -320,15 +327,10 @@ void DatasetWriter::write_imu(const std::vector<ImuSample>& measured, const std:
     check_finite(m.accel_mps2, "measured accel", m.t_ns);
     check_finite(t.gyro_radps, "true gyro", t.t_ns);
     check_finite(t.accel_mps2, "true accel", t.t_ns);
-    for (int pass = 0; pass < 2; ++pass) {
-      const ImuSample& s = pass == 0 ? m : t;
-      line_.clear();
-      append(line_, s.t_ns);
-      append_vec3(line_, s.gyro_radps);
-      append_vec3(line_, s.accel_mps2);
-      line_ += '\n';
-      (pass == 0 ? imu_csv_ : imu_truth_csv_) << line_;
-    }
+    format_imu_row(line_, m);
+    imu_csv_ << line_;
+    format_imu_row(line_, t);
+    imu_truth_csv_ << line_;
     has_imu_ = true;
     last_imu_ns_ = m.t_ns;
   }

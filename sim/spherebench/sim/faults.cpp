@@ -15,6 +15,7 @@ namespace {
 
 using fields::increasing_times_s;
 using fields::list_item;
+using fields::map_items;
 using fields::non_negative;
 using fields::positive;
 
@@ -46,12 +47,7 @@ void parse_imu(const YamlNode& node, ImuFaults& f) {
   if (node.has("out_of_order_at_s")) f.out_of_order_at_s = increasing_times_s(node.child("out_of_order_at_s"));
   if (node.has("nan_at_s")) f.nan_at_s = increasing_times_s(node.child("nan_at_s"));
   if (node.has("gaps")) {
-    const YamlNode list = node.child("gaps");
-    if (!list.raw().IsSequence()) list.fail("expected a list of {at_s, duration_s}, got " + list.shown());
-    for (std::size_t i = 0; i < list.raw().size(); ++i) {
-      const YamlNode g = list_item(list, i);
-      g.expect_map();
-      g.open_section({"at_s", "duration_s"});
+    for (const YamlNode& g : map_items(node.child("gaps"), "{at_s, duration_s}", {"at_s", "duration_s"})) {
       ImuGapFault gap{non_negative(g.child("at_s"), "seconds"), positive(g.child("duration_s"), "seconds")};
       if (!f.gaps.empty() && !(gap.at_s >= f.gaps.back().at_s + f.gaps.back().duration_s)) {
         g.child("at_s").fail("expected gaps in time order, each after the end of the previous one (" +
@@ -83,12 +79,7 @@ void parse_camera(const YamlNode& c, std::size_t n_cameras, CameraFaults& f) {
     if (!(std::abs(f.delay_s) <= 1.0)) d.fail("expected an undeclared offset within ±1 s, got " + d.shown());
   }
   if (c.has("dead")) {
-    const YamlNode list = c.child("dead");
-    if (!list.raw().IsSequence()) list.fail("expected a list of {from_s, to_s}, got " + list.shown());
-    for (std::size_t i = 0; i < list.raw().size(); ++i) {
-      const YamlNode s = list_item(list, i);
-      s.expect_map();
-      s.open_section({"from_s", "to_s"});
+    for (const YamlNode& s : map_items(c.child("dead"), "{from_s, to_s}", {"from_s", "to_s"})) {
       TimeSpan span{non_negative(s.child("from_s"), "seconds"), non_negative(s.child("to_s"), "seconds")};
       if (!(span.to_s >= span.from_s)) {
         s.child("to_s").fail("expected to_s >= from_s (" + fmt(span.from_s) + "), got " + s.child("to_s").shown());

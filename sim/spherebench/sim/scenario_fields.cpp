@@ -36,6 +36,20 @@ YamlNode list_item(const YamlNode& list, std::size_t i) {
   return YamlNode(list.raw()[i], list.source(), list.path() + "[" + std::to_string(i) + "]");
 }
 
+std::vector<YamlNode> map_items(const YamlNode& list, const std::string& shape,
+                                std::initializer_list<std::string_view> keys) {
+  if (!list.raw().IsSequence()) list.fail("expected a list of " + shape + ", got " + list.shown());
+  std::vector<YamlNode> items;
+  items.reserve(list.raw().size());
+  for (std::size_t i = 0; i < list.raw().size(); ++i) {
+    YamlNode item = list_item(list, i);
+    item.expect_map();
+    item.open_section(keys);
+    items.push_back(std::move(item));
+  }
+  return items;
+}
+
 std::vector<double> increasing_times_s(const YamlNode& n) {
   if (!n.raw().IsSequence()) n.fail("expected a list of times in seconds, e.g. [1.5, 4.0], got " + n.shown());
   std::vector<double> out;

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "spherebench/core/io/yaml_reader.h"
@@ -16,6 +18,10 @@ double positive(const YamlNode& n, const char* unit);
 double non_negative(const YamlNode& n, const char* unit);
 // Element i of a sequence node, with "[i]" appended to its path.
 YamlNode list_item(const YamlNode& list, std::size_t i);
+// The items of a list of maps, each checked to be a map whose keys are among `keys`; `shape` shows
+// one item in the error when `list` is not a list (e.g. "{at_s, duration_s}").
+std::vector<YamlNode> map_items(const YamlNode& list, const std::string& shape,
+                                std::initializer_list<std::string_view> keys);
 // A list of times in seconds ≥ 0, strictly increasing ("at_s: [1.5, 4.0]").
 std::vector<double> increasing_times_s(const YamlNode& n);
 // A scalar (the value of every camera) or a list of one value per rig camera; `read` reads one
