@@ -1,10 +1,37 @@
 # GoogleTest suites, registered with CTest. Labels: unit (pure library), io (files), cli (runs the
-# spherebench binary), sim (renders with MuJoCo + OSMesa).
+# spherebench binary), sim (renders with MuJoCo + OSMesa), statistical (pure library, Monte Carlo
+# over many seeded runs: minutes of filtering), build (configures or installs the tree).
+# tools/run_tests.sh runs unit and io under the sanitizers (build-sanitize/) and the other labels in
+# the Release tree (build/); it reads the label of each program from the sb_add_test lines below,
+# so each call keeps NAME LABEL on its first line.
+#
+# SPHEREBENCH_TEST_LABELS picks the labels whose tests this tree defines (default: all), so that
+# each tree builds only the programs it runs.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+set(sb_all_test_labels unit io cli sim statistical build)
+set(SPHEREBENCH_TEST_LABELS "${sb_all_test_labels}" CACHE STRING
+  "CTest labels whose tests this tree defines (a ;-list of: ${sb_all_test_labels})")
+foreach(label IN LISTS SPHEREBENCH_TEST_LABELS)
+  if(NOT label IN_LIST sb_all_test_labels)
+    message(FATAL_ERROR "SPHEREBENCH_TEST_LABELS: unknown label '${label}' (expected some of: ${sb_all_test_labels})")
+  endif()
+endforeach()
+# sb_add_test(NAME LABEL label SOURCES ... [LIBS ...] [PROGRAM]): one GoogleTest program, its tests
+# discovered into CTest with the label; PROGRAM: its tests run the spherebench program, which is
+# then built first.
 function(sb_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "PROGRAM" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL IN_LIST sb_all_test_labels)
+    message(FATAL_ERROR "sb_add_test(${name}): unknown LABEL '${ARG_LABEL}'")
+  endif()
+  if(NOT ARG_LABEL IN_LIST SPHEREBENCH_TEST_LABELS)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES})
+  if(ARG_PROGRAM)
+    add_dependencies(${name} spherebench)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
@@ -44,12 +71,10 @@ sb_add_test(camera_queries_test LABEL unit
 sb_add_test(camera_validation_test LABEL unit
   SOURCES camera/camera_validation_test.cpp LIBS sb::core)
 sb_add_test(cli_camera_test LABEL cli
-  SOURCES tools/cli_camera_test.cpp LIBS sb::vio)
-add_dependencies(cli_camera_test spherebench)
+  SOURCES tools/cli_camera_test.cpp LIBS sb::vio PROGRAM)
 sb_add_test(cli_program_test LABEL cli
-  SOURCES tools/cli_program_test.cpp)
-add_dependencies(cli_program_test spherebench)
-if(SPHEREBENCH_BUILD_SIM)
+  SOURCES tools/cli_program_test.cpp PROGRAM)
+if(SPHEREBENCH_BUILD_SIM AND TARGET cli_program_test)
   target_compile_definitions(cli_program_test PRIVATE SPHEREBENCH_HAVE_SIM)
 endif()
 if(SPHEREBENCH_BUILD_SIM)
@@ -60,19 +85,15 @@ if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(exposure_renderer_test LABEL sim
     SOURCES sim/exposure_renderer_test.cpp LIBS sb::sim)
   sb_add_test(sensor_faults_sequence_test LABEL sim
-    SOURCES sim/sensor_faults_sequence_test.cpp LIBS sb::sim)
-  add_dependencies(sensor_faults_sequence_test spherebench)
+    SOURCES sim/sensor_faults_sequence_test.cpp LIBS sb::sim PROGRAM)
   sb_add_test(alignment_truth_test LABEL sim
     SOURCES frontend/alignment_truth_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(hofa_tracking_truth_test LABEL sim
-    SOURCES frontend/hofa_tracking_truth_test.cpp LIBS sb::sim sb::vio)
-  add_dependencies(hofa_tracking_truth_test spherebench)
+    SOURCES frontend/hofa_tracking_truth_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(hofa_seams_exposure_test LABEL sim
-    SOURCES frontend/hofa_seams_exposure_test.cpp LIBS sb::sim sb::vio)
-  add_dependencies(hofa_seams_exposure_test spherebench)
+    SOURCES frontend/hofa_seams_exposure_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(matcher_hazards_test LABEL sim
-    SOURCES triangulation/matcher_hazards_test.cpp LIBS sb::sim sb::vio)
-  add_dependencies(matcher_hazards_test spherebench)
+    SOURCES triangulation/matcher_hazards_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(klt_tracker_test LABEL sim
     SOURCES frontend/klt_tracker_test.cpp LIBS sb::sim sb::vio)
   sb_add_test(scenario_test LABEL io
@@ -90,8 +111,7 @@ if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(sequence_generator_test LABEL sim
     SOURCES sim/sequence_generator_test.cpp LIBS sb::sim)
   sb_add_test(clearance_test LABEL sim
-    SOURCES sim/clearance_test.cpp LIBS sb::sim)
-  add_dependencies(clearance_test spherebench)
+    SOURCES sim/clearance_test.cpp LIBS sb::sim PROGRAM)
 endif()
 sb_add_test(uspm_test LABEL unit
   SOURCES panorama/uspm_test.cpp LIBS sb::vio)
@@ -122,8 +142,7 @@ sb_add_test(tracking_health_test LABEL unit
 sb_add_test(cross_camera_matcher_test LABEL unit
   SOURCES triangulation/cross_camera_matcher_test.cpp LIBS sb::vio)
 sb_add_test(cli_pano_test LABEL cli
-  SOURCES tools/cli_pano_test.cpp LIBS sb::vio)
-add_dependencies(cli_pano_test spherebench)
+  SOURCES tools/cli_pano_test.cpp LIBS sb::vio PROGRAM)
 sb_add_test(euroc_csv_test LABEL io
   SOURCES io/euroc_csv_test.cpp LIBS sb::core)
 sb_add_test(number_text_test LABEL unit
@@ -132,28 +151,21 @@ sb_add_test(yaml_writer_test LABEL unit
   SOURCES io/yaml_writer_test.cpp LIBS sb::core)
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(cli_vio_test LABEL cli
-    SOURCES tools/cli_vio_test.cpp LIBS sb::sim)
-  add_dependencies(cli_vio_test spherebench)
+    SOURCES tools/cli_vio_test.cpp LIBS sb::sim PROGRAM)
   sb_add_test(study_test LABEL io
     SOURCES study/study_test.cpp LIBS sb::study)
   sb_add_test(study_sequence_test LABEL sim
-    SOURCES study/study_sequence_test.cpp LIBS sb::study)
-  add_dependencies(study_sequence_test spherebench)
+    SOURCES study/study_sequence_test.cpp LIBS sb::study PROGRAM)
   sb_add_test(study_slurm_test LABEL sim
-    SOURCES study/study_slurm_test.cpp LIBS sb::study)
-  add_dependencies(study_slurm_test spherebench)
+    SOURCES study/study_slurm_test.cpp LIBS sb::study PROGRAM)
   sb_add_test(cli_study_test LABEL cli
-    SOURCES tools/cli_study_test.cpp LIBS sb::study)
-  add_dependencies(cli_study_test spherebench)
+    SOURCES tools/cli_study_test.cpp LIBS sb::study PROGRAM)
   sb_add_test(vio_images_truth_test LABEL sim
-    SOURCES pipeline/vio_images_truth_test.cpp LIBS sb::sim sb::vio)
+    SOURCES pipeline/vio_images_truth_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(fault_matrix_test LABEL sim
-    SOURCES pipeline/fault_matrix_test.cpp LIBS sb::sim sb::vio)
-  add_dependencies(fault_matrix_test spherebench)
+    SOURCES pipeline/fault_matrix_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(vio_faults_images_test LABEL sim
-    SOURCES pipeline/vio_faults_images_test.cpp LIBS sb::sim sb::vio)
-  add_dependencies(vio_faults_images_test spherebench)
-  add_dependencies(vio_images_truth_test spherebench)
+    SOURCES pipeline/vio_faults_images_test.cpp LIBS sb::sim sb::vio PROGRAM)
 endif()
 # Exact motion and the filter: sb::vio and sb::motion only, never the renderer (checked at configure
 # time through SB_RENDER_FREE_TARGETS).
@@ -169,6 +181,8 @@ sb_add_test(static_init_test LABEL unit
   SOURCES eskf/static_init_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(eskf_filter_test LABEL unit
   SOURCES eskf/eskf_filter_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(eskf_consistency_test LABEL statistical
+  SOURCES eskf/eskf_consistency_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(zero_velocity_test LABEL unit
   SOURCES eskf/zero_velocity_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(dynamic_init_test LABEL unit
@@ -178,7 +192,7 @@ sb_add_test(schur_update_test LABEL unit
 sb_add_test(bearing_measurement_test LABEL unit
   SOURCES eskf/bearing_measurement_test.cpp LIBS sb::vio sb::motion)
 set_property(GLOBAL APPEND PROPERTY SB_RENDER_FREE_TARGETS trajectory_test imu_synth_test
-  imu_propagator_test imu_gap_test static_init_test eskf_filter_test zero_velocity_test dynamic_init_test schur_update_test
+  imu_propagator_test imu_gap_test static_init_test eskf_filter_test eskf_consistency_test zero_velocity_test dynamic_init_test schur_update_test
   bearing_measurement_test)
 sb_add_test(eval_alignment_test LABEL unit
   SOURCES eval/alignment_test.cpp LIBS sb::eval)
@@ -191,22 +205,23 @@ sb_add_test(eval_trajectory_io_test LABEL io
 sb_add_test(eval_plot_test LABEL unit
   SOURCES eval/plot_test.cpp LIBS sb::eval)
 sb_add_test(cli_eval_test LABEL cli
-  SOURCES eval/cli_eval_test.cpp LIBS sb::eval)
-add_dependencies(cli_eval_test spherebench)
+  SOURCES eval/cli_eval_test.cpp LIBS sb::eval PROGRAM)
 sb_add_test(cli_track_test LABEL cli
-  SOURCES tools/cli_track_test.cpp LIBS sb::core)
-add_dependencies(cli_track_test spherebench)
+  SOURCES tools/cli_track_test.cpp LIBS sb::core PROGRAM)
 
+if(NOT build IN_LIST SPHEREBENCH_TEST_LABELS)
+  return()
+endif()
 # A downstream project builds and runs against a staged `cmake --install` of this tree.
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
   -DSB_BUILD_DIR=${PROJECT_BINARY_DIR} -DSB_CONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
   -DSB_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(install_consumer PROPERTIES LABELS io TIMEOUT 300)
+set_tests_properties(install_consumer PROPERTIES LABELS build TIMEOUT 300)
 
 # The tree configures without the simulator (SPHEREBENCH_BUILD_SIM=OFF) and defines no target
 # that needs MuJoCo/OSMesa.
 add_test(NAME nosim_configure COMMAND ${CMAKE_COMMAND}
   -DSB_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DSB_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/nosim_configure
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_checks/nosim_configure.cmake)
-set_tests_properties(nosim_configure PROPERTIES LABELS io TIMEOUT 120)
+set_tests_properties(nosim_configure PROPERTIES LABELS build TIMEOUT 120)

@@ -3,11 +3,10 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer, one target at a time, and writes a summary.
 # Run `bash tools/run_fuzz.sh --help` for the options.
 #
-# Build: clang++ in its own tree (default build-fuzz/), -DSPHEREBENCH_SANITIZE=ON
-# -DSPHEREBENCH_BUILD_FUZZERS=ON, flags "-O1 -g" (RelWithDebInfo without -DNDEBUG: Eigen's and the
-# code's assertions stay live and abort, which libFuzzer reports; -O1 keeps stack traces readable
-# at a fraction of -O0's cost). The gcc sanitizer tree of `run_tests.sh --sanitize` cannot be
-# shared: libFuzzer's coverage instrumentation and runtime are clang's.
+# Build: the hardening tree that `run_tests.sh --sanitize` also uses (default build-sanitize/,
+# configured by sb_configure_sanitize in setup.sh: clang++, -DSPHEREBENCH_SANITIZE=ON
+# -DSPHEREBENCH_BUILD_FUZZERS=ON, "-O1 -gline-tables-only" without -DNDEBUG, so Eigen's and the
+# code's assertions stay live and abort, which libFuzzer reports); only the fuzz targets are built.
 #
 # Corpus: each target's seeds are copied at run time from the files the repository ships (rigs/,
 # scenarios/, tests/eval/data/, tests/fuzz/seeds/) and from ../shared/data when it is there (the
@@ -33,12 +32,12 @@ usage: bash tools/run_fuzz.sh [--smoke | --seconds N] [--target NAME]... [option
 Builds the libFuzzer targets (clang, ASan + UBSan) and runs each for a fixed time, one after the
 other, then writes <out>/summary.csv and <out>/summary.txt.
 
-  --smoke          every target for 5 s (a CI smoke: about 75 s of fuzzing, plus the build)
+  --smoke          every target for 5 s (the CI smoke of run_tests.sh: about 75 s of fuzzing)
   --seconds N      every target for N seconds (default 60)
   --target NAME    only this target (repeatable); names: ${ALL_TARGETS[*]}
   --list           print the target names and exit
   --out DIR        report folder (default: <build>/report)
-  --build DIR      build folder (default: $SB_ROOT/build-fuzz)
+  --build DIR      build folder (default: $SB_ROOT/build-sanitize)
   --findings DIR   also copy each finding (input, log) to DIR/<target>/
   --fresh-corpus   start from the seeds only (remove <build>/corpus/<target> first)
   --keep-going     run libFuzzer in fork mode (-fork=1 -ignore_crashes=1 -ignore_timeouts=1
@@ -58,7 +57,7 @@ EOF
 seconds=60
 targets=()
 out=""
-build="$SB_ROOT/build-fuzz"
+build="${SB_SANITIZE_BUILD_DIR:-$SB_ROOT/build-sanitize}"
 findings=""
 fresh=0
 keep_going=0
@@ -101,20 +100,11 @@ mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 
 # --- packages and build ------------------------------------------------------------------------
-if [ $do_install -eq 1 ]; then
-  # shellcheck source=setup.sh
-  source "$SB_ROOT/tools/setup.sh"
-  sb_install_packages "${SB_FUZZ_PACKAGES[@]}"
-fi
+# shellcheck source=setup.sh
+source "$SB_ROOT/tools/setup.sh"
+if [ $do_install -eq 1 ]; then sb_install_packages "${SB_SANITIZE_PACKAGES[@]}"; fi
 if [ $do_build -eq 1 ]; then
-  echo "[fuzz] configuring $build (clang, ASan + UBSan + libFuzzer, -O1 -g, no NDEBUG)"
-  # Ninja when it is there and the folder is new (see run_tests.sh --sanitize).
-  generator=()
-  if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
-  cmake -S "$SB_ROOT" -B "$build" "${generator[@]}" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSPHEREBENCH_SANITIZE=ON -DSPHEREBENCH_BUILD_FUZZERS=ON \
-    -DSPHEREBENCH_BUILD_TESTS=OFF -DSPHEREBENCH_BUILD_BENCHMARKS=OFF >"$build/configure.log" 2>&1 \
-    || { cat "$build/configure.log" >&2; exit 1; }
+  sb_configure_sanitize "$build"
   build_targets=()
   for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done
   echo "[fuzz] building ${#build_targets[@]} targets ($jobs jobs)"
@@ -303,7 +293,7 @@ total=$(( $(date +%s) - start_all ))
 
 {
   echo "SphereBench fuzzing: ${#targets[@]} targets, ${seconds} s each, $total s in all ($(date -u +%Y-%m-%dT%H:%M:%SZ))"
-  echo "build: $build (clang, -fsanitize=fuzzer,address,undefined, -O1 -g)"
+  echo "build: $build (clang, -fsanitize=fuzzer,address,undefined, $(sed -n 's/^CMAKE_CXX_FLAGS_RELWITHDEBINFO:STRING=//p' "$build/CMakeCache.txt"))"
   echo
   if command -v column >/dev/null; then column -s, -t <"$csv" | cut -c1-160; else cat "$csv"; fi
   echo

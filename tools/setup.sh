@@ -1,27 +1,28 @@
 #!/usr/bin/env bash
-# Shared by tools/run_demo.sh and tools/run_tests.sh: installs the Debian 12 packages SphereBench
-# needs (only the missing ones; apt-get as root or through sudo), then configures and builds the
-# Release tree in build/ (everything, or only the targets named in SB_TARGETS). Source it; it
-# defines sb_setup.
+# Shared by tools/run_demo.sh, tools/run_tests.sh and tools/run_fuzz.sh: installs the Debian 12
+# packages SphereBench needs (only the missing ones; apt-get as root or through sudo), configures
+# and builds the Release tree in build/ (everything, or only the targets named in SB_TARGETS), and
+# configures the hardening tree build-sanitize/ (clang, sanitizers, libFuzzer). Source it; it
+# defines sb_setup, sb_install_packages, sb_build and sb_configure_sanitize.
 set -euo pipefail
 
 SB_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 SB_BUILD="${SB_BUILD_DIR:-$SB_ROOT/build}"
 SB_PACKAGES=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libopencv-dev libopencv-contrib-dev libyaml-cpp-dev libcli11-dev
   libmujoco-dev libqhull-dev libosmesa6-dev zlib1g-dev
   libgtest-dev libbenchmark-dev
   slurm-wlm munge
 )
-# Only for tools/run_fuzz.sh (the libFuzzer targets of tests/fuzz/ are built with clang, whose
-# libFuzzer runtime is libfuzzer-14-dev / libclang-rt-14-dev); passed to sb_install_packages by
-# that script, never installed by the default paths.
-# shellcheck disable=SC2034  # read by tools/run_fuzz.sh, which sources this file
-SB_FUZZ_PACKAGES=(clang libclang-rt-14-dev libfuzzer-14-dev)
+# The hardening tree (tools/run_tests.sh --sanitize, tools/run_fuzz.sh) is built with clang, whose
+# sanitizer and libFuzzer runtimes are libclang-rt-14-dev / libfuzzer-14-dev; passed to
+# sb_install_packages by those paths, not by the main job's.
+# shellcheck disable=SC2034  # read by the scripts that source this file
+SB_SANITIZE_PACKAGES=(clang libclang-rt-14-dev libfuzzer-14-dev)
 
 # Installs the missing ones of SB_PACKAGES and of any packages named as arguments.
-# shellcheck disable=SC2120  # the arguments come from tools/run_fuzz.sh
+# shellcheck disable=SC2120  # the arguments come from the scripts that source this file
 sb_install_packages() {
   local wanted=("${SB_PACKAGES[@]}" "$@")
   local missing=()
@@ -42,13 +43,21 @@ sb_install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# Ninja for a new build folder when it is installed (a configured folder keeps its generator): the
+# Makefile generator builds several named targets one after the other (its top level is
+# .NOTPARALLEL), which leaves a core idle while the single-source test programs compile.
+sb_generator_for() {
+  if [ ! -f "$1/CMakeCache.txt" ] && command -v ninja >/dev/null; then echo "-GNinja"; fi
+}
+
 sb_build() {
-  local jobs
+  local jobs generator
   jobs="$(nproc 2>/dev/null || echo 2)"
+  generator="$(sb_generator_for "$SB_BUILD")"
   echo "[setup] configuring and building in $SB_BUILD ($jobs jobs)"
   mkdir -p "$SB_BUILD"
-  cmake -S "$SB_ROOT" -B "$SB_BUILD" -DCMAKE_BUILD_TYPE=Release "$@" >"$SB_BUILD/configure.log" 2>&1 \
-    || { cat "$SB_BUILD/configure.log" >&2; exit 1; }
+  cmake -S "$SB_ROOT" -B "$SB_BUILD" ${generator:+"$generator"} -DCMAKE_BUILD_TYPE=Release "$@" \
+    >"$SB_BUILD/configure.log" 2>&1 || { cat "$SB_BUILD/configure.log" >&2; exit 1; }
   if [ -n "${SB_TARGETS:-}" ]; then
     # shellcheck disable=SC2086  # SB_TARGETS is a list of target names
     cmake --build "$SB_BUILD" -j "$jobs" --target $SB_TARGETS
@@ -60,4 +69,26 @@ sb_build() {
 sb_setup() {
   sb_install_packages
   sb_build "$@"
+}
+
+# The hardening tree, one for the sanitizer suites and the fuzz targets: clang++ with
+# SPHEREBENCH_SANITIZE=ON (-fsanitize=address,undefined on every library, test and fuzz target)
+# and SPHEREBENCH_BUILD_FUZZERS=ON (which adds libFuzzer's coverage instrumentation to the
+# libraries, so the fuzz targets see the readers' branches; the test programs run with it unused).
+# Flags: RelWithDebInfo with its flags replaced by "-O1 -gline-tables-only": no -DNDEBUG, so
+# Eigen's bounds and size assertions and the code's own assert()s are live; -O1 is ASan's
+# recommended level (several times faster than -O0, exact enough stack traces); line tables give
+# each report its file and line at a fraction of full -g's compile time. No benchmarks.
+# Configures the folder $1 (empty: SB_SANITIZE_BUILD_DIR or build-sanitize/), passing the further
+# arguments to CMake.
+sb_configure_sanitize() {
+  local build="${1:-${SB_SANITIZE_BUILD_DIR:-$SB_ROOT/build-sanitize}}" generator
+  shift || true
+  generator="$(sb_generator_for "$build")"
+  mkdir -p "$build"
+  echo "[setup] configuring $build (clang, ASan + UBSan + libFuzzer coverage, -O1 -gline-tables-only, no NDEBUG)"
+  cmake -S "$SB_ROOT" -B "$build" ${generator:+"$generator"} -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+    -DSPHEREBENCH_SANITIZE=ON -DSPHEREBENCH_BUILD_FUZZERS=ON -DSPHEREBENCH_BUILD_BENCHMARKS=OFF "$@" \
+    >"$build/configure.log" 2>&1 || { cat "$build/configure.log" >&2; exit 1; }
 }
