@@ -29,6 +29,7 @@ function(sb_add_test name)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
+  set_property(GLOBAL APPEND PROPERTY SB_TEST_PROGRAMS ${name})
   if(ARG_PROGRAM)
     add_dependencies(${name} spherebench)
   endif()
@@ -208,6 +209,10 @@ sb_add_test(cli_eval_test LABEL cli
   SOURCES eval/cli_eval_test.cpp LIBS sb::eval PROGRAM)
 sb_add_test(cli_track_test LABEL cli
   SOURCES tools/cli_track_test.cpp LIBS sb::core PROGRAM)
+
+# `cmake --build <dir> --target sb_tests` builds this tree's test programs and what they need.
+get_property(sb_test_programs GLOBAL PROPERTY SB_TEST_PROGRAMS)
+add_custom_target(sb_tests DEPENDS ${sb_test_programs})
 
 if(NOT build IN_LIST SPHEREBENCH_TEST_LABELS)
   return()
