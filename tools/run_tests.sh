@@ -64,7 +64,8 @@ sb_sanitize_stage() {
   t0=$(date +%s)
   sb_configure_sanitize "$build" -DSPHEREBENCH_TEST_LABELS="unit;io"
   echo "[sanitize] building the unit and io test programs and the fuzz targets ($jobs jobs)"
-  cmake --build "$build" -j "$jobs" --target sb_tests sb_fuzzers
+  # Explicit: `set -e` does not act inside a function called as `stage || status=1`.
+  cmake --build "$build" -j "$jobs" --target sb_tests sb_fuzzers || { echo "[sanitize] the build failed" >&2; exit 1; }
   t1=$(date +%s)
   export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:${ASAN_OPTIONS:-}"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"

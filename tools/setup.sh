@@ -60,9 +60,9 @@ sb_build() {
     >"$SB_BUILD/configure.log" 2>&1 || { cat "$SB_BUILD/configure.log" >&2; exit 1; }
   if [ -n "${SB_TARGETS:-}" ]; then
     # shellcheck disable=SC2086  # SB_TARGETS is a list of target names
-    cmake --build "$SB_BUILD" -j "$jobs" --target $SB_TARGETS
+    cmake --build "$SB_BUILD" -j "$jobs" --target $SB_TARGETS || { echo "[setup] the build failed" >&2; exit 1; }
   else
-    cmake --build "$SB_BUILD" -j "$jobs"
+    cmake --build "$SB_BUILD" -j "$jobs" || { echo "[setup] the build failed" >&2; exit 1; }
   fi
 }
 

@@ -119,12 +119,12 @@ TEST(EurocCsvErrors, RealImuLogWithOneMalformedRowIsAnErrorNamingFileAndLine) {
   const auto [text_file, text_line] =
       real_imu_log_with("imu_text.csv", 20000, [](std::vector<std::string>& f) { f[2] = "0.01x"; });
   EXPECT_TRUE(test::throws_input_error_containing(
-      [&] { read_imu_csv(text_file); },
+      [&file = text_file] { read_imu_csv(file); },
       {text_file.string() + ": line " + std::to_string(text_line) + ": column 3: expected a number, got '0.01x'"}));
   const auto [short_file, short_line] =
       real_imu_log_with("imu_short.csv", 20000, [](std::vector<std::string>& f) { f.pop_back(); });
   EXPECT_TRUE(test::throws_input_error_containing(
-      [&] { read_imu_csv(short_file); },
+      [&file = short_file] { read_imu_csv(file); },
       {short_file.string() + ": line " + std::to_string(short_line) + ": expected 7 comma-separated fields", "got 6"}));
 }
 
