@@ -2,8 +2,7 @@
 # spherebench binary), sim (renders with MuJoCo + OSMesa), statistical (pure library, Monte Carlo
 # over many seeded runs: minutes of filtering), build (configures or installs the tree).
 # tools/run_tests.sh runs unit and io under the sanitizers (build-sanitize/) and the other labels in
-# the Release tree (build/); it reads the label of each program from the sb_add_test lines below,
-# so each call keeps NAME LABEL on its first line.
+# the Release tree (build/), each tree defining only its labels' tests (SPHEREBENCH_TEST_LABELS).
 #
 # SPHEREBENCH_TEST_LABELS picks the labels whose tests this tree defines (default: all), so that
 # each tree builds only the programs it runs.
