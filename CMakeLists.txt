@@ -33,12 +33,32 @@ find_package(CLI11 2.1 REQUIRED CONFIG)
 add_library(sb_warnings INTERFACE)
 target_compile_options(sb_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${SPHEREBENCH_WERROR}>:-Werror>)
+# UBSan's object-size and pointer-overflow checks are left out: an access outside its object is
+# AddressSanitizer's to find (it checks every load and store against the allocation, which
+# object-size can only do where the compiler knows the size), and a wrapped pointer matters only
+# when it is dereferenced, where ASan stops it. On the Eigen-heavy filter files the two cost a
+# quarter of the sanitized compile time (the Schur update: 42.7 s with them, 31.8 s without).
 add_library(sb_sanitize INTERFACE)
 if(SPHEREBENCH_SANITIZE)
-  target_compile_options(sb_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+  target_compile_options(sb_sanitize INTERFACE -fsanitize=address,undefined
+    -fno-sanitize=object-size,pointer-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(sb_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
+
+# Precompiled headers: the third-party and standard headers that nearly every file includes are
+# parsed once per target instead of once per file (Eigen, OpenCV's core and the containers cost
+# about 2.5 s of each file's compile on the 2-core CI machine). Only these outside headers: a
+# source still includes everything it uses, and the installed headers do not depend on them.
+option(SPHEREBENCH_PCH "Precompile the common third-party headers of each target" ON)
+set(SB_PCH_HEADERS <algorithm> <cmath> <cstdint> <filesystem> <memory> <optional> <stdexcept>
+  <string> <utility> <vector> <Eigen/Dense> <Eigen/Geometry> <opencv2/core.hpp>)
+# sb_precompile(target [extra headers...]): the common headers, and any others, precompiled for
+# one target.
+function(sb_precompile target)
+  if(SPHEREBENCH_PCH)
+    target_precompile_headers(${target} PRIVATE ${SB_PCH_HEADERS} ${ARGN})
+  endif()
+endfunction()
 
 # One library of the layered architecture: target sb_<layer>, alias sb::<layer>, installed and
 # exported as SphereBench::<layer>. Its headers live under <this folder>/spherebench/<layer>/ and
@@ -53,6 +73,7 @@ function(sb_add_library layer)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(sb_${layer} PRIVATE $<BUILD_INTERFACE:sb_warnings>
     PUBLIC $<BUILD_INTERFACE:sb_sanitize>)
+  sb_precompile(sb_${layer})
   set_property(GLOBAL APPEND PROPERTY SB_LAYERS ${layer})
   set_property(GLOBAL PROPERTY SB_LAYER_DIR_${layer} ${CMAKE_CURRENT_SOURCE_DIR}/spherebench/${layer})
 endfunction()

@@ -1,6 +1,7 @@
 # GoogleTest suites, registered with CTest. Labels: unit (pure library), io (files), cli (runs the
 # spherebench binary), sim (renders with MuJoCo + OSMesa), statistical (pure library, Monte Carlo
-# over many seeded runs: minutes of filtering), build (configures or installs the tree).
+# over many seeded runs and long closed-loop filter runs: minutes of filtering), build (configures
+# or installs the tree).
 # tools/run_tests.sh runs unit and io under the sanitizers (build-sanitize/) and the other labels in
 # the Release tree (build/), each tree defining only its labels' tests (SPHEREBENCH_TEST_LABELS).
 #
@@ -16,6 +17,36 @@ foreach(label IN LISTS SPHEREBENCH_TEST_LABELS)
     message(FATAL_ERROR "SPHEREBENCH_TEST_LABELS: unknown label '${label}' (expected some of: ${sb_all_test_labels})")
   endif()
 endforeach()
+# SPHEREBENCH_TEST_PROCESSES: "test" registers every GoogleTest test as its own CTest test (one
+# process each: isolated, reported and rerun one by one); "program" registers each test program as
+# one CTest test running all its tests in one process. The hardening tree uses "program": there a
+# process costs about 0.8 s before its first test (the sanitizer runtimes, the leak check at exit),
+# which over some 800 tests was half the stage's test time. A failure still names its test in the
+# program's output.
+set(SPHEREBENCH_TEST_PROCESSES "test" CACHE STRING "One CTest test per GoogleTest test (test) or per test program (program)")
+set_property(CACHE SPHEREBENCH_TEST_PROCESSES PROPERTY STRINGS test program)
+if(NOT SPHEREBENCH_TEST_PROCESSES MATCHES "^(test|program)$")
+  message(FATAL_ERROR "SPHEREBENCH_TEST_PROCESSES: expected test or program, got '${SPHEREBENCH_TEST_PROCESSES}'")
+endif()
+# What every test program is compiled with: its include folder, the paths it reads, GoogleTest,
+# the warnings and sanitizers. One precompiled header serves them all (sb_test_pch, compiled with
+# exactly these settings, as a reused precompiled header must be).
+function(sb_test_settings target)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
+    SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}"
+    SPHEREBENCH_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    SPHEREBENCH_BIN="$<TARGET_FILE:spherebench>"
+    $<$<BOOL:${SPHEREBENCH_BUILD_SIM}>:SPHEREBENCH_HAVE_SIM>)
+  target_link_libraries(${target} PRIVATE sb::core GTest::gtest_main sb_warnings sb_sanitize)
+endfunction()
+if(SPHEREBENCH_PCH)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sb_test_pch.cpp "// The anchor of the test programs' precompiled header.\n")
+  add_library(sb_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/sb_test_pch.cpp)
+  sb_test_settings(sb_test_pch)
+  target_precompile_headers(sb_test_pch PRIVATE ${SB_PCH_HEADERS} <gtest/gtest.h>)
+endif()
 # sb_add_test(NAME LABEL label SOURCES ... [LIBS ...] [PROGRAM]): one GoogleTest program, its tests
 # discovered into CTest with the label; PROGRAM: its tests run the spherebench program, which is
 # then built first.
@@ -32,19 +63,22 @@ function(sb_add_test name)
   if(ARG_PROGRAM)
     add_dependencies(${name} spherebench)
   endif()
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    SPHEREBENCH_RIGS_DIR="${SPHEREBENCH_RIGS_DIR}"
-    SPHEREBENCH_SHARED_DIR="${SPHEREBENCH_SHARED_DIR}"
-    SPHEREBENCH_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    SPHEREBENCH_BIN="$<TARGET_FILE:spherebench>")
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main sb_warnings sb_sanitize)
+  sb_test_settings(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  if(SPHEREBENCH_PCH)
+    target_precompile_headers(${name} REUSE_FROM sb_test_pch)
+  endif()
   set(env "")
   if(SPHEREBENCH_SANITIZE)
     set(env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" ENVIRONMENT "${env}"
-    DISCOVERY_TIMEOUT 60)
+  if(SPHEREBENCH_TEST_PROCESSES STREQUAL "program")
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABEL}" ENVIRONMENT "${env}")
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABEL}" ENVIRONMENT "${env}"
+      DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 sb_add_test(camera_properties_test LABEL unit
   SOURCES camera/camera_properties_test.cpp LIBS sb::core)
@@ -74,9 +108,6 @@ sb_add_test(cli_camera_test LABEL cli
   SOURCES tools/cli_camera_test.cpp LIBS sb::vio PROGRAM)
 sb_add_test(cli_program_test LABEL cli
   SOURCES tools/cli_program_test.cpp PROGRAM)
-if(SPHEREBENCH_BUILD_SIM AND TARGET cli_program_test)
-  target_compile_definitions(cli_program_test PRIVATE SPHEREBENCH_HAVE_SIM)
-endif()
 if(SPHEREBENCH_BUILD_SIM)
   sb_add_test(osmesa_context_test LABEL sim
     SOURCES sim/osmesa_context_test.cpp LIBS sb::sim)
@@ -183,6 +214,10 @@ sb_add_test(eskf_filter_test LABEL unit
   SOURCES eskf/eskf_filter_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(eskf_consistency_test LABEL statistical
   SOURCES eskf/eskf_consistency_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(eskf_closed_loop_test LABEL statistical
+  SOURCES eskf/eskf_closed_loop_test.cpp LIBS sb::vio sb::motion)
+sb_add_test(imu_propagator_statistics_test LABEL statistical
+  SOURCES eskf/imu_propagator_statistics_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(zero_velocity_test LABEL unit
   SOURCES eskf/zero_velocity_test.cpp LIBS sb::vio sb::motion)
 sb_add_test(dynamic_init_test LABEL unit
@@ -192,7 +227,8 @@ sb_add_test(schur_update_test LABEL unit
 sb_add_test(bearing_measurement_test LABEL unit
   SOURCES eskf/bearing_measurement_test.cpp LIBS sb::vio sb::motion)
 set_property(GLOBAL APPEND PROPERTY SB_RENDER_FREE_TARGETS trajectory_test imu_synth_test
-  imu_propagator_test imu_gap_test static_init_test eskf_filter_test eskf_consistency_test zero_velocity_test dynamic_init_test schur_update_test
+  imu_propagator_test imu_propagator_statistics_test imu_gap_test static_init_test eskf_filter_test
+  eskf_closed_loop_test eskf_consistency_test zero_velocity_test dynamic_init_test schur_update_test
   bearing_measurement_test)
 sb_add_test(eval_alignment_test LABEL unit
   SOURCES eval/alignment_test.cpp LIBS sb::eval)

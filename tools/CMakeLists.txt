@@ -11,6 +11,7 @@ add_executable(spherebench
 )
 target_compile_definitions(spherebench PRIVATE SPHEREBENCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(spherebench PRIVATE sb::vio sb::eval sb::core CLI11::CLI11 sb_warnings sb_sanitize)
+sb_precompile(spherebench <CLI/CLI.hpp>)
 if(SPHEREBENCH_BUILD_SIM)
   # The simulator subcommands; without the simulator the program still builds with the others.
   target_sources(spherebench PRIVATE spherebench/cmd_sim.cpp spherebench/cmd_study.cpp)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite (what CI runs: .ci/run calls this with no option), in two stages:
 #
-#   Release     build/ (gcc, -O3 -DNDEBUG): the spherebench program, the benchmarks and the test
+#   Release     build/ (clang, -O3 -DNDEBUG): the spherebench program, the benchmarks and the test
 #               programs labelled cli, sim, statistical and build; runs those labels.
 #   hardening   build-sanitize/ (clang, AddressSanitizer + UndefinedBehaviorSanitizer, -O1, Eigen's
 #               and the code's assertions on): the test programs labelled unit and io and the
@@ -62,7 +62,7 @@ sb_sanitize_stage() {
   local smoke="${SB_FUZZ_SMOKE_SECONDS:-5}"
   local t0 t1 t2 t3 rc=0
   t0=$(date +%s)
-  sb_configure_sanitize "$build" -DSPHEREBENCH_TEST_LABELS="unit;io"
+  sb_configure_sanitize "$build" -DSPHEREBENCH_TEST_LABELS="unit;io" -DSPHEREBENCH_TEST_PROCESSES=program
   echo "[sanitize] building the unit and io test programs and the fuzz targets ($jobs jobs)"
   # Explicit: `set -e` does not act inside a function called as `stage || status=1`.
   cmake --build "$build" -j "$jobs" --target sb_tests sb_fuzzers || { echo "[sanitize] the build failed" >&2; exit 1; }

@@ -65,6 +65,10 @@ TEST(StudyRun, ResultsAreByteIdenticalForOneAndTwoJobs) {
 
 TEST(StudyRun, ARerunSkipsFinishedCellsUnlessTheirInputsChangedOrForced) {
   StudyConfig study = load_study(shipped("paper_coverage.yaml"), test::rigs_dir());
+  // The skip logic, not the figures: coarse grids (10° cells, 1° horizon steps) make each of the
+  // four runs 100 times cheaper with every cell's inputs still the study's own.
+  study.coverage_options.cell_deg = 10.0;
+  study.coverage_options.horizon_step_deg = 1.0;
   StudyRunOptions o;
   o.output_dir = test::temp_path("out");
   fs::remove_all(o.output_dir);

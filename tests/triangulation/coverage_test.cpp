@@ -134,7 +134,9 @@ TEST(Coverage, RingsOfFisheyesCoverTheHorizonTheirNeighboursShare) {
     s.fov_deg = 200.0;
     s.radius_m = 0.05;
     const Rig rig = make_ring_rig(s);
-    const CoverageMap m = coverage_of("ring of " + std::to_string(n), rig);
+    CoverageOptions o;
+    o.cell_deg = 10.0;  // the sphere grid is not asserted here; the horizon keeps its 0.1° steps
+    const CoverageMap m = coverage_of("ring of " + std::to_string(n), rig, o);
     const double theta_e = 0.5 * rig.cameras[0].camera.fov().horizontal_rad;
     const double phi_e_deg = (theta_e - std::asin(0.05 * std::sin(theta_e) / 3.0)) / kDeg;
     const double shared_deg = std::max(0.0, 2.0 * phi_e_deg - 360.0 / n);
