@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs the libFuzzer targets of tests/fuzz/ (one per reader of user files) with
-# AddressSanitizer + UndefinedBehaviorSanitizer, one target at a time, and writes a summary.
+# AddressSanitizer + UndefinedBehaviorSanitizer, one target at a time (or --parallel N at once),
+# and writes a summary.
 # Run `bash tools/run_fuzz.sh --help` for the options.
 #
 # Build: the hardening tree that `run_tests.sh --sanitize` also uses (default build-sanitize/,
@@ -30,7 +31,7 @@ usage() {
 usage: bash tools/run_fuzz.sh [--smoke | --seconds N] [--target NAME]... [options]
 
 Builds the libFuzzer targets (clang, ASan + UBSan) and runs each for a fixed time, one after the
-other, then writes <out>/summary.csv and <out>/summary.txt.
+other (or N at a time), then writes <out>/summary.csv and <out>/summary.txt.
 
   --smoke          every target for 5 s (the CI smoke of run_tests.sh: about 75 s of fuzzing)
   --seconds N      every target for N seconds (default 60)
@@ -44,7 +45,9 @@ other, then writes <out>/summary.csv and <out>/summary.txt.
                    -ignore_ooms=1): it goes on after a finding and collects every one
   --no-build       use the targets already built in <build>
   --no-install     do not install missing Debian packages
-  --jobs N         build jobs (default: the number of cores; fuzzing always uses one process)
+  --jobs N         build jobs (default: the number of cores)
+  --parallel N     targets fuzzed at the same time, one process each (default 1; the CI smoke
+                   uses the number of cores)
   --help           this text
 
 Every run uses -seed=1 (deterministic mutations), -timeout=10 (a slower input is a finding),
@@ -64,6 +67,7 @@ keep_going=0
 do_build=1
 do_install=1
 jobs="$(nproc 2>/dev/null || echo 2)"
+parallel=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --smoke) seconds=5 ;;
@@ -78,11 +82,16 @@ while [ $# -gt 0 ]; do
     --no-build) do_build=0 ;;
     --no-install) do_install=0 ;;
     --jobs) jobs="${2:?--jobs needs a number}"; shift ;;
+    --parallel) parallel="${2:?--parallel needs a number}"; shift ;;
     --help|-h) usage; exit 0 ;;
     *) echo "run_fuzz.sh: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
   shift
 done
+if ! [[ "$parallel" =~ ^[0-9]+$ ]] || [ "$parallel" -lt 1 ]; then
+  echo "run_fuzz.sh: --parallel expects a positive integer, got '$parallel'" >&2
+  exit 2
+fi
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
   echo "run_fuzz.sh: --seconds expects a positive integer, got '$seconds'" >&2
   exit 2
@@ -201,22 +210,23 @@ status_field() {  # status_field LINE KEY
 csv="$out/summary.csv"
 txt="$out/summary.txt"
 echo "target,seconds,executions,exec_per_s,corpus_units,coverage_cov,coverage_ft,peak_rss_mb,result,artifacts" >"$csv"
-findings_total=0
-details=""
-index=0
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
 export LSAN_OPTIONS="suppressions=$SB_ROOT/tests/lsan.supp:${LSAN_OPTIONS:-}"
 tmp_base=/dev/shm
 [ -w "$tmp_base" ] || tmp_base="${TMPDIR:-/tmp}"
-start_all=$(date +%s)
-for t in "${targets[@]}"; do
-  index=$((index + 1))
+# fuzz_target NAME INDEX: one target's run; its summary row goes to <rows>/NAME.csv and the lines
+# describing its findings (none: empty) to <rows>/NAME.details, so that targets can run side by side.
+fuzz_target() {
+  local t="$1" index="$2"
+  local bin seeds corpus art log dict scratch t0 rc pid next_report now elapsed last execs rate rss cov ft
+  local units result what artifacts details="" a
+  local -a args found
   bin="$build/tests/fuzz/fuzz_$t"
   if [ ! -x "$bin" ]; then
     echo "[fuzz] $index/${#targets[@]} $t: not built (SPHEREBENCH_BUILD_SIM=OFF?), skipped" >&2
-    echo "$t,0,,,,,,,skipped," >>"$csv"
-    continue
+    echo "$t,0,,,,,,,skipped," >"$rows/$t.csv"
+    return 0
   fi
   seeds="$build/seeds/$t"
   corpus="$build/corpus/$t"
@@ -271,7 +281,6 @@ for t in "${targets[@]}"; do
   # Any artifact, or a non-zero exit (libFuzzer's error exit, or 124: it did not stop in time).
   if [ ${#found[@]} -gt 0 ] || [ "$rc" -ne 0 ]; then
     result=finding
-    findings_total=$((findings_total + 1))
     # The first report line: a sanitizer SUMMARY, a broken promise (==sb-fuzz==), an uncaught
     # exception, libFuzzer's deadly signal, timeout or out-of-memory notice.
     what="$(grep -a -m 1 -E '^SUMMARY: |==sb-fuzz==|terminate called|runtime error:|ERROR: libFuzzer|==ERROR: ' "$log" || true)"
@@ -286,8 +295,35 @@ for t in "${targets[@]}"; do
     fi
   fi
   artifacts="$(IFS=' '; echo "${found[*]:-}")"
-  echo "$t,$elapsed,${execs:-},${rate:-},${units:-},${cov:-},${ft:-},${rss:-},$result,$artifacts" >>"$csv"
+  echo "$t,$elapsed,${execs:-},${rate:-},${units:-},${cov:-},${ft:-},${rss:-},$result,$artifacts" >"$rows/$t.csv"
+  printf '%s' "$details" >"$rows/$t.details"
   echo "[fuzz] $index/${#targets[@]} $t: $result after $elapsed s: ${execs:-?} execs (${rate:-?}/s), cov ${cov:-?}, ft ${ft:-?}, corpus ${units:-?}"
+}
+
+rows="$out/rows"
+rm -rf "$rows"
+mkdir -p "$rows"
+start_all=$(date +%s)
+index=0
+for t in "${targets[@]}"; do
+  index=$((index + 1))
+  if [ "$parallel" -le 1 ]; then
+    fuzz_target "$t" "$index"
+  else
+    while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
+    fuzz_target "$t" "$index" &
+  fi
+done
+wait
+# The summary in the targets' order, whatever order they finished in.
+findings_total=0
+details=""
+for t in "${targets[@]}"; do
+  cat "$rows/$t.csv" >>"$csv"
+  if [ -s "$rows/$t.details" ]; then
+    findings_total=$((findings_total + 1))
+    details+="$(cat "$rows/$t.details")"$'\n'
+  fi
 done
 total=$(( $(date +%s) - start_all ))
 

@@ -73,8 +73,8 @@ sb_sanitize_stage() {
   (cd "$build" && ctest --output-on-failure -j "$jobs" --timeout 1200) || rc=$?
   t2=$(date +%s)
   if [ "$smoke" -gt 0 ]; then
-    bash "$SB_ROOT/tools/run_fuzz.sh" --seconds "$smoke" --build "$build" --no-build --no-install \
-      --out "$build/fuzz_smoke" || rc=1
+    bash "$SB_ROOT/tools/run_fuzz.sh" --seconds "$smoke" --parallel "$jobs" --build "$build" --no-build \
+      --no-install --out "$build/fuzz_smoke" || rc=1
   fi
   t3=$(date +%s)
   echo "[sanitize] configure + build $((t1 - t0)) s, tests $((t2 - t1)) s, fuzz smoke $((t3 - t2)) s"

@@ -81,9 +81,11 @@ sb_setup() {
 }
 
 # The hardening tree, one for the sanitizer suites and the fuzz targets: clang++ with
-# SPHEREBENCH_SANITIZE=ON (-fsanitize=address,undefined on every library, test and fuzz target)
-# and SPHEREBENCH_BUILD_FUZZERS=ON (which adds libFuzzer's coverage instrumentation to the
-# libraries, so the fuzz targets see the readers' branches; the test programs run with it unused).
+# SPHEREBENCH_SANITIZE=ON (-fsanitize=address,undefined on every library, test and fuzz target;
+# UBSan without object-size and pointer-overflow, see CMakeLists.txt) and
+# SPHEREBENCH_BUILD_FUZZERS=ON (which adds libFuzzer's coverage instrumentation to the libraries,
+# so the fuzz targets see the readers' branches; the test programs, not instrumented themselves,
+# run the libraries' instrumentation unused).
 # Flags: RelWithDebInfo with its flags replaced by "-O1 -gline-tables-only": no -DNDEBUG, so
 # Eigen's bounds and size assertions and the code's own assert()s are live; -O1 is ASan's
 # recommended level (several times faster than -O0, exact enough stack traces); line tables give

@@ -4,10 +4,11 @@
 # a scratch file (fuzz_support.h).
 #
 # Needs clang (libFuzzer is clang's) and SPHEREBENCH_SANITIZE=ON: the libraries and targets are
-# then built with -fsanitize=address,undefined by the project's sb_sanitize interface target, to
-# which this file adds -fsanitize=fuzzer-no-link (coverage instrumentation for libFuzzer) so that
-# every library the readers run in is instrumented; the targets themselves link -fsanitize=fuzzer
-# (libFuzzer's main).
+# then built with -fsanitize=address,undefined by the project's sb_sanitize interface target. This
+# file adds -fsanitize=fuzzer-no-link (coverage instrumentation for libFuzzer) to every library, so
+# that the libFuzzer targets see the branches of the readers they run, but not to the test programs
+# sharing the tree, which do not use it (it costs a fifth of a sanitized compile); the targets
+# themselves compile and link with -fsanitize=fuzzer (instrumentation and libFuzzer's main).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SPHEREBENCH_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}; "
     "configure with -DCMAKE_CXX_COMPILER=clang++ (tools/run_fuzz.sh does)")
@@ -16,7 +17,10 @@ if(NOT SPHEREBENCH_SANITIZE)
   message(FATAL_ERROR "SPHEREBENCH_BUILD_FUZZERS needs -DSPHEREBENCH_SANITIZE=ON (the fuzzers run under "
     "AddressSanitizer and UndefinedBehaviorSanitizer)")
 endif()
-target_compile_options(sb_sanitize INTERFACE -fsanitize=fuzzer-no-link)
+get_property(sb_fuzz_layers GLOBAL PROPERTY SB_LAYERS)
+foreach(layer IN LISTS sb_fuzz_layers)
+  target_compile_options(sb_${layer} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
 
 # Targets that reach the simulator's libraries (scenario and study readers) need SPHEREBENCH_BUILD_SIM.
 set(sb_fuzz_targets "")
