@@ -46,9 +46,10 @@ if(SPHEREBENCH_SANITIZE)
 endif()
 
 # Precompiled headers: the third-party and standard headers that nearly every file includes are
-# parsed once per target instead of once per file (Eigen, OpenCV's core and the containers cost
-# about 2.5 s of each file's compile on the 2-core CI machine). Only these outside headers: a
-# source still includes everything it uses, and the installed headers do not depend on them.
+# parsed once per target instead of once per file (parsing Eigen, OpenCV's core and GoogleTest
+# alone takes about 3 s per file on a 2-core CI machine; precompiled, a test file compiles 1–2 s
+# faster). Only these outside headers: a source still includes everything it uses, and the
+# installed headers do not depend on them.
 option(SPHEREBENCH_PCH "Precompile the common third-party headers of each target" ON)
 set(SB_PCH_HEADERS <algorithm> <cmath> <cstdint> <filesystem> <memory> <optional> <stdexcept>
   <string> <utility> <vector> <Eigen/Dense> <Eigen/Geometry> <opencv2/core.hpp>)

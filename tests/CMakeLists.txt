@@ -48,8 +48,8 @@ if(SPHEREBENCH_PCH)
   target_precompile_headers(sb_test_pch PRIVATE ${SB_PCH_HEADERS} <gtest/gtest.h>)
 endif()
 # sb_add_test(NAME LABEL label SOURCES ... [LIBS ...] [PROGRAM]): one GoogleTest program, its tests
-# discovered into CTest with the label; PROGRAM: its tests run the spherebench program, which is
-# then built first.
+# registered with CTest under the label (each test, or the program as one: SPHEREBENCH_TEST_PROCESSES);
+# PROGRAM: its tests run the spherebench program, which is then built first.
 function(sb_add_test name)
   cmake_parse_arguments(ARG "PROGRAM" "LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL IN_LIST sb_all_test_labels)
