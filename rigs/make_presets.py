@@ -431,6 +431,36 @@ def preset_hetero():
     return dict(cams=cams, header=header, imu=IMU_EUROC, imu_topic="/imu0", imu_header=imu_header)
 
 
+def preset_updown():
+    cams = []
+    fx, fy, cx, cy, xi, alpha = TUMVI_DS_CAM0_BASALT
+    T = designed_T_imu_cam(0.0, [0.05, 0.0, 0.0])
+    cams.append(camera("ds", [xi, alpha, fx, fy, cx, cy], "none", [], TUMVI_RESOLUTION,
+                       rigid_inverse(T), T, 0.0, [1, 2], "/cam0/image_raw"))
+    # Straight up: optical axis body +z, camera x = body -y, camera y = body +x.
+    T = make_T([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]], [0.0, 0.0, 0.04])
+    cams.append(camera("pinhole", T265_CAM0[:4], "equidistant", T265_CAM0[4:], T265_RESOLUTION,
+                       rigid_inverse(T), T, 0.0, [0], "/cam1/image_raw"))
+    # Straight down: optical axis body -z, camera x = body -y, camera y = body -x.
+    T = make_T([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]], [0.0, 0.0, -0.04])
+    cams.append(camera("pinhole", [400.0, 400.0, 319.5, 239.5], "radtan", [-0.05, 0.01, 0.0005, -0.0003],
+                       [640, 480], rigid_inverse(T), T, 0.0, [0], "/cam2/image_raw"))
+    header = [
+        "Preset updown_mix: cameras looking straight up and straight down. Extrinsics DESIGNED, NOT",
+        "CALIBRATED. Body x forward, y left, z up; camera z = optical axis.",
+        "cam0: front double sphere, yaw 0, centre (0.05, 0, 0); intrinsics = TUM-VI 512 DS cam0",
+        "  (Basalt refit, Kalibr order [xi alpha fu fv pu pv]).",
+        "cam1: KB4 looking straight up (optical axis body +z, x = body -y), centre (0, 0, 0.04);",
+        "  intrinsics = RealSense T265 cam0 (848x800, k1..k4).",
+        "cam2: pinhole radial-tangential looking straight down (optical axis body -z, x = body -y),",
+        "  centre (0, 0, -0.04); designed f 400 (~77 deg HFOV), k1 -0.05 k2 0.01 p1 5e-4 p2 -3e-4.",
+        "Intrinsics numbers from shared/reference/calibrations.md except cam2's. timeshift 0.0 (design).",
+        "Body frame = IMU frame.",
+    ]
+    imu_header = ["Preset updown_mix (design)."] + EUROC_IMU_DESIGN_HEADER
+    return dict(cams=cams, header=header, imu=IMU_EUROC, imu_topic="/imu0", imu_header=imu_header)
+
+
 PRESETS = [
     ("euroc_stereo", preset_euroc),
     ("tumvi_stereo", preset_tumvi),
@@ -438,10 +468,11 @@ PRESETS = [
     ("quad_fisheye_omni", preset_quad),
     ("seeker_omni4", preset_seeker),
     ("hetero_mix", preset_hetero),
+    ("updown_mix", preset_updown),
 ]
 
 
-DESIGNED = {"quad_fisheye_omni", "seeker_omni4", "hetero_mix"}
+DESIGNED = {"quad_fisheye_omni", "seeker_omni4", "hetero_mix", "updown_mix"}
 
 
 def finish(name, p):

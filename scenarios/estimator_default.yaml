@@ -50,7 +50,10 @@ frontend:              # the image front-end; HOFA's keys unprefixed (detector: 
   cell_px: 48                      # px, integer >= 8: one tracked point per cell of the panorama
   max_features: 300                # integer >= 1: points alive at most
   max_failures: 3                  # integer >= 0: a point failing more frames in a row is dropped (SVO: 10, which starves the budget here)
-  max_elevation_deg: 70            # deg, (0, 90]: points beyond this latitude are not tracked (pole stretch)
+  max_elevation_deg: 70            # deg, (0, 90]: beyond this latitude the panorama is not aligned on (pole stretch): points there are tracked in their cameras' own images (multi_camera), else not at all
+  multi_camera: true               # true | false: observe each point in every camera whose image holds it, aligned in that camera's image (false: one observation per point, on the panorama)
+  verify_gate_px: 2                # px, > 0: a seed's observation, and any in a camera other than the anchor's, lies within this of the epipolar segment its range (mu +- 2 sigma) allows
+  withhold_span_px: 6              # px, > 0: an observation whose segment is longer (the range does not pin the pixel) only feeds the depth filter
   keyframe_min_tracked: 120        # integer >= 0: a keyframe when fewer points are observed
   keyframe_min_angle_deg: 5        # deg, > 0: ... or when their median viewing angle changed more than this since the last keyframe
   min_depth_m: 0.3                 # m, > 0: depth interval of a seed without a cross-camera triangulation

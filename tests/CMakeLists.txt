@@ -123,6 +123,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES frontend/hofa_tracking_truth_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(hofa_seams_exposure_test LABEL sim
     SOURCES frontend/hofa_seams_exposure_test.cpp LIBS sb::sim sb::vio PROGRAM)
+  sb_add_test(hofa_multi_camera_test LABEL sim
+    SOURCES frontend/hofa_multi_camera_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(matcher_hazards_test LABEL sim
     SOURCES triangulation/matcher_hazards_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(klt_tracker_test LABEL sim

@@ -289,9 +289,8 @@ TEST_F(CliVio, ImagesOnACameraSubsetRunTheRigAsAStereoPair) {
 
 // The real EuRoC V1_01 slice (../shared): 4.7 s on the ground with the motors running (the ground
 // truth moves 2 mm), four cam1 images listed but missing. The IMU shakes (raw accelerometer sd
-// 1.12 m/s²) but its 0.1 s means stand still, so the default static initialisation takes it; with
-// no parallax nothing triangulates, and the images hold the estimate through the zero-velocity
-// update instead.
+// 1.12 m/s²) but its 0.1 s means stand still, so the default static initialisation takes it.
+// With the zero-velocity update the images hold the estimate through the stillness test.
 TEST_F(CliVio, RealEurocSliceStartsAtRestDespiteMotorVibrationAndHoldsWithinCentimetres) {
   if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
   const fs::path euroc = test::shared_dir() / "data" / "euroc_v101_micro";
@@ -307,19 +306,43 @@ TEST_F(CliVio, RealEurocSliceStartsAtRestDespiteMotorVibrationAndHoldsWithinCent
   EXPECT_EQ(y["tracking_loss"]["count"].as<int>(), 0);
   const double ate = y["ate_rmse_m"].as<double>();
   const int zupts = y["stats"]["zero_velocity_updates"].as<int>();
-  // Without the zero-velocity update the same run drifts on the IMU alone.
-  const fs::path off = test::temp_path("off");
-  ASSERT_EQ(vio({euroc.string(), "--quiet", "--set", "zupt.enabled=false", "-o", off.string()}).exit_code, 0);
-  const double ate_off = YAML::LoadFile((off / "vio.yaml").string())["ate_rmse_m"].as<double>();
   std::printf("[ figures ] EuRoC V1_01 slice from images, init static: ATE %.4f m with %d zero-velocity updates in "
-              "95 frames, %.4f m without them\n",
-              ate, zupts, ate_off);
-  // The target: 2 cm (measured 0.34 cm). The update fires in 70 of the 90 frames that have a frame
-  // 0.25 s back (median bearing change 0.003–0.1° at rest, limit 0.05°); without it the IMU drifts
-  // (measured 9.4 cm).
+              "95 frames\n",
+              ate, zupts);
+  // The target: 2 cm. The update fires in most of the 90 frames that have a frame 0.25 s back
+  // (median bearing change 0.003–0.1° at rest, limit 0.05°).
   EXPECT_LT(ate, 0.02);
   EXPECT_GT(zupts, 45);
-  EXPECT_GT(ate_off, 3.0 * ate);
+}
+
+// The same slice without the zero-velocity update: at rest nothing moves, so only the stereo
+// pair's baseline carries depth. HOFA observes each point in both cameras in the same frame and
+// the filter updates from the rig's baseline in most frames; observed in one camera per frame
+// (frontend.multi_camera=false, the panorama alone) nothing triangulates and the estimate is the
+// IMU's dead reckoning under motor vibration.
+TEST_F(CliVio, RealEurocSliceAtRestIsHeldByTheStereoBaselineWithoutTheZeroVelocityUpdate) {
+  if (!test::shared_available()) GTEST_SKIP() << test::shared_missing_message();
+  const fs::path euroc = test::shared_dir() / "data" / "euroc_v101_micro";
+  const fs::path out = test::temp_path("stereo"), single = test::temp_path("single");
+  ASSERT_EQ(vio({euroc.string(), "--quiet", "--set", "zupt.enabled=false", "-o", out.string()}).exit_code, 0);
+  ASSERT_EQ(vio({euroc.string(), "--quiet", "--set", "zupt.enabled=false", "--set", "frontend.multi_camera=false",
+                 "-o", single.string()})
+                .exit_code,
+            0);
+  const YAML::Node y = YAML::LoadFile((out / "vio.yaml").string());
+  const YAML::Node s = YAML::LoadFile((single / "vio.yaml").string());
+  const double ate = y["ate_rmse_m"].as<double>(), ate_single = s["ate_rmse_m"].as<double>();
+  const int updates = y["stats"]["updates"].as<int>(), updates_single = s["stats"]["updates"].as<int>();
+  std::printf("[ figures ] EuRoC V1_01 slice without the zero-velocity update: ATE %.4f m with %d visual updates in "
+              "95 frames (multi-camera observations); %.4f m with %d updates observed in one camera per frame\n",
+              ate, updates, ate_single, updates_single);
+  // Targets: < 2 cm with visual updates in most frames (measured 0.32 cm, 53 updates: the first
+  // frames carry only new points, which need a second frame). One camera per frame: no update
+  // (measured 0), the IMU alone drifts (measured 17.3 cm).
+  EXPECT_LT(ate, 0.02);
+  EXPECT_GT(updates, 95 / 2);
+  EXPECT_EQ(updates_single, 0);
+  EXPECT_GT(ate_single, 3.0 * ate);
 }
 
 // The test sequence with its IMU cut to start 1.8 s in, 0.6 s into the motion: 29 frames left.

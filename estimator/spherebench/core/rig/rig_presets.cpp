@@ -7,7 +7,8 @@ namespace sb {
 const std::vector<std::string>& rig_preset_names() {
   static const std::vector<std::string> names = {"euroc_stereo",         "tumvi_stereo",
                                                  "hilti2022_alphasense", "quad_fisheye_omni",
-                                                 "seeker_omni4",         "hetero_mix"};
+                                                 "seeker_omni4",         "hetero_mix",
+                                                 "updown_mix"};
   return names;
 }
 

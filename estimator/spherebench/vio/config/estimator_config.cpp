@@ -191,7 +191,7 @@ void parse_klt(const YamlNode& node, frontend::KltOptions& k) {
 
 void parse_frontend(const YamlNode& node, FrontendConfig& config) {
   if (!open_section(node, {"kind", "pyramid_levels", "cell_px", "max_features", "max_failures",
-                           "max_elevation_deg", "keyframe_min_tracked", "keyframe_min_angle_deg", "min_depth_m",
+                           "max_elevation_deg", "multi_camera", "verify_gate_px", "withhold_span_px", "keyframe_min_tracked", "keyframe_min_angle_deg", "min_depth_m",
                            "max_depth_m", "epipolar_step_px", "epipolar_max_steps", "max_mean_sq_diff",
                            "pixel_error", "clahe", "range_filter", "align_max_iterations", "align_converged_step_px",
                            "align_max_shift_px", "align_estimate_gain", "align_coarse_levels",
@@ -223,6 +223,9 @@ void parse_frontend(const YamlNode& node, FrontendConfig& config) {
     if (!(v > 0.0 && v <= 90.0)) n.fail("expected an angle in (0, 90] degrees, got " + shown(n));
     c.max_elevation_deg = v;
   }
+  if (node.has("multi_camera")) c.multi_camera = boolean(node.child("multi_camera"));
+  if (node.has("verify_gate_px")) c.verify_gate_px = positive(node.child("verify_gate_px"), "a distance in px");
+  if (node.has("withhold_span_px")) c.withhold_span_px = positive(node.child("withhold_span_px"), "a length in px");
   if (node.has("keyframe_min_tracked")) c.keyframe_min_tracked = int_at_least(node.child("keyframe_min_tracked"), 0);
   if (node.has("keyframe_min_angle_deg")) {
     c.keyframe_min_angle_deg = positive(node.child("keyframe_min_angle_deg"), "an angle in degrees");
@@ -444,6 +447,9 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  max_features: " << h.max_features << "\n"
      << "  max_failures: " << h.max_failures << "\n"
      << "  max_elevation_deg: " << fmt(h.max_elevation_deg) << "\n"
+     << "  multi_camera: " << (h.multi_camera ? "true" : "false") << "\n"
+     << "  verify_gate_px: " << fmt(h.verify_gate_px) << "\n"
+     << "  withhold_span_px: " << fmt(h.withhold_span_px) << "\n"
      << "  keyframe_min_tracked: " << h.keyframe_min_tracked << "\n"
      << "  keyframe_min_angle_deg: " << fmt(h.keyframe_min_angle_deg) << "\n"
      << "  min_depth_m: " << fmt(h.min_depth_m) << "\n"

@@ -13,6 +13,7 @@ std::string_view to_string(Rejection r) {
     case Rejection::moved_too_far: return "moved_too_far";
     case Rejection::degenerate: return "degenerate";
     case Rejection::epipolar_no_match: return "epipolar_no_match";
+    case Rejection::unverified: return "unverified";
     case Rejection::triangulation: return "triangulation";
     case Rejection::klt_lost: return "klt_lost";
     case Rejection::forward_backward: return "forward_backward";

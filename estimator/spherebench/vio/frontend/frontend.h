@@ -29,8 +29,8 @@ namespace sb::frontend {
 // Why a tracked point was not observed in a frame (or a seed measurement failed).
 enum class Rejection : int {
   not_visible,    // its predicted pixel is outside every camera
-  pole,           // beyond max_elevation_deg on the panorama, where it is stretched
-  seam,           // its patch spans two source cameras (reference or current)
+  pole,           // beyond max_elevation_deg on the panorama, where it is stretched (single-camera mode)
+  seam,           // its patch spans two source cameras (reference or current; single-camera mode)
   no_patch,       // the reference patch could not be warped
   left_image,     // alignment left the image
   not_converged,  // alignment did not converge
@@ -42,6 +42,7 @@ enum class Rejection : int {
   forward_backward,   // KLT: tracking back did not return to the previous pixel
   ransac,             // KLT: off the epipolar geometry of the camera's other tracks
   crowded,            // KLT: closer than the minimum distance to an older track
+  unverified,         // HOFA: aligned off the epipolar segment its range (μ ± 2σ) allows
   count
 };
 inline constexpr int kRejectionCount = static_cast<int>(Rejection::count);
@@ -49,7 +50,10 @@ std::string_view to_string(Rejection r);
 
 struct FrontendCounters {
   long frames = 0, keyframes = 0;
-  long observations = 0;       // points observed, summed over frames
+  long observations = 0;       // observations made, summed over frames (every camera of a point)
+  long cross_camera_observations = 0;  // of those, in a camera other than the point's anchor one
+  long cross_camera_seed_updates = 0;  // depth-filter updates from another camera in the same frame
+  long withheld = 0;           // verified but not handed on: the seed's range does not yet pin the pixel
   long seeds_created = 0, seeds_from_triangulation = 0, seeds_from_interval = 0;
   long seeds_converged = 0;    // became landmarks
   long seed_updates = 0, seed_update_failures = 0;
@@ -65,7 +69,7 @@ struct StageSeconds {
 };
 
 struct FrontendOutput {
-  std::vector<PixelObservation> observations;  // this frame, ascending id (new points included)
+  std::vector<PixelObservation> observations;  // this frame, ascending (id, cam) (new points included)
   std::vector<int> created, dropped;           // ids, ascending
   int tracked = 0;                             // points observed this frame, new points not counted
   int landmarks = 0, seeds = 0;                // alive after this frame (KLT: none, it holds no ranges)
@@ -78,7 +82,19 @@ struct HofaOptions {
   int cell_px = 48;                // one tracked point per cell of the panorama (pano px)
   int max_features = 300;          // alive points kept at most
   int max_failures = 3;            // a point is dropped after more failed frames in a row (SVO: 10; see README)
-  double max_elevation_deg = 70.0; // points beyond this latitude are not tracked (pole stretch)
+  double max_elevation_deg = 70.0; // beyond this latitude the panorama is not aligned on (pole stretch)
+  // Every point is observed in each camera whose image holds it: aligned in that camera's own
+  // image pyramid against a reference patch cut from its source camera's image at its keyframe,
+  // starting from the panorama observation's ray (its anchor). Near the poles and on seams, where
+  // the panorama is not aligned on, the anchor is the source camera's own image. false: one
+  // observation per point, on the panorama only (the paper's single-view tracking).
+  bool multi_camera = true;
+  // Verification: an observation of a seed, and any observation in a camera other than the
+  // anchor's, must lie within verify_gate_px (camera px) of the epipolar segment its range allows
+  // (inverse range μ ± 2σ); it is handed on only once that segment is at most withhold_span_px
+  // long (the range pins the pixel), else it only feeds the depth filter.
+  double verify_gate_px = 2.0;
+  double withhold_span_px = 6.0;
   int keyframe_min_tracked = 120;  // a new keyframe when fewer points are observed …
   double keyframe_min_angle_deg = 5.0;  // … or their median viewing-angle change since the last keyframe exceeds this
   double min_depth_m = 0.3, max_depth_m = 50.0;  // interval of a seed without a triangulation

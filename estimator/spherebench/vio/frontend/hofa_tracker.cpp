@@ -185,11 +185,20 @@ bool HofaTracker::measure_seed(const Point& p, const Transform& T_world_pano, do
     *why = Rejection::not_visible;
     return false;
   }
-  const Transform T_world_camcur = T_world_pano * uspm_.T_pano_cam(ray_cur.cam);
+  if (!seed_measurement(p, T_world_cam(T_world_pano, ray_cur.cam), ray_cur.bearing_cam, z, tau)) {
+    *why = Rejection::triangulation;
+    return false;
+  }
+  return true;
+}
+
+bool HofaTracker::seed_measurement(const Point& p, const Transform& T_world_camcur, const Vec3& bearing_cam, double* z,
+                                   double* tau) const {
+  const Transform T_world_camref = p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam);
   const double sigma_rad = options_.pixel_error * geometry_->pixel_angle_rad();
   const std::array<TriangulationObservation, 2> obs = {
       TriangulationObservation::with_angular_sigma(T_world_camref, p.ray_ref.bearing_cam, sigma_rad),
-      TriangulationObservation::with_angular_sigma(T_world_camcur, ray_cur.bearing_cam, sigma_rad)};
+      TriangulationObservation::with_angular_sigma(T_world_camcur, bearing_cam, sigma_rad)};
   TriangulationOptions topt;
   topt.min_parallax_rad = 1e-5;
   topt.min_depth_m = 0.5 * options_.min_depth_m;
@@ -200,13 +209,80 @@ bool HofaTracker::measure_seed(const Point& p, const Transform& T_world_pano, do
     *tau = std::numeric_limits<double>::infinity();  // no depth information in this frame
     return true;
   }
-  if (!t.ok()) {
-    *why = Rejection::triangulation;
-    return false;
-  }
+  if (!t.ok()) return false;
   *z = t.inverse_depth;
   const Vec3 t_ref_cur = T_world_camref.inverse() * T_world_camcur.translation();
-  *tau = inverse_range_tau(p.ray_ref.bearing_cam, t_ref_cur, 1.0 / s.mu, sigma_rad);
+  *tau = inverse_range_tau(p.ray_ref.bearing_cam, t_ref_cur, 1.0 / p.seed.mu, sigma_rad);
+  return true;
+}
+
+void HofaTracker::seed_range_bounds(const Seed& s, double* r_near, double* r_far) const {
+  const double rho_hi = std::min(s.rho_max, s.mu + 2.0 * s.sigma());
+  const double rho_lo = std::max({s.rho_min, s.mu - 2.0 * s.sigma(), 1e-3});
+  *r_near = 1.0 / std::max(rho_hi, rho_lo);
+  *r_far = 1.0 / rho_lo;
+}
+
+double HofaTracker::segment_distance(const Transform& T_world_src, const Vec3& bearing, double r_near, double r_far,
+                                     int cam, const Transform& T_world_camcur, const Vec2& uv, double* span) const {
+  // Samples evenly in inverse range (where the curve's pixels are about evenly spread), joined by
+  // straight pieces: 12 pieces keep a fisheye's curvature over a segment well below a pixel.
+  constexpr int kPieces = 12;
+  const Camera& camera = rig_.cameras[cam].camera;
+  const Transform T_cur_src = T_world_camcur.inverse() * T_world_src;
+  double best = std::numeric_limits<double>::infinity(), length = 0.0;
+  Vec2 prev = Vec2::Zero();
+  bool have_prev = false;
+  for (int i = 0; i <= kPieces; ++i) {
+    const double rho = 1.0 / r_far + (1.0 / r_near - 1.0 / r_far) * i / kPieces;
+    Vec2 q;
+    if (!camera.project(T_cur_src * (bearing / rho), &q)) {
+      have_prev = false;
+      continue;
+    }
+    if (!have_prev) {
+      best = std::min(best, (uv - q).norm());
+    } else {
+      const Vec2 d = q - prev;
+      const double l2 = d.squaredNorm();
+      const double t = l2 > 0.0 ? std::clamp((uv - prev).dot(d) / l2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (uv - (prev + t * d)).norm());
+      length += std::sqrt(l2);
+    }
+    prev = q;
+    have_prev = true;
+  }
+  *span = length;
+  return best;
+}
+
+bool HofaTracker::align_in_camera(const Point& p, const Transform& T_world_pano, int cam, const Vec2& guess, Vec2* uv,
+                                  Rejection* why) const {
+  const Camera& ref_camera = rig_.cameras[p.ray_ref.cam].camera;
+  const Camera& cur_camera = rig_.cameras[cam].camera;
+  const Transform T_cur_ref =
+      T_world_cam(T_world_pano, cam).inverse() * (p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam));
+  const double range_m = 1.0 / p.seed.mu;
+  const auto map = [&](const Vec2& uv_ref, Vec2* out) {
+    Vec3 b;
+    return ref_camera.unproject(uv_ref, &b) && cur_camera.project(T_cur_ref * (range_m * b), out);
+  };
+  const std::optional<Mat2> A = affine_from_map(map, p.uv_ref_cam, 5.0);
+  if (!A) {
+    *why = Rejection::no_patch;
+    return false;
+  }
+  const AlignResult r = align_pyramid(camera_pyramids_[cam], false, {p.cam_crops, p.cam_origins, false}, p.uv_ref_cam,
+                                      *A, guess, options_.align);
+  if (!r.ok()) {
+    *why = rejection_of(r.status);
+    return false;
+  }
+  if (!cur_camera.in_image(r.uv_px)) {
+    *why = Rejection::left_image;
+    return false;
+  }
+  *uv = r.uv_px;
   return true;
 }
 
@@ -219,6 +295,8 @@ void HofaTracker::update_seeds(const Transform& T_world_pano) {
     double z = 0.0, tau = 0.0;
   };
   std::vector<Attempt> attempts(points_.size());
+  pano_measured_.assign(points_.size(), 0);
+  const Transform T_pano_world = T_world_pano.inverse();
   cv::parallel_for_(cv::Range(0, static_cast<int>(points_.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
       const Point& p = points_[i];
@@ -227,8 +305,14 @@ void HofaTracker::update_seeds(const Transform& T_world_pano) {
       // Pure rotation (or rest) since the reference carries no depth: neither update nor failure.
       const Vec3 c_ref = (p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
       const Vec3 c_cur = (T_world_pano * uspm_.T_pano_cam(p.ray_ref.cam)).translation();
+      PanoProjection proj;
       if ((c_cur - c_ref).norm() < 0.01 / p.seed.mu) {
         a.kind = Attempt::Kind::skipped;
+      } else if (options_.multi_camera && (near_pole(p.uv_ref) || (geometry_->project(T_pano_world * point_world(p), &proj) &&
+                                                                 near_pole(proj.uv_pano)))) {
+        // Near a pole the panorama is not searched: the anchor in the source camera's image
+        // measures the seed after tracking (track()).
+        continue;
       } else if (!measure_seed(p, T_world_pano, &a.z, &a.tau, &a.why)) {
         a.kind = Attempt::Kind::failed;
       } else if (!std::isfinite(a.tau) || !(a.tau > 0.0)) {
@@ -253,19 +337,24 @@ void HofaTracker::update_seeds(const Transform& T_world_pano) {
         ++counters_.seed_updates;
         break;
     }
+    pano_measured_[i] = a.kind == Attempt::Kind::none ? 0 : 1;
   }
 }
 
-HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Transform& T_world_pano) const {
+HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Transform& T_world_pano,
+                                                     bool pano_measured, CameraAttempt* cameras) const {
   const Transform T_pano_world = T_world_pano.inverse();
+  const int n_cams = static_cast<int>(rig_.cameras.size());
   TrackAttempt a;
   PanoProjection proj;
-  if (!geometry_->project(T_pano_world * point_world(p), &proj)) return a;  // not visible
+  const Vec3 p_world = point_world(p);
+  if (!geometry_->project(T_pano_world * p_world, &proj)) return a;  // not visible
   if (!camera_present_[proj.cam]) {
     a.counts_as_failure = false;  // hidden by a missing image, not a failure
     return a;
   }
-  if (near_pole(proj.uv_pano)) {
+  const bool pole = near_pole(proj.uv_pano);
+  if (pole && !options_.multi_camera) {
     a.why = Rejection::pole;
     return a;
   }
@@ -273,42 +362,129 @@ HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Trans
   const int cv = std::clamp(static_cast<int>((proj.uv_pano.y() + 0.5) / options_.cell_px), 0, grid_rows_ - 1);
   a.cell = cv * grid_cols_ + cu;
   // Against the first (keyframe) view: never the previous frame, so alignment errors do not add up.
-  if (!spans_one_camera(proj.uv_pano, proj.cam) || !spans_one_camera(p.uv_ref, p.ray_ref.cam)) {
+  const bool seam = !spans_one_camera(proj.uv_pano, proj.cam) || !spans_one_camera(p.uv_ref, p.ray_ref.cam);
+  bool raw_anchor = false;
+  if (!pole && !seam) {
+    const auto map = [&](const Vec2& uv, Vec2* o) {
+      return map_ref_to_cur(p.T_world_pano_ref, 1.0 / p.seed.mu, T_pano_world, uv, o);
+    };
+    const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
+    if (!A) {
+      a.why = Rejection::no_patch;
+      return a;
+    }
+    const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), {p.ref_crops, p.ref_origins, false}, p.uv_ref,
+                                        *A, proj.uv_pano, options_.align);
+    if (!r.ok()) {
+      a.why = rejection_of(r.status);
+      return a;
+    }
+    PanoRay ray;
+    if (!geometry_->lift(r.uv_px, &ray) || !camera_present_[ray.cam] ||
+        !rig_.cameras[ray.cam].camera.project(ray.bearing_cam, &a.uv_cam)) {
+      a.why = Rejection::not_visible;
+      return a;
+    }
+    a.uv_pano = r.uv_px;
+    a.cam = ray.cam;
+  } else if (!options_.multi_camera) {
     a.why = Rejection::seam;
     return a;
+  } else {
+    // The panorama is not aligned on here: the source camera's own image is the anchor.
+    Rejection why = Rejection::not_visible;
+    if (!align_in_camera(p, T_world_pano, proj.cam, proj.uv_cam, &a.uv_cam, &why)) {
+      a.why = why;
+      return a;
+    }
+    a.uv_pano = proj.uv_pano;
+    a.cam = proj.cam;
+    raw_anchor = true;
   }
-  const auto map = [&](const Vec2& uv, Vec2* o) {
-    return map_ref_to_cur(p.T_world_pano_ref, 1.0 / p.seed.mu, T_pano_world, uv, o);
-  };
-  const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
-  if (!A) {
-    a.why = Rejection::no_patch;
-    return a;
-  }
-  const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), {p.ref_crops, p.ref_origins, false}, p.uv_ref, *A,
-                                      proj.uv_pano, options_.align);
-  if (!r.ok()) {
-    a.why = rejection_of(r.status);
-    return a;
-  }
-  PanoRay ray;
-  if (!geometry_->lift(r.uv_px, &ray) || !camera_present_[ray.cam] ||
-      !rig_.cameras[ray.cam].camera.project(ray.bearing_cam, &a.uv_cam)) {
+  Vec3 bearing_anchor;
+  if (!rig_.cameras[a.cam].camera.unproject(a.uv_cam, &bearing_anchor)) {
     a.why = Rejection::not_visible;
     return a;
   }
+  const Transform T_world_anchor = T_world_cam(T_world_pano, a.cam);
+  const Transform T_world_camref = p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam);
+  double r_near = 0.0, r_far = 0.0;
+  seed_range_bounds(p.seed, &r_near, &r_far);
+  // A seed's anchor must lie on its reference ray's epipolar segment.
+  if (!p.landmark) {
+    double span = 0.0;
+    const double d =
+        segment_distance(T_world_camref, p.ray_ref.bearing_cam, r_near, r_far, a.cam, T_world_anchor, a.uv_cam, &span);
+    if (!(d <= options_.verify_gate_px)) {
+      a.why = Rejection::unverified;
+      return a;
+    }
+    a.emit = span <= options_.withhold_span_px;
+    // Off the panorama's epipolar search, the anchor is the seed's measurement in this frame.
+    if (raw_anchor && !pano_measured) {
+      const Vec3 c_ref = T_world_camref.translation(), c_cur = T_world_anchor.translation();
+      if ((c_cur - c_ref).norm() >= 0.01 / p.seed.mu &&
+          seed_measurement(p, T_world_anchor, bearing_anchor, &a.z, &a.tau) && std::isfinite(a.tau) && a.tau > 0.0) {
+        a.measured = true;
+      }
+    }
+  }
   a.ok = true;
-  a.uv_pano = r.uv_px;
-  a.cam = ray.cam;
+  if (!options_.multi_camera) return a;
+  // Every other camera whose image holds the point: the anchor ray at the predicted range as the
+  // guess, aligned in that camera's image, verified against the anchor ray's segment.
+  const double range_anchor = (p_world - T_world_anchor.translation()).norm();
+  const Vec3 x_guess = T_world_anchor * (range_anchor * bearing_anchor);
+  const Vec3 x_near = T_world_camref * (r_near * p.ray_ref.bearing_cam);
+  const Vec3 x_far = T_world_camref * (r_far * p.ray_ref.bearing_cam);
+  const double a_near = std::max((x_near - T_world_anchor.translation()).norm(), 1e-3);
+  const double a_far = std::max((x_far - T_world_anchor.translation()).norm(), a_near);
+  for (int k = 0; k < n_cams; ++k) {
+    CameraAttempt& c = cameras[k];
+    c = CameraAttempt{};
+    if (k == a.cam || !camera_present_[k]) continue;
+    const Transform T_world_k = T_world_cam(T_world_pano, k);
+    const Camera& camera = rig_.cameras[k].camera;
+    Vec2 guess;
+    const Vec3 x_k = T_world_k.inverse() * x_guess;
+    if (!camera.project(x_k, &guess)) continue;
+    // The patch and a pyramid level's border inside the image.
+    constexpr double kMarginPx = 8.0;
+    if (guess.x() < kMarginPx || guess.y() < kMarginPx || guess.x() > camera.width_px() - 1.0 - kMarginPx ||
+        guess.y() > camera.height_px() - 1.0 - kMarginPx) {
+      continue;
+    }
+    c.tried = true;
+    if (!align_in_camera(p, T_world_pano, k, guess, &c.uv_cam, &c.why)) continue;
+    double span = 0.0;
+    const double d = segment_distance(T_world_anchor, bearing_anchor, a_near, a_far, k, T_world_k, c.uv_cam, &span);
+    if (!(d <= options_.verify_gate_px)) {
+      c.why = Rejection::unverified;
+      continue;
+    }
+    c.ok = true;
+    c.emit = span <= options_.withhold_span_px;
+    Vec3 b;
+    if (!p.landmark && camera.unproject(c.uv_cam, &b) &&
+        (T_world_k.translation() - T_world_camref.translation()).norm() >= 0.01 / p.seed.mu &&
+        seed_measurement(p, T_world_k, b, &c.z, &c.tau) && std::isfinite(c.tau) && c.tau > 0.0) {
+      c.measured = true;
+    }
+  }
   return a;
 }
 
 void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
   std::fill(cell_taken_.begin(), cell_taken_.end(), 0);
+  const std::size_t n_cams = rig_.cameras.size();
   // Every point predicted and aligned in parallel into its own slot …
   std::vector<TrackAttempt> attempts(points_.size());
+  camera_attempts_.assign(points_.size() * n_cams, CameraAttempt{});
+  if (pano_measured_.size() != points_.size()) pano_measured_.assign(points_.size(), 0);
   cv::parallel_for_(cv::Range(0, static_cast<int>(points_.size())), [&](const cv::Range& range) {
-    for (int i = range.start; i < range.end; ++i) attempts[i] = attempt_track(points_[i], T_world_pano);
+    for (int i = range.start; i < range.end; ++i) {
+      attempts[i] = attempt_track(points_[i], T_world_pano, pano_measured_[i] != 0, &camera_attempts_[i * n_cams]);
+    }
   });
   // … then one point per grid cell in priority order: landmarks, then seeds by increasing
   // σ/width (converged first), ties by id. A point whose cell is taken waits for a later frame.
@@ -338,10 +514,36 @@ void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
     p.uv_pano = a.uv_pano;
     p.observed_cam = a.cam;
     p.uv_cam = a.uv_cam;
-    out->observations.push_back({a.cam, p.id, a.uv_cam});
     ++out->tracked;
+    if (p.landmark || a.emit) {
+      out->observations.push_back({a.cam, p.id, a.uv_cam});
+    } else {
+      ++counters_.withheld;
+    }
+    if (a.measured) {
+      update_seed(a.z, a.tau, &p.seed);
+      ++counters_.seed_updates;
+    }
+    for (std::size_t k = 0; k < n_cams; ++k) {
+      const CameraAttempt& c = camera_attempts_[i * n_cams + k];
+      if (!c.tried) continue;
+      if (!c.ok) {
+        ++counters_.rejected[static_cast<int>(c.why)];
+        continue;
+      }
+      if (c.emit) {
+        out->observations.push_back({static_cast<int>(k), p.id, c.uv_cam});
+        ++counters_.cross_camera_observations;
+      } else {
+        ++counters_.withheld;
+      }
+      if (c.measured && !p.landmark) {
+        update_seed(c.z, c.tau, &p.seed);
+        ++counters_.cross_camera_seed_updates;
+      }
+    }
   }
-  counters_.observations += out->tracked;
+  counters_.observations += static_cast<long>(out->observations.size());
 }
 
 void HofaTracker::reset() {
@@ -373,23 +575,51 @@ void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transfo
   out->keyframe = true;
 
   // New points: FAST corners in cells no observed point holds, one per cell, off the poles and
-  // seams, up to max_features alive.
+  // seams, up to max_features alive. With multi_camera the corners are taken in turn from each
+  // source camera (in the detector's order within one), and a camera holding fewer than its share
+  // (max_features over the cameras present) may add points beyond the total: a camera whose view
+  // changes fast (the floor under a downward camera) is not starved by slow ones (a far ceiling).
   detect_pano_features(pano_, stitcher_.mask(), stitcher_.source_camera(), uspm_, rig_, options_.detector, &detected_);
+  const int n_cams = static_cast<int>(rig_.cameras.size());
   int alive = static_cast<int>(points_.size());
+  std::vector<int> alive_in(n_cams, 0);
+  for (const Point& p : points_) ++alive_in[p.observed_cam];
+  const int present = static_cast<int>(std::count(camera_present_.begin(), camera_present_.end(), true));
+  const int share = options_.max_features / std::max(present, 1);
+  std::vector<std::vector<int>> by_camera(n_cams);
+  for (std::size_t i = 0; i < detected_.features.size(); ++i) {
+    const PanoFeature& f = detected_.features[i];
+    by_camera[options_.multi_camera ? f.source_cam : 0].push_back(static_cast<int>(i));
+  }
+  std::vector<std::size_t> next(n_cams, 0);
   PanoFeatureSet chosen;
-  for (const PanoFeature& f : detected_.features) {
-    if (alive >= options_.max_features) break;
-    if (!camera_present_[f.source_cam] || near_pole(f.uv_pano) || !spans_one_camera(f.uv_pano, f.source_cam)) continue;
-    const int cu = std::clamp(static_cast<int>((f.uv_pano.x() + 0.5) / options_.cell_px), 0, grid_cols_ - 1);
-    const int cv = std::clamp(static_cast<int>((f.uv_pano.y() + 0.5) / options_.cell_px), 0, grid_rows_ - 1);
-    char& taken = cell_taken_[static_cast<std::size_t>(cv) * grid_cols_ + cu];
-    if (taken) continue;
-    taken = 1;
-    PanoFeature g = f;
-    g.first_view = static_cast<int>(chosen.views.size());
-    for (int v = 0; v < f.num_views; ++v) chosen.views.push_back(detected_.views[f.first_view + v]);
-    chosen.features.push_back(g);
-    ++alive;
+  for (bool more = true; more;) {
+    more = false;
+    for (int k = 0; k < n_cams; ++k) {
+      while (next[k] < by_camera[k].size()) {
+        const PanoFeature& f = detected_.features[by_camera[k][next[k]++]];
+        if (alive >= options_.max_features && !(options_.multi_camera && alive_in[f.source_cam] < share)) continue;
+        // Near the poles a point is tracked in its source camera's image (multi_camera), so
+        // corners there become points too; on a seam the reference patch would mix two cameras.
+        if (!camera_present_[f.source_cam] || (near_pole(f.uv_pano) && !options_.multi_camera) ||
+            !spans_one_camera(f.uv_pano, f.source_cam)) {
+          continue;
+        }
+        const int cu = std::clamp(static_cast<int>((f.uv_pano.x() + 0.5) / options_.cell_px), 0, grid_cols_ - 1);
+        const int cv = std::clamp(static_cast<int>((f.uv_pano.y() + 0.5) / options_.cell_px), 0, grid_rows_ - 1);
+        char& taken = cell_taken_[static_cast<std::size_t>(cv) * grid_cols_ + cu];
+        if (taken) continue;
+        taken = 1;
+        PanoFeature g = f;
+        g.first_view = static_cast<int>(chosen.views.size());
+        for (int v = 0; v < f.num_views; ++v) chosen.views.push_back(detected_.views[f.first_view + v]);
+        chosen.features.push_back(g);
+        ++alive;
+        ++alive_in[f.source_cam];
+        more = true;
+        break;  // the next camera's turn
+      }
+    }
   }
   // Depth from the other cameras where they see the point.
   std::vector<double> rho(chosen.features.size(), 0.0), sigma(chosen.features.size(), 0.0);
@@ -419,6 +649,11 @@ void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transfo
     p.uv_ref = f.uv_pano;
     if (!geometry_->lift(f.uv_pano, &p.ray_ref)) continue;
     crop_reference(pyramid_, f.uv_pano, kCropRadiusPx, geometry_->wraps(), &p.ref_crops, &p.ref_origins);
+    if (options_.multi_camera) {
+      if (!rig_.cameras[p.ray_ref.cam].camera.project(p.ray_ref.bearing_cam, &p.uv_ref_cam)) continue;
+      crop_reference(camera_pyramids_[p.ray_ref.cam], p.uv_ref_cam, kCropRadiusPx, false, &p.cam_crops,
+                     &p.cam_origins);
+    }
     if (rho[i] > 0.0) {
       p.seed = seed_from_triangulation(rho[i], sigma[i], interval, options_.depth_filter);
       p.from_triangulation = true;
@@ -472,6 +707,16 @@ void HofaTracker::process(TimeNs /*t_ns*/, const std::vector<cv::Mat>& images, c
   out->seconds.panorama = seconds_since(t0);
   t0 = Clock::now();
   build_pyramid(pano_, options_.pyramid_levels, &pyramid_);
+  if (options_.multi_camera) {
+    camera_pyramids_.resize(rig_.cameras.size());
+    for (std::size_t k = 0; k < rig_.cameras.size(); ++k) {
+      if (camera_present_[k]) {
+        build_pyramid(stitcher_.camera_slot(static_cast<int>(k)), options_.pyramid_levels, &camera_pyramids_[k]);
+      } else {
+        camera_pyramids_[k].clear();
+      }
+    }
+  }
   out->seconds.pyramid = seconds_since(t0);
   // 2. Seeds, 3. tracking.
   t0 = Clock::now();
@@ -509,7 +754,7 @@ void HofaTracker::process(TimeNs /*t_ns*/, const std::vector<cv::Mat>& images, c
   points_.swap(kept);
   for (const Point& p : points_) (p.landmark ? out->landmarks : out->seeds) += 1;
   std::sort(out->observations.begin(), out->observations.end(),
-            [](const PixelObservation& a, const PixelObservation& b) { return a.id < b.id; });
+            [](const PixelObservation& a, const PixelObservation& b) { return a.id != b.id ? a.id < b.id : a.cam < b.cam; });
 }
 
 void HofaTracker::point_states(std::vector<PointState>* out) const {

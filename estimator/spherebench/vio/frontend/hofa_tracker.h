@@ -20,6 +20,20 @@
 //      frames are dropped.
 // A seed whose baseline to its reference view is below 1 % of its range is not measured (pure
 // rotation carries no depth), nor counted as failed.
+// Multi-camera observations (HofaOptions::multi_camera, on by default): after its panorama
+// alignment (the anchor), a point is aligned in every other camera whose image holds it, in that
+// camera's own pyramid, against a reference patch cut from its source camera's image at its
+// keyframe and warped by the affine map through its range; the guess is the anchor ray at the
+// predicted range. Each such observation must lie within verify_gate_px of the epipolar segment
+// its range allows (the anchor ray at inverse ranges μ ± 2σ, seen from that camera); for a seed it
+// is also a depth measurement in the same frame (the reference ray triangulated with that camera's
+// ray: the rig's baseline, the paper's joint multi-camera depth observation). Near the poles and
+// on seams, where the panorama is not aligned on, the source camera's own image is the anchor (and,
+// since the panorama's epipolar search is not run there, that observation is the seed's temporal
+// measurement): a camera looking straight up or down tracks as a horizontal one does. Young
+// observations are verified before they are handed on: a seed's anchor must lie within
+// verify_gate_px of its reference ray's epipolar segment, and an observation whose segment is
+// longer than withhold_span_px (the range does not yet pin the pixel) only feeds the depth filter.
 // Hazards: columns wrap (sampling modulo the width), latitudes beyond max_elevation_deg are not
 // tracked, a patch spanning two source cameras is rejected (they differ in exposure and centre),
 // a missing camera image hides its points without counting a failure. Seed measurements and
@@ -84,6 +98,21 @@ class HofaTracker final : public Frontend {
     Vec2 uv_pano = Vec2::Zero();
     int observed_cam = 0;
     Vec2 uv_cam = Vec2::Zero();
+    // The reference in its source camera's image (multi_camera): crops of that camera's pyramid
+    // at the keyframe around uv_ref_cam, the pixel of ray_ref.
+    std::vector<cv::Mat> cam_crops;
+    std::vector<Vec2> cam_origins;
+    Vec2 uv_ref_cam = Vec2::Zero();
+  };
+  // One camera's observation attempt of a point in this frame (multi_camera).
+  struct CameraAttempt {
+    bool ok = false;        // aligned and verified
+    bool emit = false;      // … and handed on (its range pins the pixel)
+    bool measured = false;  // a depth measurement of its seed (z, tau)
+    Rejection why = Rejection::not_visible;
+    bool tried = false;
+    Vec2 uv_cam = Vec2::Zero();
+    double z = 0.0, tau = 0.0;
   };
 
   Vec3 point_world(const Point& p) const;
@@ -106,8 +135,30 @@ class HofaTracker final : public Frontend {
     Vec2 uv_pano = Vec2::Zero();
     int cam = 0;
     Vec2 uv_cam = Vec2::Zero();
+    bool emit = true;        // handed on (false: a seed whose range does not yet pin the pixel)
+    bool measured = false;   // the anchor measured the seed (off the panorama's epipolar search)
+    double z = 0.0, tau = 0.0;
   };
-  TrackAttempt attempt_track(const Point& p, const Transform& T_world_pano) const;
+  TrackAttempt attempt_track(const Point& p, const Transform& T_world_pano, bool pano_measured,
+                             CameraAttempt* cameras) const;
+  Transform T_world_cam(const Transform& T_world_pano, int cam) const {
+    return T_world_pano * uspm_.T_pano_cam(cam);
+  }
+  // The point aligned in camera `cam`'s own image from `guess` (camera px), its source-camera
+  // reference warped through its current range.
+  bool align_in_camera(const Point& p, const Transform& T_world_pano, int cam, const Vec2& guess, Vec2* uv,
+                       Rejection* why) const;
+  // Distance (camera px) of `uv` in camera `cam` from the epipolar segment of the ray `bearing`
+  // of the camera at T_world_src between ranges r_near and r_far, and the segment's length.
+  double segment_distance(const Transform& T_world_src, const Vec3& bearing, double r_near, double r_far, int cam,
+                          const Transform& T_world_camcur, const Vec2& uv, double* span) const;
+  // The seed's ranges along its reference ray at inverse ranges μ + 2σ and μ − 2σ.
+  void seed_range_bounds(const Seed& s, double* r_near, double* r_far) const;
+  // A depth measurement of the seed from a ray seen now (camera at T_world_cam, bearing in it),
+  // triangulated with its reference ray: false when it did not triangulate; tau = +inf when it
+  // carried no depth information.
+  bool seed_measurement(const Point& p, const Transform& T_world_camcur, const Vec3& bearing_cam, double* z,
+                        double* tau) const;
   void track(const Transform& T_world_pano, FrontendOutput* out);
   bool need_keyframe(const Transform& T_world_pano, int tracked) const;
   void add_keyframe(const std::vector<cv::Mat>& images, const Transform& T_world_pano, FrontendOutput* out);
@@ -121,6 +172,9 @@ class HofaTracker final : public Frontend {
   CrossCameraMatcher matcher_;
   cv::Mat pano_;
   std::vector<cv::Mat> pyramid_;
+  std::vector<std::vector<cv::Mat>> camera_pyramids_;  // per camera (multi_camera), empty when absent
+  std::vector<CameraAttempt> camera_attempts_;        // points × cameras, this frame
+  std::vector<char> pano_measured_;                   // per point: its seed was measured on the panorama
   std::vector<bool> camera_present_;
   std::optional<Transform> last_keyframe_;  // T_world_pano of the last keyframe
   std::vector<Point> points_;  // ascending id
