@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <tuple>
 #include <sstream>
 
 #include "spherebench/core/io/number_text.h"
@@ -106,19 +107,21 @@ TEST(HofaSeams, TracksAcrossCamerasAndTheWrapKeepTheirAccuracy) {
   }
   // An observation is "across a camera" when its camera is not the point's first, "across the
   // wrap" once the track's panorama column has jumped by more than half the width.
-  std::map<std::pair<int, TimeNs>, std::pair<bool, bool>> kind;
+  std::map<std::tuple<int, TimeNs, int>, std::pair<bool, bool>> kind;  // (id, t_ns, cam)
   for (const auto& [id, s] : seen) {
     bool wrapped = false;
     for (std::size_t k = 0; k < s.size(); ++k) {
       if (k > 0 && std::abs(s[k].u_pano - s[k - 1].u_pano) > 0.5 * width) wrapped = true;
-      kind[{id, s[k].t_ns}] = {s[k].cam != s.front().cam, wrapped};
+      kind[{id, s[k].t_ns, s[k].cam}] = {s[k].cam != s.front().cam, wrapped};
     }
   }
   std::vector<double> across_cameras, across_wrap, others;
   for (const auto& f : rows(out / "truth_errors.csv")) {
-    const auto [cams, wrap] = kind.at({std::stoi(f[1]), std::stoll(f[0])});
+    const auto [cams, wrap] = kind.at({std::stoi(f[1]), std::stoll(f[0]), std::stoi(f[2])});
     const double e = number(f[4]);
-    (cams ? across_cameras : wrap ? across_wrap : others).push_back(e);
+    if (cams) across_cameras.push_back(e);
+    if (wrap) across_wrap.push_back(e);
+    if (!cams && !wrap) others.push_back(e);
   }
   std::printf("[ figures ] across cameras: %zu observations, median %.3f p95 %.3f px; across the wrap: %zu, median "
               "%.3f p95 %.3f px; the others: %zu, median %.3f p95 %.3f px; seam rejections %ld\n",
@@ -134,8 +137,9 @@ TEST(HofaSeams, TracksAcrossCamerasAndTheWrapKeepTheirAccuracy) {
   EXPECT_LT(quantile(across_cameras, 0.95), 1.0);
   EXPECT_LT(quantile(across_wrap, 0.5), 0.3);
   EXPECT_LT(quantile(across_wrap, 0.95), 1.0);
-  // Patches straddling two cameras are rejected and counted.
-  EXPECT_GT(r.counters.rejected[static_cast<int>(Rejection::seam)], 0);
+  // Where a patch straddles two cameras on the panorama the point is aligned in its cameras' own
+  // images instead (multi_camera): no seam rejection.
+  EXPECT_EQ(r.counters.rejected[static_cast<int>(Rejection::seam)], 0);
 }
 
 TEST(HofaExposure, A20PercentBrightnessStepKeepsTheErrorsWithin1Point2Times) {

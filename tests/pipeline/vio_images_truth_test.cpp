@@ -62,11 +62,11 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
   EXPECT_TRUE(hofa.finite && klt.finite);
   EXPECT_TRUE(hofa.result.tracking_loss.empty());
   EXPECT_TRUE(klt.result.tracking_loss.empty());
-  // The target is 2 cm; measured 2.30 cm (HOFA) and 1.99 cm (KLT), against 0.7 cm from the truth
-  // tracks: HOFA's observations are 30× fewer than the truth tracks' (about 170 per frame), KLT's
-  // 4× more than HOFA's but noisier. The zero-velocity update over the 2 s static start took both
-  // down (from 2.9 and 3.2 cm). 3 cm bounds what is reached today.
-  EXPECT_LT(hofa.result.figures.ate_rmse_m, 0.03);
+  // HOFA's target is 1.5 cm; measured 1.01 cm with its multi-camera observations (about 390 per
+  // frame, each point in every camera that sees it: the rig's baselines in every update; 2.30 cm
+  // with one observation per point on the panorama), against 0.7 cm from the truth tracks. KLT:
+  // 1.99 cm, bounded by 3 cm. The zero-velocity update covers the 2 s static start.
+  EXPECT_LT(hofa.result.figures.ate_rmse_m, 0.015);
   EXPECT_LT(klt.result.figures.ate_rmse_m, 0.03);
   EXPECT_GT(hofa.result.run.stats.zero_velocity_updates, 30);  // measured 42: the 2 s at rest, first 0.25 s undecided
   EXPECT_GT(klt.result.run.stats.zero_velocity_updates, 30);
@@ -81,10 +81,11 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
 TEST(VioImagesTruth, OnTheDefaultSeedFourCamerasBeatTheirFrontStereoPair) {
   const ImageRun four = run_images("hofa_four", {});
   const ImageRun pair = run_images("hofa_cams01", {}, {0, 1});
-  // Measured 2.30 cm against 3.99 cm on the shipped seed (ratio 0.58), bounded by the paper's
-  // real-data ratio 0.68. Over seeds 1–5 every seed gave 0.29–0.58 (README), but only this one
-  // runs here: each seed is a 20 s render.
-  EXPECT_LT(four.result.figures.ate_rmse_m, 0.68 * pair.result.figures.ate_rmse_m);
+  // Measured 1.01 cm against 1.42 cm on the shipped seed (ratio 0.71). With one observation per
+  // point the pair had no baseline in its updates (2.30 against 3.99 cm, ratio 0.58); now each
+  // point is observed in both of its cameras, which helps the pair most. The four cameras must
+  // beat the pair; only this seed runs here: each seed is a 20 s render.
+  EXPECT_LT(four.result.figures.ate_rmse_m, pair.result.figures.ate_rmse_m);
   EXPECT_TRUE(pair.finite);
 }
 
@@ -162,9 +163,9 @@ TEST(VioImagesTruth, AGyroscopeFaultIsATrackingLossEventDuringTheFault) {
 
 // After the loss the filter re-initialises: the first try, at the next frame (8.35 s), has the
 // fault in its window and is refused on the alignment's residual; the second, after that window,
-// succeeds. From 9.5 s on the estimate then tracks like the healthy run (1.8 cm over the same
-// frames, aligned on their own); without re-initialisation the velocity and biases the fault left
-// keep it off for the rest of the run.
+// succeeds. From 9.5 s on the estimate then tracks like the healthy run, aligned on their own;
+// without re-initialisation the velocity and biases the fault left take seconds to be pulled back
+// by the rig's baselines.
 TEST(VioImagesTruth, AfterAGyroscopeFaultTheFilterReinitialisesAndTracksAgain) {
   const ImageRun& r = gyro_fault_run();
   const std::vector<ReinitializationEvent>& tries = r.result.run.reinitializations;
@@ -180,10 +181,10 @@ TEST(VioImagesTruth, AfterAGyroscopeFaultTheFilterReinitialisesAndTracksAgain) {
   const double after = rmse_from(r.result.run, 9.5), after_without = rmse_from(without.result.run, 9.5);
   std::printf("[ figures ] gyro fault: from 9.5 s, aligned on their own, RMSE %.4f m re-initialised, %.4f m not\n",
               after, after_without);
-  // Measured 2.8 cm (the healthy run's same frames: 1.8 cm; the 1 s window's KLT observations
-  // and the fresh start cost the difference) against 54 cm without re-initialisation.
+  // Measured 0.65 cm against 4.5 cm without re-initialisation (54 cm with one observation per
+  // point on the panorama, which carried no baseline to pull the estimate back).
   EXPECT_LT(after, 0.05);
-  EXPECT_GT(after_without, 0.2);
+  EXPECT_LT(after, 0.5 * after_without);
   EXPECT_TRUE(r.finite && without.finite);
 }
 

@@ -38,7 +38,7 @@ Scenario room_scenario(const std::string& trajectory) {
 TEST(Clearance, EveryShippedScenarioKeepsItsCamerasClearOfItsScene) {
   for (const char* name : {"seeker_omni4_room.yaml", "seeker_omni4_waypoints.yaml", "euroc_stereo_room.yaml",
                            "tumvi_stereo_room.yaml", "hetero_mix_corridor.yaml", "quad_fisheye_omni_corridor.yaml",
-                           "hilti2022_alphasense_hall.yaml", "studies/room.yaml", "studies/corridor.yaml",
+                           "hilti2022_alphasense_hall.yaml", "updown_mix_room.yaml", "studies/room.yaml", "studies/corridor.yaml",
                            "studies/hall.yaml"}) {
     const Scenario s = load_scenario(repo_dir() / "scenarios" / name, dirs());
     const std::optional<ClearanceViolation> v = violation(s);

@@ -24,7 +24,7 @@ const std::vector<std::string>& shipped() {
   static const std::vector<std::string> files = {
       "euroc_stereo_room.yaml",         "tumvi_stereo_room.yaml",  "hilti2022_alphasense_hall.yaml",
       "quad_fisheye_omni_corridor.yaml", "seeker_omni4_room.yaml", "hetero_mix_corridor.yaml",
-      "seeker_omni4_waypoints.yaml"};
+      "seeker_omni4_waypoints.yaml",    "updown_mix_room.yaml"};
   return files;
 }
 

@@ -45,7 +45,10 @@ Eskf::Eskf(const Rig& rig, const ImuNoise& imu_noise, const EskfOptions& options
   if (!(options_.chi2_probability > 0.0 && options_.chi2_probability < 1.0)) {
     throw InputError("eskf: chi2_probability must be in (0, 1)");
   }
-  for (const RigCamera& c : rig.cameras) T_body_cam_.push_back(c.T_body_cam());
+  for (const RigCamera& c : rig.cameras) {
+    T_body_cam_.push_back(c.T_body_cam());
+    camera_dt_s_.push_back(c.timeshift_cam_imu_s - rig.cameras[0].timeshift_cam_imu_s);
+  }
 }
 
 void Eskf::initialize(const ImuState& x, const Mat15& P0) {
@@ -236,9 +239,11 @@ void Eskf::add_observations(long frame, TimeNs t_ns, const std::vector<PixelObse
       ++stats_.pixels_not_lifted;
       continue;
     }
-    // Row 0 at the frame time; a row's time is its (continuous) pixel row times the line delay.
+    // Row 0 at the camera's own time (its clock's shift beyond cam0's); a row's time is its
+    // (continuous) pixel row times the line delay.
     const std::optional<double>& line_delay_s = rig_.cameras[static_cast<std::size_t>(o.cam)].line_delay_s;
-    const double row_dt_s = options_.rolling_shutter && line_delay_s ? o.uv_px.y() * *line_delay_s : 0.0;
+    const double row_dt_s = camera_dt_s_[static_cast<std::size_t>(o.cam)] +
+                            (options_.rolling_shutter && line_delay_s ? o.uv_px.y() * *line_delay_s : 0.0);
     Track& t = tracks_[o.id];
     t.observations.push_back({frame, t_ns, b, row_dt_s});
     t.last_frame = frame;

@@ -63,6 +63,9 @@ struct EskfOptions {
   // predicted from its clone moved to v·d later (imu_state.h shift_pose, at the clone's bias-
   // corrected rate and velocity, held fixed: their errors over ≤ a readout time are second order).
   // Cameras without a line delay are global shutter either way.
+  // Per-camera clocks: a frame's time is its stamp on the IMU clock by cam0's timeshift_cam_imu;
+  // camera k's observations are predicted from the clone moved by its own shift's difference,
+  // timeshift_k − timeshift_0 (Kalibr: t_imu = t_cam + shift), always, as the row time is.
   bool rolling_shutter = true;
 };
 
@@ -152,7 +155,7 @@ class Eskf {
     long frame = 0;
     TimeNs t_ns = 0;
     BearingObservation bearing;
-    double row_dt_s = 0.0;  // its row's time after the clone's (rolling shutter; 0 global)
+    double row_dt_s = 0.0;  // its camera's clock and row time after the clone's (0: cam0's clock, global shutter)
   };
   // The pose an observation was taken from: its clone, moved to its row's time.
   ShiftedPose observation_pose(const TrackObservation& o) const;
@@ -202,6 +205,7 @@ class Eskf {
   std::map<int, Track> tracks_;
   std::map<int, LandmarkEstimate> map_;
   std::vector<Transform> T_body_cam_;
+  std::vector<double> camera_dt_s_;  // timeshift_k − timeshift_0 per camera
   std::vector<double> chi2_threshold_;  // by dof, filled on demand
   std::vector<EliminatedLandmark> pool_;  // reused across frames (no per-landmark allocation)
   EskfStats stats_;

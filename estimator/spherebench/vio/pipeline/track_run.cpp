@@ -259,13 +259,29 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     }
 
     DepthFrame depth(mav0, static_cast<int>(rig.cameras.size()), t_cam);
+    // The truth pose of camera `cam` when it exposed row `row_px`: its own clock (Kalibr:
+    // t_imu = t_cam + timeshift_cam_imu) and its rolling shutter's row time (row 0 at the stamp).
+    const auto true_T_world_cam = [&](int cam, double row_px) {
+      const RigCamera& c = rig.cameras[cam];
+      const double dt_s = c.timeshift_cam_imu_s + (c.line_delay_s ? row_px * *c.line_delay_s : 0.0);
+      const TimeNs t = t_cam + static_cast<TimeNs>(std::llround(dt_s * 1e9));
+      if (t < gt.rows.front().t_ns || t > gt.rows.back().t_ns) return Transform(T_world_body * c.T_body_cam());
+      const eskf::ImuState xc = truth_state_at(gt.rows, t, gt_file.string());
+      Transform T = Transform::Identity();
+      T.linear() = xc.R_world_body;
+      T.translation() = xc.p_world;
+      return Transform(T * c.T_body_cam());
+    };
     for (const PixelObservation& o : out.observations) {
       obs_csv << t_cam << "," << o.cam << "," << o.id << "," << num(o.uv_px.x()) << "," << num(o.uv_px.y()) << "\n";
       ++observations_per_point[o.id];
       if (!have_depth) continue;
-      const Transform T_world_cam = T_world_body * rig.cameras[o.cam].T_body_cam();
+      const Transform T_world_cam = true_T_world_cam(o.cam, o.uv_px.y());
       const int age = static_cast<int>(f) - first_frame[o.id];
       if (age == 0) {
+        if (std::binary_search(out.created.begin(), out.created.end(), o.id) && point_records[o.id].cam != o.cam) {
+          continue;  // a new point is placed from its own camera's observation only
+        }
         // The first observation: the point at the rendered range of its pixel.
         Vec3 b;
         const cv::Mat* range = depth.get(o.cam);

@@ -26,6 +26,9 @@
 // model and placed at the rendered range there (bilinear in the four neighbours, only where they
 // agree within 1 %: no depth edge), in the world by the ground-truth pose; each later observation
 // is compared with that point's projection into its camera at the ground-truth pose (camera px).
+// Each camera's ground-truth pose is taken at its own capture time: the stamp plus its
+// timeshift_cam_imu, plus row × line_delay for a rolling shutter (row 0 at the stamp). The
+// front-end itself is given the body pose at the stamp plus cam0's timeshift.
 #pragma once
 
 #include <cstdint>

@@ -49,7 +49,9 @@ TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::
       throw InputError(tracks.string() + ": missing (--truth-features needs the simulator's truth tracks of every "
                        "rig camera; '" + c.label + "' has none)");
     }
-    const TimeNs shift_ns = static_cast<TimeNs>(std::llround(c.timeshift_cam_imu_s * 1e9));
+    // A frame is a stamp, at its time on the IMU clock by cam0's shift; the filter times each
+    // camera by its own shift beyond that (eskf.h).
+    const TimeNs shift_ns = static_cast<TimeNs>(std::llround(s.rig.cameras[0].timeshift_cam_imu_s * 1e9));
     for (const TrackObservation& o : read_tracks_csv(tracks)) {
       TruthFeatureFrame& f = frames[o.t_ns + shift_ns];
       f.t_ns = o.t_ns + shift_ns;

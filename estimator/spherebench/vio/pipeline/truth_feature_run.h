@@ -6,9 +6,10 @@
 // DIR/imu.yaml (else mav0/imu0/sensor.yaml), mav0/imu0/data.csv and
 // mav0/state_groundtruth_estimate0/data.csv (rows repeating a timestamp skipped, the first kept,
 // and counted in imu_report / ground_truth_report; IMU rows with a NaN or inf reading skipped and
-// counted in imu_report, a gap in the IMU stream) and every camera's tracks.csv. A camera's
-// frame at t_cam is the IMU-clock instant t_cam + timeshift_cam_imu; cameras with the same instant
-// form one filter frame. Noise: u += σ·n(seed, 100 + k, frame, 2·id), v += σ·n(…, 2·id + 1)
+// counted in imu_report, a gap in the IMU stream) and every camera's tracks.csv. The cameras'
+// observations with the same stamp t_cam form one filter frame at the IMU-clock instant
+// t_cam + cam0's timeshift_cam_imu; the filter times each camera by its own shift beyond that
+// (eskf.h), as vio on images does. Noise: u += σ·n(seed, 100 + k, frame, 2·id), v += σ·n(…, 2·id + 1)
 // (estimator/common/counter_rng.h), so the same seed gives the same measurements on every machine;
 // a noisy pixel that leaves the image is dropped.
 #pragma once

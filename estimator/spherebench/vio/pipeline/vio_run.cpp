@@ -231,7 +231,9 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   for (const std::string& w : frames.warnings()) warnings << "spherebench vio: warning: " << w << "\n";
   const std::size_t warnings_before_decoding = frames.warnings().size();
 
-  // The frames inside both the IMU stream and the ground truth, on the IMU clock.
+  // The frames inside both the IMU stream and the ground truth, on the IMU clock by cam0's shift;
+  // the filter times every other camera by its own shift beyond it (and each row by its line
+  // delay), eskf.h.
   const auto shift_ns = static_cast<TimeNs>(std::llround(rig.cameras[0].timeshift_cam_imu_s * 1e9));
   std::vector<std::size_t> frame_index;
   std::vector<TimeNs> t_imu;
