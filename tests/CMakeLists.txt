@@ -197,6 +197,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES pipeline/vio_images_truth_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(fault_matrix_test LABEL sim
     SOURCES pipeline/fault_matrix_test.cpp LIBS sb::sim sb::vio PROGRAM)
+  sb_add_test(vio_images_effects_test LABEL sim
+    SOURCES pipeline/vio_images_effects_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(vio_faults_images_test LABEL sim
     SOURCES pipeline/vio_faults_images_test.cpp LIBS sb::sim sb::vio PROGRAM)
 endif()
