@@ -199,6 +199,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES pipeline/fault_matrix_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(vio_images_effects_test LABEL sim
     SOURCES pipeline/vio_images_effects_test.cpp LIBS sb::sim sb::vio PROGRAM)
+  sb_add_test(track_truth_independent_test LABEL sim
+    SOURCES pipeline/track_truth_independent_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(vio_faults_images_test LABEL sim
     SOURCES pipeline/vio_faults_images_test.cpp LIBS sb::sim sb::vio PROGRAM)
 endif()
