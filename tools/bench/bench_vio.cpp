@@ -1,7 +1,9 @@
 // The whole pipeline's time per frame (image decoding, panorama, HOFA, filter) on rendered frames:
 // three preset scenarios cut to 1 s at rest (the static initialisation) and 2 s of motion,
 // rendered once at start-up with the real simulator into a temporary folder, then run through
-// `spherebench vio`'s library call on 1 and 2 OpenCV threads. Counters are the per-frame figures
+// `spherebench vio`'s library call on 1 and 2 OpenCV threads, with HOFA's multi-camera
+// observations (the default) and without (frontend.multi_camera=false: one observation per point,
+// on the panorama). Counters are the per-frame figures
 // of the run: median and 95th percentile of the whole frame, and the medians of the front-end
 // (image decoding included) and of the filter, in milliseconds.
 //
@@ -50,6 +52,7 @@ void run_clip(benchmark::State& state, const std::string& scenario) {
   sb::vio::ImageVioOptions o;
   o.dataset_dir = dir;
   o.output_dir = temp_root() / "out";
+  if (state.range(1) == 0) o.overrides = {"frontend.multi_camera=false"};
   double median = 0, p95 = 0, frontend = 0, filter = 0;
   long runs = 0;
   for (auto _ : state) {
@@ -75,9 +78,9 @@ void BM_Hilti2022Alphasense(benchmark::State& s) { run_clip(s, "hilti2022_alphas
 
 }  // namespace
 
-BENCHMARK(BM_SeekerOmni4)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EurocStereo)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Hilti2022Alphasense)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SeekerOmni4)->ArgsProduct({{1, 2}, {1, 0}})->ArgNames({"threads", "multi_camera"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EurocStereo)->ArgsProduct({{1, 2}, {1, 0}})->ArgNames({"threads", "multi_camera"})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Hilti2022Alphasense)->ArgsProduct({{1, 2}, {1, 0}})->ArgNames({"threads", "multi_camera"})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
