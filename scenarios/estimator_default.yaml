@@ -48,7 +48,8 @@ frontend:              # the image front-end; HOFA's keys unprefixed (detector: 
   kind: hofa                       # hofa | klt: HOFA on the panorama (frontend/hofa_tracker.h) or KLT per camera (frontend/klt_tracker.h)
   pyramid_levels: 4                # integer [1, 8]: panorama pyramid levels (2x2 means)
   cell_px: 48                      # px, integer >= 8: one tracked point per cell of the panorama
-  max_features: 300                # integer >= 1: points alive at most
+  max_features: 1000               # integer >= 1: points alive at most, in all ...
+  max_features_per_camera: 75      # integer >= 1: ... and per camera present (the seeker rig: 4 x 75 = 300; a stereo pair 150)
   max_failures: 3                  # integer >= 0: a point failing more frames in a row is dropped (SVO: 10, which starves the budget here)
   max_elevation_deg: 70            # deg, (0, 90]: beyond this latitude the panorama is not aligned on (pole stretch): points there are tracked in their cameras' own images (multi_camera), else not at all
   multi_camera: true               # true | false: observe each point in every camera whose image holds it, aligned in that camera's image (false: one observation per point, on the panorama)

@@ -201,6 +201,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES pipeline/vio_images_effects_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(track_truth_independent_test LABEL sim
     SOURCES pipeline/track_truth_independent_test.cpp LIBS sb::sim sb::vio PROGRAM)
+  sb_add_test(vio_hall_test LABEL sim
+    SOURCES pipeline/vio_hall_test.cpp LIBS sb::sim sb::vio PROGRAM)
   sb_add_test(vio_faults_images_test LABEL sim
     SOURCES pipeline/vio_faults_images_test.cpp LIBS sb::sim sb::vio PROGRAM)
 endif()

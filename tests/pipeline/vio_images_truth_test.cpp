@@ -81,9 +81,9 @@ TEST(VioImagesTruth, HofaOnTheDefaultSequenceStaysWithinCentimetresAndConsistent
 TEST(VioImagesTruth, OnTheDefaultSeedFourCamerasBeatTheirFrontStereoPair) {
   const ImageRun four = run_images("hofa_four", {});
   const ImageRun pair = run_images("hofa_cams01", {}, {0, 1});
-  // Measured 1.01 cm against 1.42 cm on the shipped seed (ratio 0.71). With one observation per
-  // point the pair had no baseline in its updates (2.30 against 3.99 cm, ratio 0.58); now each
-  // point is observed in both of its cameras, which helps the pair most. The four cameras must
+  // Measured 1.01 cm against 1.54 cm on the shipped seed (ratio 0.66; HOFA holds 75 points per
+  // camera, so the pair holds half the four cameras' points). With one observation per point the
+  // pair had no baseline in its updates (2.30 against 3.99 cm, ratio 0.58). The four cameras must
   // beat the pair; only this seed runs here: each seed is a 20 s render.
   EXPECT_LT(four.result.figures.ate_rmse_m, pair.result.figures.ate_rmse_m);
   EXPECT_TRUE(pair.finite);

@@ -190,7 +190,7 @@ void parse_klt(const YamlNode& node, frontend::KltOptions& k) {
 }
 
 void parse_frontend(const YamlNode& node, FrontendConfig& config) {
-  if (!open_section(node, {"kind", "pyramid_levels", "cell_px", "max_features", "max_failures",
+  if (!open_section(node, {"kind", "pyramid_levels", "cell_px", "max_features", "max_features_per_camera", "max_failures",
                            "max_elevation_deg", "multi_camera", "verify_gate_px", "withhold_span_px", "keyframe_min_tracked", "keyframe_min_angle_deg", "min_depth_m",
                            "max_depth_m", "epipolar_step_px", "epipolar_max_steps", "max_mean_sq_diff",
                            "pixel_error", "clahe", "range_filter", "align_max_iterations", "align_converged_step_px",
@@ -216,6 +216,9 @@ void parse_frontend(const YamlNode& node, FrontendConfig& config) {
   if (node.has("pyramid_levels")) c.pyramid_levels = int_in(node.child("pyramid_levels"), 1, 8);
   if (node.has("cell_px")) c.cell_px = int_at_least(node.child("cell_px"), 8);
   if (node.has("max_features")) c.max_features = int_at_least(node.child("max_features"), 1);
+  if (node.has("max_features_per_camera")) {
+    c.max_features_per_camera = int_at_least(node.child("max_features_per_camera"), 1);
+  }
   if (node.has("max_failures")) c.max_failures = int_at_least(node.child("max_failures"), 0);
   if (node.has("max_elevation_deg")) {
     const YamlNode n = node.child("max_elevation_deg");
@@ -445,6 +448,7 @@ std::string format_estimator_config(const EstimatorConfig& config) {
      << "  pyramid_levels: " << h.pyramid_levels << "\n"
      << "  cell_px: " << h.cell_px << "\n"
      << "  max_features: " << h.max_features << "\n"
+     << "  max_features_per_camera: " << h.max_features_per_camera << "\n"
      << "  max_failures: " << h.max_failures << "\n"
      << "  max_elevation_deg: " << fmt(h.max_elevation_deg) << "\n"
      << "  multi_camera: " << (h.multi_camera ? "true" : "false") << "\n"

@@ -9,7 +9,8 @@
 //              imu_gap_accel_noise, gravity_mps2, estimate_time_offset, time_offset_sigma_s,
 //              rolling_shutter
 //   frontend:  kind (hofa | klt: which front-end runs, make_frontend.h);
-//              HOFA's: pyramid_levels, cell_px, max_features, max_failures, max_elevation_deg,
+//              HOFA's: pyramid_levels, cell_px, max_features, max_features_per_camera, max_failures,
+//              max_elevation_deg,
 //              multi_camera, verify_gate_px, withhold_span_px,
 //              keyframe_min_tracked, keyframe_min_angle_deg, min_depth_m,
 //              max_depth_m, epipolar_step_px, epipolar_max_steps, max_mean_sq_diff, pixel_error,

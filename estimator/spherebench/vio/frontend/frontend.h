@@ -80,7 +80,8 @@ struct FrontendOutput {
 struct HofaOptions {
   int pyramid_levels = 4;
   int cell_px = 48;                // one tracked point per cell of the panorama (pano px)
-  int max_features = 300;          // alive points kept at most
+  int max_features = 1000;         // alive points kept at most, in all …
+  int max_features_per_camera = 75; // … and per camera present (the seeker rig: 4 × 75 = 300)
   int max_failures = 3;            // a point is dropped after more failed frames in a row (SVO: 10; see README)
   double max_elevation_deg = 70.0; // beyond this latitude the panorama is not aligned on (pole stretch)
   // Every point is observed in each camera whose image holds it: aligned in that camera's own

@@ -546,6 +546,25 @@ void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
   counters_.observations += static_cast<long>(out->observations.size());
 }
 
+TriangulationResult HofaTracker::triangulate_far(const TriangulatedFeature& t) const {
+  const double sigma_rad = options_.pixel_error * geometry_->pixel_angle_rad();
+  std::vector<TriangulationObservation> obs;
+  Vec3 b;
+  if (!rig_.cameras[t.ref_cam].camera.unproject(t.ref_uv_px, &b)) return {};
+  obs.push_back(TriangulationObservation::with_angular_sigma(uspm_.T_pano_cam(t.ref_cam), b, sigma_rad));
+  for (int i = 0; i < t.num_matches; ++i) {
+    const FeatureMatch& m = matches_[static_cast<std::size_t>(t.first_match + i)];
+    if (!rig_.cameras[m.cam].camera.unproject(m.uv_px, &b)) return {};
+    obs.push_back(TriangulationObservation::with_angular_sigma(uspm_.T_pano_cam(m.cam), b, sigma_rad));
+  }
+  TriangulationOptions topt;
+  topt.min_parallax_rad = 1e-5;
+  topt.min_depth_m = 0.5 * options_.min_depth_m;
+  topt.max_depth_m = 2.0 * options_.max_depth_m;
+  topt.chi2_gate_probability = 1.0;
+  return triangulate(obs, topt);
+}
+
 void HofaTracker::reset() {
   points_.clear();
   last_keyframe_.reset();
@@ -575,9 +594,10 @@ void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transfo
   out->keyframe = true;
 
   // New points: FAST corners in cells no observed point holds, one per cell, off the poles and
-  // seams, up to max_features alive. With multi_camera the corners are taken in turn from each
-  // source camera (in the detector's order within one), and a camera holding fewer than its share
-  // (max_features over the cameras present) may add points beyond the total: a camera whose view
+  // seams, up to the budget alive: max_features_per_camera for each camera present, at most
+  // max_features in all (a rig of more cameras holds more points). With multi_camera the corners
+  // are taken in turn from each source camera (in the detector's order within one), and a camera
+  // holding fewer than its share of the budget may add points beyond it: a camera whose view
   // changes fast (the floor under a downward camera) is not starved by slow ones (a far ceiling).
   detect_pano_features(pano_, stitcher_.mask(), stitcher_.source_camera(), uspm_, rig_, options_.detector, &detected_);
   const int n_cams = static_cast<int>(rig_.cameras.size());
@@ -585,7 +605,8 @@ void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transfo
   std::vector<int> alive_in(n_cams, 0);
   for (const Point& p : points_) ++alive_in[p.observed_cam];
   const int present = static_cast<int>(std::count(camera_present_.begin(), camera_present_.end(), true));
-  const int share = options_.max_features / std::max(present, 1);
+  const int budget = std::min(options_.max_features, options_.max_features_per_camera * std::max(present, 1));
+  const int share = budget / std::max(present, 1);
   std::vector<std::vector<int>> by_camera(n_cams);
   for (std::size_t i = 0; i < detected_.features.size(); ++i) {
     const PanoFeature& f = detected_.features[i];
@@ -598,7 +619,7 @@ void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transfo
     for (int k = 0; k < n_cams; ++k) {
       while (next[k] < by_camera[k].size()) {
         const PanoFeature& f = detected_.features[by_camera[k][next[k]++]];
-        if (alive >= options_.max_features && !(options_.multi_camera && alive_in[f.source_cam] < share)) continue;
+        if (alive >= budget && !(options_.multi_camera && alive_in[f.source_cam] < share)) continue;
         // Near the poles a point is tracked in its source camera's image (multi_camera), so
         // corners there become points too; on a seam the reference patch would mix two cameras.
         if (!camera_present_[f.source_cam] || (near_pole(f.uv_pano) && !options_.multi_camera) ||
@@ -633,11 +654,18 @@ void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transfo
     matcher_.set_images(present);
     matcher_.match(chosen, &triangulated_, &matches_);
     for (const TriangulatedFeature& t : triangulated_) {
-      if (!t.result.ok()) continue;
-      rho[t.feature] = t.result.inverse_depth;
+      TriangulationResult r = t.result;
+      if (!r.ok() && r.status == TriangulationStatus::kInsufficientParallax && t.num_matches > 0) {
+        // A verified match whose rays are too parallel for the matcher's parallax gate is a far
+        // point: triangulated again without the gate, its inverse range comes with an honest σ
+        // (large against ρ), where the depth interval would start it at 0.6 m.
+        r = triangulate_far(t);
+      }
+      if (!r.ok() || !(r.inverse_depth > 0.0)) continue;
+      rho[t.feature] = r.inverse_depth;
       // A wrong cross-camera match can pass the matcher's gates: σ is kept at least 10 % of ρ so
       // that the seed's epipolar search still checks it.
-      sigma[t.feature] = std::max(t.result.inverse_depth_sigma, 0.1 * t.result.inverse_depth);
+      sigma[t.feature] = std::max(r.inverse_depth_sigma, 0.1 * r.inverse_depth);
     }
   }
   const InverseDepthInterval interval{1.0 / options_.max_depth_m, 1.0 / options_.min_depth_m};

@@ -163,6 +163,8 @@ class HofaTracker final : public Frontend {
   bool need_keyframe(const Transform& T_world_pano, int tracked) const;
   void add_keyframe(const std::vector<cv::Mat>& images, const Transform& T_world_pano, FrontendOutput* out);
   void reject(Point* p, Rejection why, bool counts_as_failure);
+  // A cross-camera match refused by the matcher's parallax gate, triangulated without it.
+  TriangulationResult triangulate_far(const TriangulatedFeature& t) const;
 
   const Rig& rig_;
   HofaOptions options_;
