@@ -104,7 +104,7 @@ TEST(HofaMultiCamera, APointTwoCamerasSeeIsObservedInBothInTheSameFrameAsExactly
               quantile(e.own, 0.5), quantile(e.own, 0.95), e.own.size(), quantile(e.other, 0.5),
               quantile(e.other, 0.95), e.other.size());
   // The four 213° fisheyes overlap by about 120° each side: most points lie in two cameras'
-  // images (measured: about half of the point-frames observed in two or more).
+  // images (measured 13 266 of 15 874 point-frames observed in two or more).
   EXPECT_GT(multi, static_cast<long>(cams_of.size()) / 4);
   EXPECT_EQ(static_cast<long>(e.other.size()) > 0, true);
   EXPECT_GT(r.counters.cross_camera_seed_updates, 1000);
@@ -152,14 +152,14 @@ TEST(HofaMultiCamera, CamerasLookingStraightUpAndDownTrackThroughoutAsTheHorizon
               at(n, 0), at(n, 1), at(n, 2), at(n_single, 0), at(n_single, 1), at(n_single, 2), r.truth->median_px,
               r.truth->p95_px, r.truth->observations);
   // The ceiling and floor are textured: the up and down cameras contribute through the last second
-  // (20 frames; a few tens of points each at the least; measured 2347 and 651) …
+  // (20 frames; a few tens of points each at the least; measured 1788 and 584) …
   EXPECT_GT(at(n, 1), 400);
   EXPECT_GT(at(n, 2), 400);
   // … where the panorama alone (whose latitudes beyond 70° are not aligned on) loses the downward
   // camera (measured 0), whose view of the floor 1.2 m below changes fastest.
   EXPECT_GT(at(n, 2), 10 * std::max(at(n_single, 2), 1L));
   // Young observations are verified before they are handed on: at most 1 % of those aged 1–5
-  // frames more than 2 px off (measured 0 of 1767).
+  // frames more than 2 px off (measured 0 of 1704).
   long young = 0, young_off = 0;
   for (const auto& row : csv_rows(out / "truth_errors.csv")) {  // t_ns, id, cam, age, error_px
     if (std::stoi(row[3]) > 5) continue;

@@ -59,7 +59,7 @@ TEST(HofaTrackingTruth, ObservationsMatchTheTrueProjectionsAtEveryTrackAge) {
   EXPECT_LT(t.median_px, 0.3);
   EXPECT_LT(t.p95_px, 1.0);
   // Aligned against the keyframe patch, not the previous frame: tracks 50 frames (2.5 s, about
-  // 2 m of travel) old stay inside the median target (measured 0.088 px at age 5, 0.211 px at age 50:
+  // 2 m of travel) old stay inside the median target (measured 0.082 px at age 5, 0.230 px at age 50:
   // the error grows with the viewpoint change from the keyframe, not frame by frame).
   ASSERT_GT(t.observations_age50, 50);
   EXPECT_LT(t.median_age50_px, 0.3);

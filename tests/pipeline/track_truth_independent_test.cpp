@@ -197,7 +197,7 @@ TEST(TrackTruthIndependent, TruthErrorsRecomputedWithOwnProjectionAgreeWithTruth
   EXPECT_EQ(without_depth, r.truth->points_without_depth);
   // Points without a rendered range are reported and bounded: FAST corners lie on texture edges,
   // some on geometric silhouettes (the table, the boxes) where the four neighbours straddle two
-  // surfaces (measured 60 of 705, 8.5 %); beyond 15 % the truth would stand on a biased sample.
+  // surfaces (measured 43 of 586, 7.3 %); beyond 15 % the truth would stand on a biased sample.
   EXPECT_LE(r.truth->points_without_depth, static_cast<long>(0.15 * static_cast<double>(created.size())));
 }
 

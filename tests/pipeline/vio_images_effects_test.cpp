@@ -105,11 +105,11 @@ TEST(VioImagesEffects, VioTimesEachCameraByItsOwnClockAndRowsAndHoldsTheEffectFr
               clean.figures.ate_rmse_m, effects.figures.ate_rmse_m, undeclared.figures.ate_rmse_m);
   EXPECT_TRUE(clean.tracking_loss.empty());
   EXPECT_TRUE(effects.tracking_loss.empty());
-  // Declared, the effects leave the accuracy within 2× of the effect-free run's (measured 1.56×:
+  // Declared, the effects leave the accuracy within 2× of the effect-free run's (measured 1.4×:
   // at the millimetre level of 4 s the blurred corners' higher pixel error, a third more at the
   // median in the test above, goes nearly straight into the ATE) …
   EXPECT_LT(effects.figures.ate_rmse_m, 2.0 * clean.figures.ate_rmse_m);
-  // … and left out, the same images do several times worse (measured 7×).
+  // … and left out, the same images do several times worse (measured 7.6×).
   EXPECT_GT(undeclared.figures.ate_rmse_m, 3.0 * effects.figures.ate_rmse_m);
 }
 
