@@ -453,7 +453,7 @@ def preset_updown():
         "cam1: KB4 looking straight up (optical axis body +z, x = body -y), centre (0, 0, 0.04);",
         "  intrinsics = RealSense T265 cam0 (848x800, k1..k4).",
         "cam2: pinhole radial-tangential looking straight down (optical axis body -z, x = body -y),",
-        "  centre (0, 0, -0.04); designed f 400 (~77 deg HFOV), k1 -0.05 k2 0.01 p1 5e-4 p2 -3e-4.",
+        "  centre (0, 0, -0.04); designed f 400 (78.9 deg HFOV), k1 -0.05 k2 0.01 p1 5e-4 p2 -3e-4.",
         "Intrinsics numbers from shared/reference/calibrations.md except cam2's. timeshift 0.0 (design).",
         "Body frame = IMU frame.",
     ]
