@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "spherebench/vio/pipeline/track_run.h"
+#include "support/csv_rows.h"
 #include "support/generated_sequence.h"
 #include "support/temp_files.h"
 
@@ -23,14 +24,6 @@ namespace sb::frontend {
 namespace {
 
 namespace fs = std::filesystem;
-
-// 4 s of the default ellipse from its moving start (the same sequence as hofa_tracking_truth_test).
-fs::path seeker_sequence() {
-  static const fs::path dir = test::generated_sequence(
-      "hofa_truth", test::edited_scenario("seeker_omni4_room.yaml",
-                                          {{"static_start_s", "0.0"}, {"duration_s", "4.0"}, {"depth", "true"}}));
-  return dir;
-}
 
 // The updown_mix rig (a front double sphere, a KB4 straight up, a pinhole straight down) on the
 // default ellipse in the room, 4 s from a moving start.
@@ -53,24 +46,8 @@ vio::TrackRunResult track(const fs::path& sequence, const fs::path& out, const s
   return vio::run_track(o, {}, summary, warnings);
 }
 
-std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-}
+using test::csv_rows;
+using test::quantile;
 
 // The truth errors of the observations made in the point's own (first) camera and in the others.
 struct ErrorsByCamera {
@@ -88,7 +65,7 @@ ErrorsByCamera errors_by_camera(const fs::path& out) {
 
 TEST(HofaMultiCamera, APointTwoCamerasSeeIsObservedInBothInTheSameFrameAsExactlyAsInItsOwn) {
   const fs::path out = test::temp_path("multi");
-  const vio::TrackRunResult r = track(seeker_sequence(), out, {});
+  const vio::TrackRunResult r = track(test::default_moving_cut(), out, {});
   // Points observed in two or more cameras in one frame (observations.csv: t_ns, cam, id, u, v).
   std::map<std::pair<long long, long>, std::set<int>> cams_of;
   for (const auto& row : csv_rows(out / "observations.csv")) {
@@ -117,7 +94,7 @@ TEST(HofaMultiCamera, APointTwoCamerasSeeIsObservedInBothInTheSameFrameAsExactly
 
 TEST(HofaMultiCamera, SingleCameraModeObservesEachPointOncePerFrame) {
   const fs::path out = test::temp_path("single");
-  const vio::TrackRunResult r = track(seeker_sequence(), out, {"frontend.multi_camera=false"});
+  const vio::TrackRunResult r = track(test::default_moving_cut(), out, {"frontend.multi_camera=false"});
   std::set<std::pair<long long, long>> seen;
   long repeated = 0;
   for (const auto& row : csv_rows(out / "observations.csv")) {

@@ -17,6 +17,7 @@
 #include "spherebench/vio/panorama/uspm.h"
 #include "spherebench/vio/pipeline/track_run.h"
 #include "support/generated_sequence.h"
+#include "support/csv_rows.h"
 #include "support/temp_files.h"
 
 namespace sb::frontend {
@@ -65,19 +66,7 @@ vio::TrackRunResult track(const fs::path& sequence, const fs::path& out,
   return vio::run_track(o, {}, summary, warnings);
 }
 
-// Rows of a CSV written by run_track (comment lines skipped), as fields.
-std::vector<std::vector<std::string>> rows(const fs::path& file) {
-  std::vector<std::vector<std::string>> out;
-  std::istringstream in(test::read_text(file));
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f;
-    std::istringstream ls(line);
-    for (std::string v; std::getline(ls, v, ',');) f.push_back(v);
-    out.push_back(f);
-  }
-  return out;
-}
+using test::csv_rows;
 
 double number(const std::string& s) { return parse_double(s).value(); }
 
@@ -99,7 +88,7 @@ TEST(HofaSeams, TracksAcrossCamerasAndTheWrapKeepTheirAccuracy) {
     double u_pano;
   };
   std::map<int, std::vector<Seen>> seen;
-  for (const auto& f : rows(out / "observations.csv")) {
+  for (const auto& f : csv_rows(out / "observations.csv")) {
     const int cam = std::stoi(f[1]);
     Vec3 b;
     ASSERT_TRUE(rig.cameras[cam].camera.unproject(Vec2(number(f[3]), number(f[4])), &b));
@@ -116,7 +105,7 @@ TEST(HofaSeams, TracksAcrossCamerasAndTheWrapKeepTheirAccuracy) {
     }
   }
   std::vector<double> across_cameras, across_wrap, others;
-  for (const auto& f : rows(out / "truth_errors.csv")) {
+  for (const auto& f : csv_rows(out / "truth_errors.csv")) {
     const auto [cams, wrap] = kind.at({std::stoi(f[1]), std::stoll(f[0]), std::stoi(f[2])});
     const double e = number(f[4]);
     if (cams) across_cameras.push_back(e);

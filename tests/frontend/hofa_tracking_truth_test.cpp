@@ -27,12 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // 4 s of the default ellipse from its moving start (81 frames × 4 fisheyes), with depth maps.
-fs::path sequence() {
-  static const fs::path dir = test::generated_sequence(
-      "hofa_truth", test::edited_scenario("seeker_omni4_room.yaml",
-                                          {{"static_start_s", "0.0"}, {"duration_s", "4.0"}, {"depth", "true"}}));
-  return dir;
-}
+fs::path sequence() { return test::default_moving_cut(); }
 
 vio::TrackRunResult track(const fs::path& out, vio::PoseSource poses = vio::PoseSource::truth) {
   vio::TrackRunOptions o;

@@ -34,12 +34,7 @@ namespace fs = std::filesystem;
 
 // 4 s of the default ellipse from its moving start (81 frames × 4 fisheyes), with depth maps: the
 // HOFA truth test's sequence (same name and edits).
-fs::path sequence() {
-  static const fs::path dir = test::generated_sequence(
-      "hofa_truth", test::edited_scenario("seeker_omni4_room.yaml",
-                                          {{"static_start_s", "0.0"}, {"duration_s", "4.0"}, {"depth", "true"}}));
-  return dir;
-}
+fs::path sequence() { return test::default_moving_cut(); }
 
 vio::TrackRunResult track(const fs::path& out, const std::vector<std::string>& overrides) {
   vio::TrackRunOptions o;

@@ -24,6 +24,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "spherebench/vio/pipeline/track_run.h"
+#include "support/csv_rows.h"
 #include "support/generated_sequence.h"
 #include "support/temp_files.h"
 
@@ -32,25 +33,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path sequence() {
-  static const fs::path dir = test::generated_sequence(
-      "hofa_truth", test::edited_scenario("seeker_omni4_room.yaml",
-                                          {{"static_start_s", "0.0"}, {"duration_s", "4.0"}, {"depth", "true"}}));
-  return dir;
-}
-
-std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
+using test::csv_rows;
 
 // A double-sphere camera, Kalibr order [xi alpha fu fv pu pv], and its pose in the body.
 struct DsCamera {
@@ -127,15 +110,15 @@ std::optional<double> range_at(const cv::Mat& depth, const Eigen::Vector2d& uv) 
 TEST(TrackTruthIndependent, TruthErrorsRecomputedWithOwnProjectionAgreeWithTruthErrorsCsv) {
   const fs::path out = test::temp_path("out");
   TrackRunOptions o;
-  o.dataset_dir = sequence();
+  o.dataset_dir = test::default_moving_cut();
   o.output_dir = out;
   o.overlay_every = 0;
   std::ostringstream summary, warnings;
   const TrackRunResult r = run_track(o, {}, summary, warnings);
   ASSERT_TRUE(r.truth.has_value());
 
-  const fs::path mav0 = sequence() / "mav0";
-  const std::vector<DsCamera> cams = read_camchain(sequence() / "camchain-imucam.yaml");
+  const fs::path mav0 = test::default_moving_cut() / "mav0";
+  const std::vector<DsCamera> cams = read_camchain(test::default_moving_cut() / "camchain-imucam.yaml");
   ASSERT_EQ(cams.size(), 4u);
   const std::map<long long, Eigen::Isometry3d> poses = read_poses(mav0 / "state_groundtruth_estimate0" / "data.csv");
   const auto T_world_cam = [&](long long t, int cam) { return poses.at(t) * cams[cam].T_body_cam; };

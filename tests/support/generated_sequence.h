@@ -71,4 +71,13 @@ inline std::filesystem::path generated_sequence(const std::string& name, const s
   return base / "seq";
 }
 
+// 4 s of the default scenario's ellipse from its moving start (81 frames × 4 fisheyes), with
+// depth maps: the front-end truth tests' shared sequence.
+inline std::filesystem::path default_moving_cut() {
+  static const std::filesystem::path dir = generated_sequence(
+      "hofa_truth",
+      edited_scenario("seeker_omni4_room.yaml", {{"static_start_s", "0.0"}, {"duration_s", "4.0"}, {"depth", "true"}}));
+  return dir;
+}
+
 }  // namespace sb::test

@@ -54,6 +54,18 @@ double zmssd(const BorderPatch& ref, const cv::Mat& image, const Vec2& uv, bool 
   return ssd;
 }
 
+// The triangulator as the depth filter uses it: no parallax gate (a small parallax comes back as
+// a large σ, or as kInsufficientParallax when the rays are parallel), no χ² gate (the filter's
+// outlier model judges), depths within twice the seed interval either way.
+TriangulationOptions seed_triangulation(const HofaOptions& o) {
+  TriangulationOptions t;
+  t.min_parallax_rad = 1e-5;
+  t.min_depth_m = 0.5 * o.min_depth_m;
+  t.max_depth_m = 2.0 * o.max_depth_m;
+  t.chi2_gate_probability = 1.0;
+  return t;
+}
+
 }  // namespace
 
 HofaTracker::HofaTracker(const Rig& rig, const PanoramaSpec& panorama, const HofaOptions& options)
@@ -199,11 +211,7 @@ bool HofaTracker::seed_measurement(const Point& p, const Transform& T_world_camc
   const std::array<TriangulationObservation, 2> obs = {
       TriangulationObservation::with_angular_sigma(T_world_camref, p.ray_ref.bearing_cam, sigma_rad),
       TriangulationObservation::with_angular_sigma(T_world_camcur, bearing_cam, sigma_rad)};
-  TriangulationOptions topt;
-  topt.min_parallax_rad = 1e-5;
-  topt.min_depth_m = 0.5 * options_.min_depth_m;
-  topt.max_depth_m = 2.0 * options_.max_depth_m;
-  topt.chi2_gate_probability = 1.0;
+  const TriangulationOptions topt = seed_triangulation(options_);
   const TriangulationResult t = triangulate(obs, topt);
   if (t.status == TriangulationStatus::kInsufficientParallax) {
     *tau = std::numeric_limits<double>::infinity();  // no depth information in this frame
@@ -557,11 +565,7 @@ TriangulationResult HofaTracker::triangulate_far(const TriangulatedFeature& t) c
     if (!rig_.cameras[m.cam].camera.unproject(m.uv_px, &b)) return {};
     obs.push_back(TriangulationObservation::with_angular_sigma(uspm_.T_pano_cam(m.cam), b, sigma_rad));
   }
-  TriangulationOptions topt;
-  topt.min_parallax_rad = 1e-5;
-  topt.min_depth_m = 0.5 * options_.min_depth_m;
-  topt.max_depth_m = 2.0 * options_.max_depth_m;
-  topt.chi2_gate_probability = 1.0;
+  const TriangulationOptions topt = seed_triangulation(options_);
   return triangulate(obs, topt);
 }
 
