@@ -352,7 +352,6 @@ void HofaTracker::update_seeds(const Transform& T_world_pano) {
 HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Transform& T_world_pano,
                                                      bool pano_measured, CameraAttempt* cameras) const {
   const Transform T_pano_world = T_world_pano.inverse();
-  const int n_cams = static_cast<int>(rig_.cameras.size());
   TrackAttempt a;
   PanoProjection proj;
   const Vec3 p_world = point_world(p);
@@ -373,28 +372,7 @@ HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Trans
   const bool seam = !spans_one_camera(proj.uv_pano, proj.cam) || !spans_one_camera(p.uv_ref, p.ray_ref.cam);
   bool raw_anchor = false;
   if (!pole && !seam) {
-    const auto map = [&](const Vec2& uv, Vec2* o) {
-      return map_ref_to_cur(p.T_world_pano_ref, 1.0 / p.seed.mu, T_pano_world, uv, o);
-    };
-    const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
-    if (!A) {
-      a.why = Rejection::no_patch;
-      return a;
-    }
-    const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), {p.ref_crops, p.ref_origins, false}, p.uv_ref,
-                                        *A, proj.uv_pano, options_.align);
-    if (!r.ok()) {
-      a.why = rejection_of(r.status);
-      return a;
-    }
-    PanoRay ray;
-    if (!geometry_->lift(r.uv_px, &ray) || !camera_present_[ray.cam] ||
-        !rig_.cameras[ray.cam].camera.project(ray.bearing_cam, &a.uv_cam)) {
-      a.why = Rejection::not_visible;
-      return a;
-    }
-    a.uv_pano = r.uv_px;
-    a.cam = ray.cam;
+    if (!align_on_panorama(p, T_pano_world, proj.uv_pano, &a)) return a;
   } else if (!options_.multi_camera) {
     a.why = Rejection::seam;
     return a;
@@ -438,10 +416,47 @@ HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Trans
     }
   }
   a.ok = true;
-  if (!options_.multi_camera) return a;
-  // Every other camera whose image holds the point: the anchor ray at the predicted range as the
-  // guess, aligned in that camera's image, verified against the anchor ray's segment.
-  const double range_anchor = (p_world - T_world_anchor.translation()).norm();
+  if (options_.multi_camera) observe_in_other_cameras(p, T_world_pano, a, bearing_anchor, cameras);
+  return a;
+}
+
+bool HofaTracker::align_on_panorama(const Point& p, const Transform& T_pano_world, const Vec2& uv_guess,
+                                    TrackAttempt* a) const {
+  const auto map = [&](const Vec2& uv, Vec2* o) {
+    return map_ref_to_cur(p.T_world_pano_ref, 1.0 / p.seed.mu, T_pano_world, uv, o);
+  };
+  const std::optional<Mat2> A = affine_from_map(map, p.uv_ref, 5.0);
+  if (!A) {
+    a->why = Rejection::no_patch;
+    return false;
+  }
+  const AlignResult r = align_pyramid(pyramid_, geometry_->wraps(), {p.ref_crops, p.ref_origins, false}, p.uv_ref, *A,
+                                      uv_guess, options_.align);
+  if (!r.ok()) {
+    a->why = rejection_of(r.status);
+    return false;
+  }
+  PanoRay ray;
+  if (!geometry_->lift(r.uv_px, &ray) || !camera_present_[ray.cam] ||
+      !rig_.cameras[ray.cam].camera.project(ray.bearing_cam, &a->uv_cam)) {
+    a->why = Rejection::not_visible;
+    return false;
+  }
+  a->uv_pano = r.uv_px;
+  a->cam = ray.cam;
+  return true;
+}
+
+void HofaTracker::observe_in_other_cameras(const Point& p, const Transform& T_world_pano, const TrackAttempt& a,
+                                           const Vec3& bearing_anchor, CameraAttempt* cameras) const {
+  const int n_cams = static_cast<int>(rig_.cameras.size());
+  const Transform T_world_anchor = T_world_cam(T_world_pano, a.cam);
+  const Transform T_world_camref = p.T_world_pano_ref * uspm_.T_pano_cam(p.ray_ref.cam);
+  double r_near = 0.0, r_far = 0.0;
+  seed_range_bounds(p.seed, &r_near, &r_far);
+  // The anchor ray at the predicted range as the guess, aligned in each camera's image, verified
+  // against the anchor ray's segment.
+  const double range_anchor = (point_world(p) - T_world_anchor.translation()).norm();
   const Vec3 x_guess = T_world_anchor * (range_anchor * bearing_anchor);
   const Vec3 x_near = T_world_camref * (r_near * p.ray_ref.bearing_cam);
   const Vec3 x_far = T_world_camref * (r_far * p.ray_ref.bearing_cam);
@@ -479,7 +494,6 @@ HofaTracker::TrackAttempt HofaTracker::attempt_track(const Point& p, const Trans
       c.measured = true;
     }
   }
-  return a;
 }
 
 void HofaTracker::track(const Transform& T_world_pano, FrontendOutput* out) {
@@ -608,9 +622,9 @@ void HofaTracker::add_keyframe(const std::vector<cv::Mat>& images, const Transfo
   int alive = static_cast<int>(points_.size());
   std::vector<int> alive_in(n_cams, 0);
   for (const Point& p : points_) ++alive_in[p.observed_cam];
-  const int present = static_cast<int>(std::count(camera_present_.begin(), camera_present_.end(), true));
-  const int budget = std::min(options_.max_features, options_.max_features_per_camera * std::max(present, 1));
-  const int share = budget / std::max(present, 1);
+  const int n_present = static_cast<int>(std::count(camera_present_.begin(), camera_present_.end(), true));
+  const int budget = std::min(options_.max_features, options_.max_features_per_camera * std::max(n_present, 1));
+  const int share = budget / std::max(n_present, 1);
   std::vector<std::vector<int>> by_camera(n_cams);
   for (std::size_t i = 0; i < detected_.features.size(); ++i) {
     const PanoFeature& f = detected_.features[i];

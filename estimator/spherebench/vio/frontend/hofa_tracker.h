@@ -141,6 +141,12 @@ class HofaTracker final : public Frontend {
   };
   TrackAttempt attempt_track(const Point& p, const Transform& T_world_pano, bool pano_measured,
                              CameraAttempt* cameras) const;
+  // The point aligned on the panorama from uv_guess against its panorama reference: the anchor's
+  // camera and pixels into `a`, or why not.
+  bool align_on_panorama(const Point& p, const Transform& T_pano_world, const Vec2& uv_guess, TrackAttempt* a) const;
+  // The point observed in every camera but the anchor's whose image holds it (multi_camera).
+  void observe_in_other_cameras(const Point& p, const Transform& T_world_pano, const TrackAttempt& a,
+                                const Vec3& bearing_anchor, CameraAttempt* cameras) const;
   Transform T_world_cam(const Transform& T_world_pano, int cam) const {
     return T_world_pano * uspm_.T_pano_cam(cam);
   }
