@@ -23,6 +23,7 @@ sb_add_library(core
   spherebench/core/rig/kalibr_io.cpp
   spherebench/core/rig/camera_queries.cpp
   spherebench/core/rig/rig_presets.cpp
+  spherebench/core/rig/random_rig.cpp
   spherebench/core/rig/ring_rig.cpp
   spherebench/core/rig/rig_summary.cpp
 )

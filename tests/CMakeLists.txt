@@ -92,6 +92,8 @@ sb_add_test(rig_presets_test LABEL io
   SOURCES rig/rig_presets_test.cpp LIBS sb::core)
 sb_add_test(ring_rig_test LABEL unit
   SOURCES rig/ring_rig_test.cpp LIBS sb::core)
+sb_add_test(random_rig_test LABEL unit
+  SOURCES rig/random_rig_test.cpp LIBS sb::core)
 sb_add_test(kalibr_io_test LABEL io
   SOURCES rig/kalibr_io_test.cpp LIBS sb::core)
 sb_add_test(euroc_io_test LABEL io
@@ -189,6 +191,8 @@ if(SPHEREBENCH_BUILD_SIM)
     SOURCES study/study_test.cpp LIBS sb::study)
   sb_add_test(study_sequence_test LABEL sim
     SOURCES study/study_sequence_test.cpp LIBS sb::study PROGRAM)
+  sb_add_test(truth_matrix_sample_test LABEL sim
+    SOURCES study/truth_matrix_sample_test.cpp LIBS sb::study PROGRAM)
   sb_add_test(study_slurm_test LABEL sim
     SOURCES study/study_slurm_test.cpp LIBS sb::study PROGRAM)
   sb_add_test(cli_study_test LABEL cli

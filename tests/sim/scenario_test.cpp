@@ -67,7 +67,7 @@ struct Box {
 };
 // The scene extents stated in scenario.h.
 Box scene_box(const std::string& scene) {
-  if (scene == "room") return {Vec3(-3.0, -2.5, 0.0), Vec3(3.0, 2.5, 3.0)};
+  if (scene == "room" || scene == "tiles" || scene == "plain") return {Vec3(-3.0, -2.5, 0.0), Vec3(3.0, 2.5, 3.0)};
   if (scene == "corridor") return {Vec3(-10.0, -1.0, 0.0), Vec3(10.0, 1.0, 2.5)};
   return {Vec3(-15.0, -10.0, 0.0), Vec3(15.0, 10.0, 8.0)};
 }
@@ -113,6 +113,66 @@ TEST(Scenario, ShippedTrajectoriesStayHalfAMetreFromTheWalls) {
         EXPECT_LE(hi[i], box.hi[i] - 0.5) << "axis " << i;
       }
     }
+  }
+}
+
+// The truth matrix's scenarios (scenarios/studies/truth_matrix/): every scene x motion, each within
+// half a metre of the walls on its parametric extent or at each waypoint, like the shipped ones.
+TEST(Scenario, EveryTruthMatrixScenarioLoadsAndStaysHalfAMetreFromTheWalls) {
+  int files = 0;
+  for (const std::string scene : {"room", "corridor", "hall", "tiles", "plain"}) {
+    for (const std::string motion : {"walk", "fast", "rotate", "hover"}) {
+      const std::string f = scene + "_" + motion + ".yaml";
+      SCOPED_TRACE(f);
+      Scenario s;
+      ASSERT_NO_THROW(s = load_scenario(scenarios_dir() / "studies" / "truth_matrix" / f, dirs()));
+      ++files;
+      EXPECT_EQ(s.scene, scene);
+      EXPECT_TRUE(s.output.depth);  // the track cells' truth
+      const Box box = scene_box(s.scene);
+      Vec3 lo = s.trajectory.centre_m - s.trajectory.amplitude_m, hi = s.trajectory.centre_m + s.trajectory.amplitude_m;
+      if (s.trajectory.kind == TrajectorySpec::Kind::kWaypoints) {
+        lo = hi = s.trajectory.waypoints.front().p_world_m;
+        for (const auto& w : s.trajectory.waypoints) {
+          lo = lo.cwiseMin(w.p_world_m);
+          hi = hi.cwiseMax(w.p_world_m);
+        }
+      }
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_GE(lo[i], box.lo[i] + 0.5) << "axis " << i;
+        EXPECT_LE(hi[i], box.hi[i] - 0.5) << "axis " << i;
+      }
+    }
+  }
+  EXPECT_EQ(files, 20);
+}
+
+TEST(Scenario, AnotherRigFliesItWithItsOwnCameraTiming) {
+  Scenario s = load_text(kMinimal);  // euroc_stereo: two cameras
+  Rig rig = test::load_preset_rig("seeker_omni4");
+  rig.cameras[2].timeshift_cam_imu_s = 0.003;
+  use_rig(s, rig);
+  ASSERT_EQ(s.effects.cameras.size(), 4u);
+  EXPECT_EQ(s.effects.cameras[2].timeshift_cam_imu_s, 0.003);
+  EXPECT_EQ(s.rig.cameras.size(), 4u);
+}
+
+TEST(ScenarioErrors, PerCameraSettingsDoNotCarryOverToARigOfAnotherCameraCount) {
+  const Rig four = test::load_preset_rig("seeker_omni4");
+  for (const std::string& section : {std::string("cameras:\n  exposure_s: [0.004, 0]\n"),
+                                     std::string("render:\n  camera_gains: [1.0, 0.8]\n"),
+                                     std::string("faults:\n  cameras:\n    - {camera: 1, dropped_at_s: [2]}\n")}) {
+    Scenario s = load_text(std::string(kMinimal) + section);
+    if (section.rfind("faults", 0) == 0) {
+      Rig one = four;
+      one.cameras.erase(one.cameras.begin() + 1, one.cameras.end());
+      EXPECT_TRUE(test::throws_input_error_containing([&] { use_rig(s, one); }, {"faults.cameras", "set for the scenario's 2 cameras"}));
+      continue;
+    }
+    const std::string key = section.rfind("cameras", 0) == 0 ? "cameras" : "render.camera_gains";
+    EXPECT_TRUE(test::throws_input_error_containing([&] { use_rig(s, four); },
+                                                    {s.source, key + ": set for the scenario's 2 cameras", "(4 cameras)"}))
+        << section;
   }
 }
 
@@ -275,7 +335,7 @@ TEST(Scenario, ExactPeriods) {
 }
 
 TEST(Scenario, SceneNamesResolveUnderTheModelsDir) {
-  EXPECT_EQ(scene_names(), (std::vector<std::string>{"room", "corridor", "hall", "tiles"}));
+  EXPECT_EQ(scene_names(), (std::vector<std::string>{"room", "corridor", "hall", "tiles", "plain"}));
   EXPECT_EQ(scene_model_file("/m", "corridor"), std::filesystem::path("/m/corridor.xml"));
   EXPECT_TRUE(test::throws_input_error_containing([] { scene_model_file("/m", "garden"); },
                                                   {"unknown scene 'garden'", "room corridor hall tiles"}));

@@ -6,10 +6,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
 #include "spherebench/core/common/error.h"
+#include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/random_rig.h"
 #include "spherebench/study/study_run.h"
 #include "rig/rig_test_util.h"
 #include "support/temp_files.h"
@@ -124,6 +127,31 @@ TEST(CameraCountStudy, CoverageOfTheHorizonGrowsWithTheCameraCountUntilFourCamer
   EXPECT_NE(test::read_text(o.output_dir / "results.csv").find("\"ring: {cameras: 3, yaw_spacing_deg: 120,"), std::string::npos);
 }
 
+TEST(StudyRigs, ARandomRigIsTheGeneratorsRigForItsSeedAndRecordsItsSpec) {
+  const fs::path file = test::temp_path("random_study.yaml");
+  std::ofstream(file) << "name: s\ncoverage: {}\nrigs:\n  - {name: r, random: {seed: 8, max_cameras: 4}}\n";
+  const StudyConfig study = load_study(file, test::rigs_dir());
+  RandomRigSpec spec;
+  spec.seed = 8;
+  spec.max_cameras = 4;
+  // The same rig, number for number, as the generator's (core/rig/random_rig.h) for that spec.
+  EXPECT_EQ(format_kalibr_camchain(study.rigs[0].full), format_kalibr_camchain(make_random_rig(spec)));
+  EXPECT_EQ(study.rigs[0].rig,
+            "random: {seed: 8, min_cameras: 1, max_cameras: 4, min_baseline_m: 0.03, max_baseline_m: 0.5, "
+            "min_width_px: 320, max_width_px: 1280}");
+}
+
+TEST(StudyRigs, TheShippedTruthMatrixHoldsAllEightCameraModelsAndSixtySequences) {
+  const StudyConfig study = load_study(shipped("truth_matrix.yaml"), test::rigs_dir());
+  std::set<std::string> models;
+  for (const StudyRig& r : study.rigs) {
+    for (const RigCamera& c : r.full.cameras) models.insert(std::string(c.camera.model_name()));
+  }
+  EXPECT_EQ(models.size(), kRandomRigModels.size());
+  EXPECT_EQ(study.rigs.size() * study.scenarios.size() * study.seeds.size(), 60u);
+  EXPECT_TRUE(study.needs_depth());
+}
+
 struct BadStudy {
   std::string name, text;
   std::vector<std::string> parts;
@@ -170,7 +198,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"RingCamerasOutOfRange", "name: s\ncoverage: {}\nrigs:\n  - {name: a, ring: {cameras: 0}}\n",
                  {"rigs[0].ring.cameras", "expected an integer in [1, 16]"}},
         BadStudy{"RigAndRing", "name: s\ncoverage: {}\nrigs:\n  - {name: a, rig: tumvi_stereo, ring: {}}\n",
-                 {"rigs[0]", "expected one of rig (a file or preset) and ring (parametric)"}},
+                 {"rigs[0]", "expected one of rig (a file or preset), ring (parametric) and random"}},
+        BadStudy{"RingAndRandom", "name: s\ncoverage: {}\nrigs:\n  - {name: a, ring: {}, random: {seed: 1}}\n",
+                 {"rigs[0]", "expected one of rig (a file or preset), ring (parametric) and random"}},
+        BadStudy{"RandomWithoutSeed", "name: s\ncoverage: {}\nrigs:\n  - {name: a, random: {max_cameras: 2}}\n",
+                 {"rigs[0].random", "seed"}},
+        BadStudy{"RandomBaselinesTooNarrow",
+                 "name: s\ncoverage: {}\nrigs:\n  - {name: a, random: {seed: 1, max_baseline_m: 0.04}}\n",
+                 {"rigs[0].random", "max_baseline_m: expected a distance >= 2 x min_baseline_m, got 0.04"}},
+        BadStudy{"RandomUnknownKey", "name: s\ncoverage: {}\nrigs:\n  - {name: a, random: {seed: 1, fov_deg: 90}}\n",
+                 {"rigs[0].random", "unknown field 'fov_deg'"}},
+        BadStudy{"TrackOnACameraSubset",
+                 "name: s\nrigs:\n  - {name: a, rig: seeker_omni4, cameras: [0, 1]}\n" + kScenarios(kRoom) +
+                     "variants:\n  - {name: t, mode: track}\n",
+                 {"rigs[0].cameras", "a track variant runs on every camera of a sequence"}},
         BadStudy{"MalformedYaml", "name: [s\n", {}},
         BadStudy{"MissingScenarioFile", std::string("name: s\n") + kRig + kScenarios("no_such.yaml") + kVariants,
                  {"scenarios[0].file", "no_such.yaml does not exist"}},
@@ -183,7 +224,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"ScenariosWithoutVariants", std::string("name: s\n") + kRig + kScenarios(kRoom),
                  {"expected a variants list too"}},
         BadStudy{"UnknownMode", std::string("name: s\n") + kRig + kScenarios(kRoom) + "variants:\n  - {name: v, mode: x}\n",
-                 {"variants[0].mode", "expected images or truth_features"}},
+                 {"variants[0].mode", "expected images, truth_features or track"}},
         BadStudy{"MalformedOverride",
                  std::string("name: s\n") + kRig + kScenarios(kRoom) + "variants:\n  - {name: v, mode: images, set: [kind]}\n",
                  {"variants[0].set[0]", "expected section.key=value"}},

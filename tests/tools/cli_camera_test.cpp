@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/random_rig.h"
 #include "spherebench/core/rig/rig_presets.h"
 #include "spherebench/core/io/yaml_reader.h"
 #include "spherebench/core/rig/dataset_rig.h"
@@ -127,7 +128,7 @@ TEST(CliCamera, InfoYamlFieldOfViewEqualsTheLibrary) {
 TEST(CliCamera, EverySubcommandPrintsHelp) {
   const std::vector<std::vector<std::string>> cases = {
       {"--help"}, {"camera", "--help"}, {"camera", "info", "--help"}, {"camera", "project", "--help"},
-      {"camera", "unproject", "--help"}, {"camera", "coverage", "--help"}};
+      {"camera", "unproject", "--help"}, {"camera", "coverage", "--help"}, {"camera", "random", "--help"}};
   for (const std::vector<std::string>& args : cases) {
     const test::ProgramRun r = test::run_spherebench(args);
     const std::string shown = ::testing::PrintToString(args);
@@ -189,6 +190,28 @@ TEST(CliCamera, CoverageRefusesACameraTheRigLacks) {
       {"camera", "coverage", "seeker_omni4", "--cameras", "0,7", "-o", test::temp_path("x").string()});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--cameras"), std::string::npos) << r.err;
+}
+
+TEST(CliCamera, RandomWritesTheGeneratorsRigAndAnImuThatASimulationCanFly) {
+  const std::filesystem::path out = test::temp_path("random");
+  const test::ProgramRun r =
+      test::run_spherebench({"camera", "random", "--seed", "8", "--max-cameras", "4", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  RandomRigSpec spec;
+  spec.seed = 8;
+  spec.max_cameras = 4;
+  EXPECT_EQ(format_kalibr_camchain(load_kalibr_camchain(out / "camchain-imucam.yaml")),
+            format_kalibr_camchain(make_random_rig(spec)));
+  EXPECT_EQ(load_kalibr_imu(out / "imu.yaml").rate_hz, 200.0);  // euroc_stereo's ADIS16448
+  EXPECT_NE(r.out.find("cam0: ds-none 328x328"), std::string::npos) << r.out;
+}
+
+TEST(CliCamera, RandomRefusesASpecOutOfRangeNamingTheOption) {
+  const test::ProgramRun r = test::run_spherebench(
+      {"camera", "random", "--seed", "1", "--max-cameras", "17", "-o", test::temp_path("x").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("random rig: max_cameras: expected an integer in [min_cameras, 16], got 17"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

@@ -86,7 +86,7 @@ TEST(CliProgram, UnknownCommandExitsTwoNamingIt) {
   EXPECT_NE(r.err.find("unknown command 'frobnicate'"), std::string::npos) << r.err;
   const test::ProgramRun camera = test::run_spherebench({"camera", "frobnicate", "seeker_omni4"});
   EXPECT_EQ(camera.exit_code, 2);
-  EXPECT_NE(camera.err.find("unknown subcommand 'camera frobnicate', expected info, project, unproject, coverage or list"),
+  EXPECT_NE(camera.err.find("unknown subcommand 'camera frobnicate', expected info, project, unproject, coverage, random or list"),
             std::string::npos)
       << camera.err;
 }

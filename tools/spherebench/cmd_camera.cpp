@@ -12,6 +12,7 @@
 #include "spherebench/core/rig/camera_queries.h"
 #include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/random_rig.h"
 #include "spherebench/core/rig/rig_presets.h"
 #include "spherebench/core/rig/rig_summary.h"
 #include "spherebench/vio/pipeline/coverage_outputs.h"
@@ -35,6 +36,7 @@ struct CameraOptions {
   std::string cameras;
   std::string output_dir;
   CoverageOptions coverage;
+  RandomRigSpec random;
 };
 
 // The subcommands that read lines from stdin: project and unproject.
@@ -51,7 +53,7 @@ CLI::App* add_query_command(CLI::App& camera, CameraOptions& options, const char
 Command add_camera_command(CLI::App& parent, Streams io) {
   auto options = std::make_shared<CameraOptions>();
   CLI::App* camera = add_command(parent, "camera", "inspect rigs, project and unproject points through camera models",
-                                 {.arguments = "<info|project|unproject|coverage|list> [RIG] [options]", .about = kAbout});
+                                 {.arguments = "<info|project|unproject|coverage|random|list> [RIG] [options]", .about = kAbout});
   // A missing or unknown subcommand is reported by the run below, naming the four.
   camera->allow_extras(true);
 
@@ -94,18 +96,43 @@ Command add_camera_command(CLI::App& parent, Streams io) {
                        "the triangulator's parallax gate, deg (default 0.1; the filter uses 1)")
       ->type_name("D");
 
+  constexpr const char* kRandom =
+      "a seeded random rig (the truth matrix's generator): 1-6 cameras of the eight\n"
+      "models at any attitude, straight up and down included, baselines 3-50 cm,\n"
+      "320-1280 px wide; writes OUTDIR/camchain-imucam.yaml and OUTDIR/imu.yaml\n"
+      "(euroc_stereo's IMU) and prints the rig";
+  CLI::App* random =
+      add_command(*camera, "random", kRandom,
+                  {.arguments = "--seed N -o OUTDIR [--min-cameras N] [--max-cameras N]",
+                   .about = std::string(kRandom) +
+                            "\n\nThe same seed gives the same rig on every machine (see README, 'Random rigs').\n",
+                   .list_with_arguments = true});
+  random->add_option("--seed", options->random.seed, "uint64 seed of the rig")->required()->type_name("N");
+  random->add_option("-o,--output", options->output_dir, "output folder (created)")->required()->type_name("OUTDIR");
+  random->add_option("--min-cameras", options->random.min_cameras, "fewest cameras (default 1)")->type_name("N");
+  random->add_option("--max-cameras", options->random.max_cameras, "most cameras (default 6)")->type_name("N");
+
   auto run = [=] {
     const std::vector<std::string> rest = camera->remaining();
     if (!rest.empty()) {
       throw InputError("unknown subcommand 'camera " + rest.front() +
-                       "', expected info, project, unproject, coverage or list");
+                       "', expected info, project, unproject, coverage, random or list");
     }
     if (list->parsed()) {
       write_rig_preset_list(find_data_dirs().rigs, io.out);
       return;
     }
+    if (random->parsed()) {
+      const Rig rig = make_random_rig(options->random);
+      const std::filesystem::path dir = options->output_dir;
+      std::filesystem::create_directories(dir);
+      save_kalibr_camchain(rig, dir / "camchain-imucam.yaml");
+      save_kalibr_imu(load_kalibr_imu(rig_preset_imu(find_data_dirs().rigs, "euroc_stereo")), dir / "imu.yaml");
+      write_rig_summary(rig, (dir / "camchain-imucam.yaml").string(), RigSummaryFormat::text, io.out);
+      return;
+    }
     if (!info->parsed() && !project->parsed() && !unproject->parsed() && !coverage->parsed()) {
-      throw InputError("'camera' needs a subcommand: info, project, unproject, coverage or list");
+      throw InputError("'camera' needs a subcommand: info, project, unproject, coverage, random or list");
     }
     const std::filesystem::path file = resolve_rig_argument(find_data_dirs().rigs, options->rig);
     const Rig rig = load_kalibr_camchain(file);

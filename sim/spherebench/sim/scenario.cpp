@@ -271,7 +271,7 @@ void parse_output(const YamlNode& node, OutputSettings& o) {
 }  // namespace
 
 const std::vector<std::string>& scene_names() {
-  static const std::vector<std::string> names = {"room", "corridor", "hall", "tiles"};
+  static const std::vector<std::string> names = {"room", "corridor", "hall", "tiles", "plain"};
   return names;
 }
 
@@ -370,7 +370,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   std::vector<RigTiming> timing;
   for (const RigCamera& c : s.rig.cameras) timing.push_back({c.timeshift_cam_imu_s, c.line_delay_s.value_or(0.0)});
   s.effects = default_camera_effects(timing);
-  if (root.has("cameras")) parse_camera_effects(root.child("cameras"), s.render.supersample, &s.effects);
+  s.effects_explicit = root.has("cameras");
+  if (s.effects_explicit) parse_camera_effects(root.child("cameras"), s.render.supersample, &s.effects);
   // The rig as the dataset's camchain describes it: the scenario's clock offsets and line delays.
   for (std::size_t k = 0; k < s.rig.cameras.size(); ++k) {
     s.rig.cameras[k].timeshift_cam_imu_s = s.effects.cameras[k].timeshift_cam_imu_s;
@@ -379,6 +380,25 @@ Scenario parse_scenario(const std::string& text, const std::string& source,
   }
   if (root.has("faults")) parse_faults(root.child("faults"), s.rig.cameras.size(), &s.faults);
   return s;
+}
+
+void use_rig(Scenario& s, const Rig& rig) {
+  const std::size_t n = rig.cameras.size();
+  const auto refuse = [&](const std::string& key, std::size_t own) {
+    throw InputError(s.source + ": " + key + ": set for the scenario's " + std::to_string(own) +
+                     " cameras, expected none when another rig (" + std::to_string(n) + " cameras) flies it");
+  };
+  if (s.effects_explicit && s.effects.cameras.size() != n) refuse("cameras", s.effects.cameras.size());
+  if (!s.render.camera_gains.empty() && s.render.camera_gains.size() != n) refuse("render.camera_gains", s.render.camera_gains.size());
+  for (const CameraFaults& f : s.faults.cameras) {
+    if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= n) refuse("faults.cameras", s.rig.cameras.size());
+  }
+  s.rig = rig;
+  if (!s.effects_explicit) {
+    std::vector<RigTiming> timing;
+    for (const RigCamera& c : rig.cameras) timing.push_back({c.timeshift_cam_imu_s, c.line_delay_s.value_or(0.0)});
+    s.effects = default_camera_effects(timing);
+  }
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const ScenarioDirs& dirs) {

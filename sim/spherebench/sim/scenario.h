@@ -4,7 +4,7 @@
 //
 // Keys (required: name, scene, rig, trajectory.kind; everything else has the default shown):
 //   name: string of [A-Za-z0-9_.-]          seed: uint64 (0)
-//   scene: room | corridor | hall | tiles →  models/<scene>.xml under ScenarioDirs::models_dir
+//   scene: room | corridor | hall | tiles | plain →  models/<scene>.xml under ScenarioDirs::models_dir
 //                                              (the file is not required to exist here)
 //   rig: a preset name (rigs/<name>/camchain-imucam.yaml) or a Kalibr camchain path, relative to
 //        the scenario file's folder
@@ -57,7 +57,8 @@ namespace sb::sim {
 
 // The shipped scenes, in a fixed order: room (6 × 5 × 3 m, centred at the origin, floor z = 0),
 // corridor (20 m along x, 2 m wide, 2.5 m high), hall (30 × 20 × 8 m), tiles (the room's geometry
-// with repeated texture: a checkerboard floor and walls that repeat one tile every 0.4 m).
+// with repeated texture: a checkerboard floor and walls that repeat one tile every 0.4 m), plain
+// (the room's geometry with plain walls and ceiling: texture only on the floor and furniture).
 const std::vector<std::string>& scene_names();
 bool is_scene_name(const std::string& name);
 // models_dir/<name>.xml; InputError for an unknown name (listing the known ones).
@@ -118,6 +119,7 @@ struct Scenario {
   NoiseSettings noise;
   LandmarkSettings landmarks;
   OutputSettings output;
+  bool effects_explicit = false;  // the scenario has a `cameras:` section
   CameraEffects effects;  // one entry per rig camera (camera_effects.h)
   Faults faults;          // faults.h
 };
@@ -126,6 +128,12 @@ Scenario load_scenario(const std::filesystem::path& file, const ScenarioDirs& di
 // `source` names the text in messages; relative rig/imu paths resolve against `base_dir`.
 Scenario parse_scenario(const std::string& text, const std::string& source,
                         const std::filesystem::path& base_dir, const ScenarioDirs& dirs);
+
+// Flies another rig on the scenario (a study rig): the rig, and each camera's effects as the
+// rig's camchain gives them (its clock offset and line delay). Per-camera settings written for
+// the scenario's own cameras (a `cameras:` section, render.camera_gains, camera faults) cannot
+// carry over to a rig of another camera count: an InputError naming the scenario and the key.
+void use_rig(Scenario& scenario, const Rig& rig);
 
 // The resolved scenario as YAML that parse_scenario accepts again (rig and imu files as absolute
 // paths, presets by name; every number shortest round-trip; attitude angles in radians, so that reloading it

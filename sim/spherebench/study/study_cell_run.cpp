@@ -1,5 +1,6 @@
 #include "spherebench/study/study_cell_run.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "spherebench/sim/sequence_generator.h"
 #include "spherebench/sim/sim_run.h"
 #include "spherebench/vio/pipeline/coverage_outputs.h"
+#include "spherebench/vio/pipeline/track_run.h"
 #include "spherebench/vio/pipeline/vio_run.h"
 
 namespace sb::study {
@@ -67,14 +69,16 @@ Metrics run_sequence_cell(const CellRunContext& ctx, const StudyCell& cell, cons
   dirs.models_dir = data.models;
   sim::Scenario scenario = sim::load_scenario(entry.file, dirs);
   // The study's rig (all its cameras) and seed; the scenario's IMU stays, so that rigs compared
-  // on a scenario share its IMU; the estimator reads no depth, mask or colour images.
+  // on a scenario share its IMU; the estimator reads no mask or colour images, and depth only
+  // for a track variant's truth errors.
   scenario.seed = cell.seed;
-  scenario.rig = rig.full;
+  sim::use_rig(scenario, rig.full);
   scenario.rig_preset.clear();
   scenario.rig_file = dir / "rig-camchain.yaml";
   write_text_file(scenario.rig_file, format_kalibr_camchain(rig.full));
   scenario.imu_explicit = true;
-  scenario.output.depth = scenario.output.masks = scenario.output.rgb = false;
+  scenario.output.masks = scenario.output.rgb = false;
+  scenario.output.depth = study.needs_depth();  // the track variants' truth
   const fs::path seq = dir / "seq";
   fs::remove_all(seq);
   const sim::GenerationStats stats =
@@ -107,6 +111,34 @@ void add_estimate(Metrics& m, const vio::VioRunFigures& f, long tracking_loss, l
   add(m, "reinitializations", reinitializations);
 }
 
+// The front-end alone on the truth poses: its errors against the rendered depth, how many young
+// observations stray, and whether every camera keeps contributing.
+void add_track(Metrics& m, const vio::TrackRunResult& r) {
+  add(m, "frames", static_cast<long>(r.frames));
+  add(m, "mean_observations", r.frames ? static_cast<double>(r.counters.observations) / static_cast<double>(r.frames) : 0.0);
+  const vio::TrackTruthFigures& t = *r.truth;
+  add(m, "track_median_px", t.median_px);
+  add(m, "track_p95_px", t.p95_px);
+  add(m, "track_max_px", t.max_px);
+  add(m, "track_observations", t.observations);
+  add(m, "young_observations", t.observations_young);
+  add(m, "young_over_2px_fraction",
+      t.observations_young ? static_cast<double>(t.young_over_2px) / static_cast<double>(t.observations_young) : 0.0);
+  add(m, "points_without_depth_fraction",
+      t.points + t.points_without_depth
+          ? static_cast<double>(t.points_without_depth) / static_cast<double>(t.points + t.points_without_depth)
+          : 0.0);
+  // A camera fades when it had observations early (100 or more in the first quarter of the frames)
+  // and has fewer than a tenth of them in the last; silent when it never observed anything.
+  long fading = 0, silent = 0;
+  for (const std::array<long, 4>& q : r.camera_observations_by_quarter) {
+    fading += (q[0] >= 100 && 10 * q[3] < q[0]) ? 1 : 0;
+    silent += (q[0] + q[1] + q[2] + q[3] == 0) ? 1 : 0;
+  }
+  add(m, "cameras_fading", fading);
+  add(m, "cameras_silent", silent);
+}
+
 Metrics run_estimator_cell(const CellRunContext& ctx, const StudyCell& cell, const fs::path& dir, CellTiming* timing) {
   const StudyConfig& study = *ctx.study;
   const StudyCell& sequence = (*ctx.cells)[cell.sequence];
@@ -134,6 +166,18 @@ Metrics run_estimator_cell(const CellRunContext& ctx, const StudyCell& cell, con
     timing->frame_median_ms = r.figures.total_median_ms;
     timing->frontend_median_ms = r.figures.source_median_ms;
     timing->filter_median_ms = r.figures.time_median_ms;
+  } else if (v.mode == VariantMode::track) {
+    vio::TrackRunOptions o;
+    o.dataset_dir = seq_dir;
+    o.output_dir = out;
+    o.overrides = v.overrides;
+    o.overlay_every = 0;
+    o.poses = vio::PoseSource::truth;
+    const vio::TrackRunResult r = vio::run_track(o, {}, summary, warnings);
+    if (!r.truth) throw InputError("sequence " + seq_dir.string() + " has no rendered depth for the truth errors");
+    add_track(m, r);
+    timing->frame_median_ms = timing->frontend_median_ms = r.stage_ms_median[5];
+    timing->filter_median_ms = 0.0;
   } else {
     vio::TruthVioOptions o;
     o.sequence_dir = seq_dir;

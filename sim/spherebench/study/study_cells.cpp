@@ -29,12 +29,13 @@ std::string coverage_inputs(const StudyRig& rig, const CoverageOptions& o) {
   return y.str();
 }
 
-std::string sequence_inputs(const StudyRig& rig, const StudyScenario& scenario, std::uint64_t seed) {
+std::string sequence_inputs(const StudyRig& rig, const StudyScenario& scenario, std::uint64_t seed, bool depth) {
   std::ostringstream y;
   y << "kind: sequence\nscenario: " << yaml_quoted(scenario.name) << "\nscenario_file: "
     << yaml_quoted(scenario.file.filename().string()) << "\nscenario_fnv1a: \"" << fnv1a_hex(scenario.text)
     << "\"\nrig_source: " << yaml_quoted(rig.rig) << "\nrig_definition_fnv1a: \"" << fnv1a_hex(rig.definition)
     << "\"\nseed: " << seed << "\n";
+  if (depth) y << "depth: true\n";
   return y.str();
 }
 
@@ -101,7 +102,7 @@ std::vector<StudyCell> plan_cells(const StudyConfig& study) {
         c.rig = r;
         c.scenario = s;
         c.seed = seed;
-        c.inputs = sequence_inputs(study.rigs[r], study.scenarios[s], seed);
+        c.inputs = sequence_inputs(study.rigs[r], study.scenarios[s], seed, study.needs_depth());
         sequence_of[{s, r, seed}] = cells.size();
         cells.push_back(std::move(c));
       }

@@ -1,5 +1,6 @@
 #include "spherebench/study/study_config.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "spherebench/core/io/yaml_reader.h"
 #include "spherebench/core/rig/dataset_rig.h"
 #include "spherebench/core/rig/kalibr_io.h"
+#include "spherebench/core/rig/random_rig.h"
 #include "spherebench/core/rig/rig_presets.h"
 #include "spherebench/core/rig/ring_rig.h"
 
@@ -84,14 +86,58 @@ std::string ring_text(const RingRigSpec& s) {
          ", height_px: " + std::to_string(s.height_px) + "}";
 }
 
+std::uint64_t parse_seed(const YamlNode& n) {
+  if (n.raw().IsScalar()) {
+    if (const std::optional<std::uint64_t> v = parse_integer<std::uint64_t>(n.raw().Scalar())) return *v;
+  }
+  n.fail("expected a non-negative integer below 2^64, got " + n.shown());
+}
+
+RandomRigSpec parse_random(const YamlNode& node) {
+  if (!node.raw().IsMap()) node.fail("expected a mapping of random rig keys (seed, ...), got " + node.shown());
+  node.open_section({"seed", "min_cameras", "max_cameras", "min_baseline_m", "max_baseline_m", "min_width_px",
+                     "max_width_px"});
+  RandomRigSpec s;
+  s.seed = parse_seed(node.child("seed"));
+  if (node.has("min_cameras")) s.min_cameras = int_in(node.child("min_cameras"), 1, 16);
+  if (node.has("max_cameras")) s.max_cameras = int_in(node.child("max_cameras"), s.min_cameras, 16);
+  s.max_cameras = std::max(s.max_cameras, s.min_cameras);
+  if (node.has("min_baseline_m")) s.min_baseline_m = node.child("min_baseline_m").as_positive_double();
+  if (node.has("max_baseline_m")) s.max_baseline_m = node.child("max_baseline_m").as_positive_double();
+  if (node.has("min_width_px")) s.min_width_px = int_in(node.child("min_width_px"), 64, 4096);
+  if (node.has("max_width_px")) s.max_width_px = int_in(node.child("max_width_px"), s.min_width_px, 4096);
+  s.max_width_px = std::max(s.max_width_px, s.min_width_px);
+  return s;
+}
+
+std::string random_text(const RandomRigSpec& s) {
+  return "random: {seed: " + std::to_string(s.seed) + ", min_cameras: " + std::to_string(s.min_cameras) +
+         ", max_cameras: " + std::to_string(s.max_cameras) + ", min_baseline_m: " + format_shortest(s.min_baseline_m) +
+         ", max_baseline_m: " + format_shortest(s.max_baseline_m) + ", min_width_px: " + std::to_string(s.min_width_px) +
+         ", max_width_px: " + std::to_string(s.max_width_px) + "}";
+}
+
 StudyRig parse_rig(const YamlNode& node, const std::filesystem::path& study_dir, const std::filesystem::path& rigs_dir) {
-  if (!node.raw().IsMap()) node.fail("expected a mapping with name and rig (or ring), got " + node.shown());
-  node.open_section({"name", "rig", "ring", "cameras"});
+  if (!node.raw().IsMap()) node.fail("expected a mapping with name and rig (or ring, or random), got " + node.shown());
+  node.open_section({"name", "rig", "ring", "random", "cameras"});
   StudyRig r;
   r.name = name_of(node.child("name"));
-  if (node.has("rig") == node.has("ring")) node.fail("expected one of rig (a file or preset) and ring (parametric)");
+  if (int(node.has("rig")) + int(node.has("ring")) + int(node.has("random")) != 1) {
+    node.fail("expected one of rig (a file or preset), ring (parametric) and random (a seeded random rig)");
+  }
   Rig full;
-  if (node.has("ring")) {
+  if (node.has("random")) {
+    const YamlNode n = node.child("random");
+    const RandomRigSpec spec = parse_random(n);
+    r.rig = random_text(spec);
+    try {
+      full = make_random_rig(spec);
+    } catch (const InputError& e) {
+      n.fail(e.what());
+    }
+    // The generated rig itself, so that a cell's inputs change with the generator, not only the spec.
+    r.definition = r.rig + "\n" + format_kalibr_camchain(full);
+  } else if (node.has("ring")) {
     const RingRigSpec spec = parse_ring(node.child("ring"));
     r.definition = ring_text(spec);
     r.rig = r.definition;
@@ -141,13 +187,6 @@ StudyScenario parse_scenario_entry(const YamlNode& node, const std::filesystem::
   return s;
 }
 
-std::uint64_t parse_seed(const YamlNode& n) {
-  if (n.raw().IsScalar()) {
-    if (const std::optional<std::uint64_t> v = parse_integer<std::uint64_t>(n.raw().Scalar())) return *v;
-  }
-  n.fail("expected a non-negative integer below 2^64, got " + n.shown());
-}
-
 StudyVariant parse_variant(const YamlNode& node) {
   if (!node.raw().IsMap()) node.fail("expected a mapping with name and mode, got " + node.shown());
   node.open_section({"name", "mode", "set", "pixel_sigma_px"});
@@ -157,7 +196,8 @@ StudyVariant parse_variant(const YamlNode& node) {
   const std::string m = mode.as_string();
   if (m == "images") v.mode = VariantMode::images;
   else if (m == "truth_features") v.mode = VariantMode::truth_features;
-  else mode.fail("expected images or truth_features, got " + mode.shown());
+  else if (m == "track") v.mode = VariantMode::track;
+  else mode.fail("expected images, truth_features or track, got " + mode.shown());
   if (node.has("set")) {
     const YamlNode set = node.child("set");
     if (!set.raw().IsSequence()) set.fail("expected a list of section.key=value overrides, got " + set.shown());
@@ -185,7 +225,19 @@ StudyVariant parse_variant(const YamlNode& node) {
 }  // namespace
 
 const char* variant_mode_name(VariantMode mode) {
-  return mode == VariantMode::images ? "images" : "truth_features";
+  switch (mode) {
+    case VariantMode::images: return "images";
+    case VariantMode::truth_features: return "truth_features";
+    case VariantMode::track: return "track";
+  }
+  return "?";
+}
+
+bool StudyConfig::needs_depth() const {
+  for (const StudyVariant& v : variants) {
+    if (v.mode == VariantMode::track) return true;
+  }
+  return false;
 }
 
 StudyConfig load_study(const std::filesystem::path& file, const std::filesystem::path& rigs_dir) {
@@ -246,6 +298,13 @@ StudyConfig load_study(const std::filesystem::path& file, const std::filesystem:
     }
   } else if (!c.scenarios.empty()) {
     root.fail("scenarios: expected a variants list too (the estimator runs to compare on the sequences)");
+  }
+  if (c.needs_depth()) {
+    for (std::size_t i = 0; i < c.rigs.size(); ++i) {
+      if (!c.rigs[i].cameras.empty()) {
+        item(rigs, i).child("cameras").fail("a track variant runs on every camera of a sequence: expected no camera subset");
+      }
+    }
   }
   if (root.has("ratios")) {
     const YamlNode list = root.child("ratios");

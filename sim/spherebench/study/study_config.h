@@ -15,6 +15,9 @@
 //       ring: {cameras: 3, yaw_spacing_deg: 120, tilt_deg: 0, fov_deg: 200, radius_m: 0.05,
 //              width_px: 640, height_px: 480}   # each key optional: RingRigSpec's defaults,
 //                                               # yaw_spacing_deg defaulting to 360 / cameras
+//     - name: random7             # or a seeded random rig (core/rig/random_rig.h):
+//       random: {seed: 7, min_cameras: 1, max_cameras: 6, min_baseline_m: 0.03, max_baseline_m: 0.5,
+//                min_width_px: 320, max_width_px: 1280}  # seed required; the rest RandomRigSpec's
 //   scenarios:                    # optional: sequence cells, each rig flying each scenario per seed
 //     - name: room                # [A-Za-z0-9_-]+, unique
 //       file: ../seeker_omni4_room.yaml   # a scenario file (relative: to the study file): its scene,
@@ -25,8 +28,10 @@
 //   seeds: [1, 2, 3]              # with scenarios: distinct uint64 seeds (default [1])
 //   variants:                     # with scenarios, at least one: the estimator on every sequence
 //     - name: hofa                # [A-Za-z0-9_-]+, unique
-//       mode: images              # images (spherebench vio: the front-end on the images) or
-//                                 # truth_features (vio --truth-features: the back-end alone)
+//       mode: images              # images (spherebench vio: the front-end on the images),
+//                                 # truth_features (vio --truth-features: the back-end alone) or
+//                                 # track (spherebench track --poses truth: the front-end alone,
+//                                 # against the rendered depth, which the sequences then write)
 //       set: [frontend.kind=hofa] # optional: configuration overrides (vio --set), in order
 //       pixel_sigma_px: 1         # optional, truth_features only: the tracks' pixel noise
 //   ratios:                       # optional, with scenarios: the ATE of one rig over another's
@@ -62,7 +67,7 @@ struct StudyScenario {
   std::string text;            // the file's bytes
 };
 
-enum class VariantMode { images, truth_features };
+enum class VariantMode { images, truth_features, track };
 
 struct StudyVariant {
   std::string name;
@@ -88,6 +93,9 @@ struct StudyConfig {
   std::vector<std::uint64_t> seeds;       // with scenarios: at least one
   std::vector<StudyVariant> variants;     // with scenarios: at least one
   std::vector<StudyRatio> ratios;
+
+  // A track variant needs the rendered depth of its sequences.
+  bool needs_depth() const;
 };
 
 // `rigs_dir`: where preset names resolve (DataDirs::rigs).

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -35,7 +36,16 @@ const char* const kRunColumns[] = {"frames",
                                    "mean_nees_full",
                                    "mean_observations",
                                    "tracking_loss_events",
-                                   "reinitializations"};
+                                   "reinitializations",
+                                   "track_median_px",
+                                   "track_p95_px",
+                                   "track_max_px",
+                                   "track_observations",
+                                   "young_observations",
+                                   "young_over_2px_fraction",
+                                   "points_without_depth_fraction",
+                                   "cameras_fading",
+                                   "cameras_silent"};
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -156,6 +166,7 @@ void estimator_section(std::ostringstream& md, const StudyConfig& study, const s
      << "mean) depends on the machine and on cells run at once (timing.csv). Plot: [ate.png](ate.png).\n\n";
   for (std::size_t v = 0; v < study.variants.size(); ++v) {
     const StudyVariant& variant = study.variants[v];
+    if (variant.mode == VariantMode::track) continue;  // no estimate: the per-sequence table has it
     for (std::size_t s = 0; s < study.scenarios.size(); ++s) {
       md << "### " << study.scenarios[s].name << ", variant " << variant.name << " ("
          << variant_mode_name(variant.mode);
@@ -189,6 +200,113 @@ void estimator_section(std::ostringstream& md, const StudyConfig& study, const s
       md << "\n";
     }
   }
+}
+
+// The first truth_features variant: the back-end alone, the reference of the image runs' ATE.
+std::optional<std::size_t> reference_variant(const StudyConfig& study) {
+  for (std::size_t v = 0; v < study.variants.size(); ++v) {
+    if (study.variants[v].mode == VariantMode::truth_features) return v;
+  }
+  return std::nullopt;
+}
+
+using SequenceKey = std::tuple<std::size_t, std::size_t, std::uint64_t>;  // scenario, rig, seed
+
+std::map<SequenceKey, std::map<std::size_t, const CellResult*>> by_sequence(const std::vector<CellResult>& cells) {
+  std::map<SequenceKey, std::map<std::size_t, const CellResult*>> m;
+  for (const CellResult& c : cells) {
+    if (c.ok && c.cell.kind == CellKind::estimator) m[{c.cell.scenario, c.cell.rig, c.cell.seed}][c.cell.variant] = &c;
+  }
+  return m;
+}
+
+// ATE of an image variant over the reference variant's on the same sequence; NaN without one.
+double ate_ratio(const std::map<std::size_t, const CellResult*>& runs, std::size_t variant,
+                 std::optional<std::size_t> reference) {
+  if (!reference) return kNaN;
+  const auto a = runs.find(variant), b = runs.find(*reference);
+  if (a == runs.end() || b == runs.end() || !(b->second->metric("ate_rmse_m") > 0.0)) return kNaN;
+  return a->second->metric("ate_rmse_m") / b->second->metric("ate_rmse_m");
+}
+
+// One row per sequence with every variant's figures side by side: the truth matrix.
+void sequence_section(std::ostringstream& md, const StudyConfig& study, const std::vector<CellResult>& cells) {
+  const std::optional<std::size_t> reference = reference_variant(study);
+  md << "## Per sequence\n\nEvery variant on each sequence (scenario, rig, seed). track: the front-end on the "
+        "truth poses against the rendered depth: median and p95 error, the fraction of observations aged 1-5 "
+        "frames off by more than 2 px, cameras fading (100+ observations in the first quarter of the frames, "
+        "under a tenth of that in the last) and silent (none). images and truth_features: ATE RMSE and "
+        "tracking-loss events";
+  if (reference) md << "; ratio: ATE over " << study.variants[*reference].name << "'s on the same sequence";
+  md << ". Plot: [matrix.png](matrix.png).\n\n| scenario | rig | cameras | seed |";
+  std::string rule = "|---|---|---:|---:|";
+  for (const StudyVariant& v : study.variants) {
+    if (v.mode == VariantMode::track) {
+      md << " " << v.name << " median | p95 | young > 2 px | fading / silent |";
+      rule += "---:|---:|---:|---:|";
+    } else {
+      md << " " << v.name << " ATE | losses |";
+      rule += "---:|---:|";
+      if (v.mode == VariantMode::images && reference) {
+        md << " ratio |";
+        rule += "---:|";
+      }
+    }
+  }
+  md << "\n" << rule << "\n";
+  for (const auto& [key, runs] : by_sequence(cells)) {
+    const auto& [s, r, seed] = key;
+    md << "| " << study.scenarios[s].name << " | " << study.rigs[r].name << " | " << study.rigs[r].loaded.cameras.size()
+       << " | " << seed << " |";
+    for (std::size_t v = 0; v < study.variants.size(); ++v) {
+      const auto it = runs.find(v);
+      const CellResult* c = it == runs.end() ? nullptr : it->second;
+      const auto m = [&](const char* k) { return c ? c->metric(k) : kNaN; };
+      if (study.variants[v].mode == VariantMode::track) {
+        md << " " << sig(m("track_median_px")) << " px | " << sig(m("track_p95_px")) << " px | "
+           << (c ? pct(m("young_over_2px_fraction")) + " %" : "-") << " | "
+           << (c ? c->metric_text("cameras_fading") + " / " + c->metric_text("cameras_silent") : "-") << " |";
+      } else {
+        md << " " << (c ? sig(100.0 * m("ate_rmse_m")) + " cm" : "-") << " | " << (c ? c->metric_text("tracking_loss_events") : "-")
+           << " |";
+        if (study.variants[v].mode == VariantMode::images && reference) md << " " << sig(ate_ratio(runs, v, reference)) << " |";
+      }
+    }
+    md << "\n";
+  }
+  md << "\n";
+}
+
+// The per-sequence figures as bars: each track variant's p95 error and each image variant's ATE
+// ratio, grouped by scenario, one bar per rig and seed.
+void write_matrix_plot(const StudyConfig& study, const std::vector<CellResult>& cells, const fs::path& file) {
+  const std::optional<std::size_t> reference = reference_variant(study);
+  std::vector<eval::BarPlot> panels;
+  for (std::size_t v = 0; v < study.variants.size(); ++v) {
+    const VariantMode mode = study.variants[v].mode;
+    if (mode == VariantMode::truth_features || (mode == VariantMode::images && !reference)) continue;
+    eval::BarPlot plot;
+    plot.title = study.name + ", " + study.variants[v].name +
+                 (mode == VariantMode::track ? ": track error p95 (px) per sequence"
+                                             : ": ATE over " + study.variants[*reference].name + "'s per sequence");
+    plot.y_label = mode == VariantMode::track ? "p95 (px)" : "ATE ratio";
+    plot.height_px = 400;
+    for (const auto& [key, runs] : by_sequence(cells)) {
+      const auto& [s, r, seed] = key;
+      const auto it = runs.find(v);
+      if (it == runs.end()) continue;
+      const double value = mode == VariantMode::track ? it->second->metric("track_p95_px") : ate_ratio(runs, v, reference);
+      if (!std::isfinite(value)) continue;
+      eval::Bar b;
+      b.group = study.scenarios[s].name;
+      b.series = study.rigs[r].name + (study.seeds.size() > 1 ? "/seed" + std::to_string(seed) : "");
+      b.value = b.low = b.high = value;
+      b.samples = {value};
+      plot.bars.push_back(b);
+    }
+    if (!plot.bars.empty()) panels.push_back(plot);
+  }
+  if (!panels.empty()) eval::write_bar_plots_png(file, panels);
 }
 
 // ATE(rig) / ATE(baseline) per scenario, variant and seed.
@@ -237,6 +355,7 @@ void write_ate_plot(const StudyConfig& study, const std::vector<CellResult>& cel
     plot.height_px = 400;
     for (std::size_t r = 0; r < study.rigs.size(); ++r) {
       for (std::size_t v = 0; v < study.variants.size(); ++v) {
+        if (study.variants[v].mode == VariantMode::track) continue;  // no estimate
         std::vector<double> ate;
         for (const CellResult& c : cells) {
           if (c.ok && c.cell.kind == CellKind::estimator && c.cell.scenario == s && c.cell.rig == r && c.cell.variant == v) {
@@ -353,6 +472,7 @@ std::string format_summary_md(const StudyConfig& study, const std::vector<CellRe
   if (estimators > 0) {
     estimator_section(md, study, cells);
     ratio_section(md, study, cells);
+    if (study.needs_depth() || reference_variant(study)) sequence_section(md, study, cells);
   }
   for (const CellResult& c : cells) {
     if (!c.ok) md << (c.missing ? "Missing: `" : "Failed: `") << c.id << "`: " << c.error << "\n\n";
@@ -367,6 +487,7 @@ void write_study_report(const StudyConfig& study, const std::vector<CellResult>&
   write_text_file(output_dir / "summary.md", format_summary_md(study, cells));
   write_ate_plot(study, cells, output_dir / "ate.png");
   write_time_plot(study, cells, output_dir / "time_per_frame.png");
+  write_matrix_plot(study, cells, output_dir / "matrix.png");
 }
 
 }  // namespace sb::study

@@ -486,7 +486,11 @@ void HofaTracker::observe_in_other_cameras(const Point& p, const Transform& T_wo
       continue;
     }
     c.ok = true;
-    c.emit = span <= options_.withhold_span_px;
+    // Handed on only when the range pins the pixel and the point's depth is known from a
+    // triangulation or its converged filter: a seed started from the depth interval may have
+    // settled on a wrong depth whose short segment a wrong match then fits; its other cameras'
+    // observations feed its depth filter until it converges.
+    c.emit = span <= options_.withhold_span_px && (p.landmark || p.from_triangulation);
     Vec3 b;
     if (!p.landmark && camera.unproject(c.uv_cam, &b) &&
         (T_world_k.translation() - T_world_camref.translation()).norm() >= 0.01 / p.seed.mu &&

@@ -116,6 +116,72 @@ struct PointRecord {
   double true_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
+// tracks.yaml: the run's counts, lifetimes, seeds, rejections, inputs, timing and truth figures,
+// and the configuration it ran with.
+void write_tracks_yaml(const TrackRunOptions& options, const fs::path& rig_source, const EstimatorConfig& config,
+                       const Rig& rig, const TrackRunResult& result, std::size_t points, long frames_without_truth) {
+  const frontend::FrontendCounters& c = result.counters;
+  const std::string dataset = options.dataset_dir.string();
+  std::ofstream y = open_out(options.output_dir / "tracks.yaml");
+  y << "# spherebench track --poses truth\n"
+    << "dataset: " << dataset << "\nrig: " << rig_source.string() << "\nfrontend: " << to_string(config.frontend.kind)
+    << "\nposes: " << (options.poses == PoseSource::imu ? "imu" : "truth") << "\n"
+    << "frames: " << result.frames << "\nkeyframes: " << c.keyframes << "\nobservations: " << c.observations
+    << "\npoints: " << points << "\nlifetime_frames:\n  mean: " << num(result.mean_lifetime)
+    << "\n  median: " << num(result.median_lifetime) << "\n  max: " << result.max_lifetime << "\n"
+    << "seeds:\n  created: " << c.seeds_created << "\n  from_triangulation: " << c.seeds_from_triangulation
+    << "\n  from_interval: " << c.seeds_from_interval << "\n  converged: " << c.seeds_converged
+    << "\n  updates: " << c.seed_updates << "\n  update_failures: " << c.seed_update_failures
+    << "\n  updates_skipped_no_baseline: " << c.seed_updates_skipped << "\n"
+    << "dropped:\n  failures: " << c.dropped_failures << "\n  diverged: " << c.dropped_diverged
+    << "\n"
+    << "rejected:\n";
+  for (int r = 0; r < frontend::kRejectionCount; ++r) {
+    y << "  " << frontend::to_string(static_cast<frontend::Rejection>(r)) << ": " << c.rejected[r] << "\n";
+  }
+  y << "frames_without_images: " << c.frames_without_images << "\nframes_without_ground_truth: "
+    << frames_without_truth << "\n"
+    << "inputs:   # per camera: what the recording held and what was screened out\n";
+  for (const CameraInputCounts& cam : result.camera_inputs) {
+    y << "  - {label: " << cam.label << ", rows_listed: " << cam.rows_listed << ", missing_files: " << cam.missing_files
+      << ", absent_frames: " << cam.absent_frames << ", black_frames: " << cam.black_frames
+      << ", saturated_frames: " << cam.saturated_frames << "}\n";
+  }
+  y << "observations_by_quarter:   # per camera: its observations in each quarter of the frames\n";
+  for (std::size_t k = 0; k < result.camera_observations_by_quarter.size(); ++k) {
+    const std::array<long, 4>& q = result.camera_observations_by_quarter[k];
+    y << "  - {label: " << rig.cameras[k].label << ", counts: [" << q[0] << ", " << q[1] << ", " << q[2] << ", " << q[3]
+      << "]}\n";
+  }
+  if (options.poses == PoseSource::imu) {
+    y << "imu_prediction:   # drift of the IMU-only poses from the ground truth at the last frame\n"
+      << "  final_position_error_m: " << num(result.imu_final_position_error_m)
+      << "\n  final_orientation_error_deg: " << num(result.imu_final_orientation_error_deg) << "\n";
+  }
+  y << "stage_ms_median:\n";
+  const char* stage_names[6] = {"panorama", "pyramid", "seeds", "tracking", "detection", "total"};
+  for (int s = 0; s < 6; ++s) y << "  " << stage_names[s] << ": " << num(result.stage_ms_median[s]) << "\n";
+  if (result.truth) {
+    const TrackTruthFigures& t = *result.truth;
+    y << "truth:   # against the rendered range at each point's first observation (camera px)\n"
+      << "  points: " << t.points << "\n  points_without_depth: " << t.points_without_depth
+      << "\n  observations: " << t.observations << "\n  median_px: " << num(t.median_px)
+      << "\n  p95_px: " << num(t.p95_px) << "\n  max_px: " << num(t.max_px)
+      << "\n  median_age5_px: " << num(t.median_age5_px) << "\n  observations_age5: " << t.observations_age5
+      << "\n  median_age50_px: " << num(t.median_age50_px) << "\n  observations_age50: " << t.observations_age50
+      << "\n  observations_young: " << t.observations_young << "\n  young_over_2px: " << t.young_over_2px
+      << "\n  seeds_initialised: " << t.seeds_initialised
+      << "\n  initial_range_holds_truth: " << num(t.initial_range_holds_truth)
+      << "\n  seeds_converged: " << t.seeds_converged
+      << "\n  converged_within_3_sigma: " << num(t.converged_within_3_sigma)
+      << "\n  converged_median_relative_error: " << num(t.converged_median_relative_error) << "\n";
+  }
+  y << "config:\n";
+  std::istringstream cfg(format_estimator_config(config));
+  for (std::string line; std::getline(cfg, line);) y << "  " << line << "\n";
+
+}
+
 }  // namespace
 
 std::optional<double> rendered_range_at(const cv::Mat& range_m, const Vec2& uv) {
@@ -195,6 +261,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   std::vector<double> errors, errors_age5, errors_age50;
   std::vector<std::vector<double>> stage_ms(6);
   long frames_without_truth = 0;
+  result.camera_observations_by_quarter.assign(rig.cameras.size(), {0, 0, 0, 0});
   for (std::size_t f = 0; f < total; ++f) {
     const TimeNs t_cam = frames.t_ns(f), t_imu = t_cam + shift_ns;
     if (gt.rows.empty() || t_imu < gt.rows.front().t_ns || t_imu > gt.rows.back().t_ns) {
@@ -275,6 +342,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     for (const PixelObservation& o : out.observations) {
       obs_csv << t_cam << "," << o.cam << "," << o.id << "," << num(o.uv_px.x()) << "," << num(o.uv_px.y()) << "\n";
       ++observations_per_point[o.id];
+      ++result.camera_observations_by_quarter[static_cast<std::size_t>(o.cam)][std::min<std::size_t>(3, 4 * f / total)];
       if (!have_depth) continue;
       const Transform T_world_cam = true_T_world_cam(o.cam, o.uv_px.y());
       const int age = static_cast<int>(f) - first_frame[o.id];
@@ -304,6 +372,10 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
       if (!rig.cameras[o.cam].camera.project(T_world_cam.inverse() * it->second.p_world, &uv_true)) continue;
       const double e = (o.uv_px - uv_true).norm();
       errors.push_back(e);
+      if (age <= 5) {
+        ++truth.observations_young;
+        truth.young_over_2px += e > 2.0 ? 1 : 0;
+      }
       if (age == 5) errors_age5.push_back(e);
       if (age == 50) errors_age50.push_back(e);
       truth_csv << t_cam << "," << o.id << "," << o.cam << "," << age << "," << num(e) << "\n";
@@ -378,59 +450,8 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
                << "\n";
   }
 
-  // tracks.yaml
+  write_tracks_yaml(options, loaded.source, config, rig, result, observations_per_point.size(), frames_without_truth);
   const frontend::FrontendCounters& c = result.counters;
-  std::ofstream y = open_out(options.output_dir / "tracks.yaml");
-  y << "# spherebench track --poses truth\n"
-    << "dataset: " << dataset << "\nrig: " << loaded.source.string() << "\nfrontend: " << to_string(config.frontend.kind)
-    << "\nposes: " << (options.poses == PoseSource::imu ? "imu" : "truth") << "\n"
-    << "frames: " << result.frames << "\nkeyframes: " << c.keyframes << "\nobservations: " << c.observations
-    << "\npoints: " << observations_per_point.size() << "\nlifetime_frames:\n  mean: " << num(result.mean_lifetime)
-    << "\n  median: " << num(result.median_lifetime) << "\n  max: " << result.max_lifetime << "\n"
-    << "seeds:\n  created: " << c.seeds_created << "\n  from_triangulation: " << c.seeds_from_triangulation
-    << "\n  from_interval: " << c.seeds_from_interval << "\n  converged: " << c.seeds_converged
-    << "\n  updates: " << c.seed_updates << "\n  update_failures: " << c.seed_update_failures
-    << "\n  updates_skipped_no_baseline: " << c.seed_updates_skipped << "\n"
-    << "dropped:\n  failures: " << c.dropped_failures << "\n  diverged: " << c.dropped_diverged
-    << "\n"
-    << "rejected:\n";
-  for (int r = 0; r < frontend::kRejectionCount; ++r) {
-    y << "  " << frontend::to_string(static_cast<frontend::Rejection>(r)) << ": " << c.rejected[r] << "\n";
-  }
-  y << "frames_without_images: " << c.frames_without_images << "\nframes_without_ground_truth: "
-    << frames_without_truth << "\n"
-    << "inputs:   # per camera: what the recording held and what was screened out\n";
-  for (const CameraInputCounts& cam : result.camera_inputs) {
-    y << "  - {label: " << cam.label << ", rows_listed: " << cam.rows_listed << ", missing_files: " << cam.missing_files
-      << ", absent_frames: " << cam.absent_frames << ", black_frames: " << cam.black_frames
-      << ", saturated_frames: " << cam.saturated_frames << "}\n";
-  }
-  if (options.poses == PoseSource::imu) {
-    y << "imu_prediction:   # drift of the IMU-only poses from the ground truth at the last frame\n"
-      << "  final_position_error_m: " << num(result.imu_final_position_error_m)
-      << "\n  final_orientation_error_deg: " << num(result.imu_final_orientation_error_deg) << "\n";
-  }
-  y << "stage_ms_median:\n";
-  const char* stage_names[6] = {"panorama", "pyramid", "seeds", "tracking", "detection", "total"};
-  for (int s = 0; s < 6; ++s) y << "  " << stage_names[s] << ": " << num(result.stage_ms_median[s]) << "\n";
-  if (result.truth) {
-    const TrackTruthFigures& t = *result.truth;
-    y << "truth:   # against the rendered range at each point's first observation (camera px)\n"
-      << "  points: " << t.points << "\n  points_without_depth: " << t.points_without_depth
-      << "\n  observations: " << t.observations << "\n  median_px: " << num(t.median_px)
-      << "\n  p95_px: " << num(t.p95_px) << "\n  max_px: " << num(t.max_px)
-      << "\n  median_age5_px: " << num(t.median_age5_px) << "\n  observations_age5: " << t.observations_age5
-      << "\n  median_age50_px: " << num(t.median_age50_px) << "\n  observations_age50: " << t.observations_age50
-      << "\n  seeds_initialised: " << t.seeds_initialised
-      << "\n  initial_range_holds_truth: " << num(t.initial_range_holds_truth)
-      << "\n  seeds_converged: " << t.seeds_converged
-      << "\n  converged_within_3_sigma: " << num(t.converged_within_3_sigma)
-      << "\n  converged_median_relative_error: " << num(t.converged_median_relative_error) << "\n";
-  }
-  y << "config:\n";
-  std::istringstream cfg(format_estimator_config(config));
-  for (std::string line; std::getline(cfg, line);) y << "  " << line << "\n";
-
   summary << "track: " << to_string(config.frontend.kind) << ": " << result.frames << " frames, " << c.keyframes << " keyframes, " << c.observations
           << " observations of " << observations_per_point.size() << " points (median lifetime "
           << num(result.median_lifetime) << " frames), " << c.seeds_converged << " of " << c.seeds_created

@@ -5,11 +5,12 @@
 //
 // Outputs in the output folder:
 //   observations.csv   "# t_ns, cam, id, u [px], v [px]": every observation the front-end made
-//   tracks.yaml        the front-end's kind, frames, keyframes, observations, track lifetimes
-//                      (mean, median, max), seeds
+//   tracks.yaml        the front-end's kind, frames, keyframes, observations (and per camera in
+//                      each quarter of the frames), track lifetimes (mean, median, max), seeds
 //                      created (from triangulation / from the depth interval), converged, dropped
 //                      and rejections by cause, time per stage (median, mean, p95 in ms) and, with
-//                      depth truth, the truth errors below
+//                      depth truth, the truth errors below (with the young observations, aged
+//                      1–5 frames, and how many of them are off by more than 2 px)
 //   timing.csv         per frame: t_ns, the stages' milliseconds, observations
 //   truth_errors.csv   (with mav0/camK/depth/*.pfm) per observation after the first: t_ns, id,
 //                      cam, age (frames since the point was created), error_px
@@ -31,6 +32,7 @@
 // front-end itself is given the body pose at the stamp plus cam0's timeshift.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -74,6 +76,8 @@ struct TrackTruthFigures {
   // drift check; NaN when no track reached that age.
   double median_age5_px = 0.0, median_age50_px = 0.0;
   long observations_age5 = 0, observations_age50 = 0;
+  // Young observations, aged 1 to 5 frames: how many, and how many are off by more than 2 px.
+  long observations_young = 0, young_over_2px = 0;
   // The depth filter: converged seeds with a true inverse range, the fraction within 3σ of it,
   // their median relative error |ρ − ρ_true|/ρ_true; the initial seeds (μ ± 3σ for triangulated
   // ones, the interval otherwise) that held the true inverse range. Zero for a front-end without
@@ -94,6 +98,9 @@ struct TrackRunResult {
   // --poses imu: how far the IMU-only prediction had drifted from the ground truth at the last frame.
   double imu_final_position_error_m = 0.0, imu_final_orientation_error_deg = 0.0;
   std::vector<CameraInputCounts> camera_inputs;  // per camera (input_screening.h)
+  // Per camera: its observations in each quarter of the frames (whether a camera keeps
+  // contributing throughout or fades out).
+  std::vector<std::array<long, 4>> camera_observations_by_quarter;
 };
 
 // The rendered range (a depth map of range along each pixel's ray) at a sub-pixel position:
