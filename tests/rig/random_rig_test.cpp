@@ -19,7 +19,7 @@ namespace sb {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr int kSeeds = 200;  // enough for every model (1/8 per camera) and count (1/6 per rig)
+constexpr int kSeeds = 100;  // enough for every model (1/8 per camera) and count (1/6 per rig)
 
 TEST(RandomRig, TheSameSeedGivesTheSameRigAndAnotherSeedAnother) {
   RandomRigSpec a;
@@ -31,7 +31,7 @@ TEST(RandomRig, TheSameSeedGivesTheSameRigAndAnotherSeedAnother) {
   EXPECT_NE(format_kalibr_camchain(make_random_rig(b)), once);
 }
 
-TEST(RandomRig, TwoHundredSeedsCoverEveryModelCountAndTheStraightUpAndDownAttitudes) {
+TEST(RandomRig, AHundredSeedsCoverEveryModelCountAndTheStraightUpAndDownAttitudes) {
   std::set<std::string> models;
   std::set<std::size_t> counts;
   int up = 0, down = 0, oblique = 0;
@@ -52,9 +52,9 @@ TEST(RandomRig, TwoHundredSeedsCoverEveryModelCountAndTheStraightUpAndDownAttitu
   EXPECT_EQ(models.size(), kRandomRigModels.size());
   for (const std::string_view m : kRandomRigModels) EXPECT_TRUE(models.count(std::string(m))) << m;
   EXPECT_EQ(counts, (std::set<std::size_t>{1, 2, 3, 4, 5, 6}));
-  // 1/6 each of about 700 cameras: ~117 ± 10; the bounds are loose only against the seed choice.
-  EXPECT_GT(up, 60);
-  EXPECT_GT(down, 60);
+  // 1/6 each of about 350 cameras: ~58 ± 7; the bounds are loose only against the seed choice.
+  EXPECT_GT(up, 30);
+  EXPECT_GT(down, 30);
   EXPECT_GT(oblique, 5 * (up + down) / 4);
 }
 

@@ -24,4 +24,4 @@ for scenario in $scenarios; do
     rm -rf "$out/cells/sequence/$scenario/$rig/seed1/seq/mav0/"cam*/depth
   done
 done
-"$sb" study "$study" --collect "$out"
+"$sb" study --collect "$out"

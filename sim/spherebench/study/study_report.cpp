@@ -306,6 +306,8 @@ void write_matrix_plot(const StudyConfig& study, const std::vector<CellResult>& 
     }
     if (!plot.bars.empty()) panels.push_back(plot);
   }
+  // Wide enough for every scenario's label (about 100 px each); the panels share the width.
+  for (eval::BarPlot& p : panels) p.width_px = std::max(960, 100 * static_cast<int>(study.scenarios.size()));
   if (!panels.empty()) eval::write_bar_plots_png(file, panels);
 }
 
