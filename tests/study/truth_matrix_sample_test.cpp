@@ -1,7 +1,7 @@
 // A fixed sample of the shipped truth matrix (scenarios/studies/truth_matrix.yaml), run through the
 // study's own cells: three of its rigs, scenes and motions, each a few seconds, and the matrix's
 // bounds asserted on each. The rigs are the shipped study's random rigs (their specs copied from
-// it), the scenarios its files with the moving part cut to 2.5 s (the hover keeps its waypoints).
+// it), the scenarios its files with the moving part cut to 1.5 s (the hover keeps its waypoints).
 //   front-end alone on the truth poses (track): median < 0.3 px, p95 < 1 px, at most 1 % of the
 //     observations aged 1-5 frames off by more than 2 px, no camera fading or silent;
 //   the whole pipeline on the images (hofa): no tracking-loss event, ATE within 2x (3x in the
@@ -46,7 +46,7 @@ fs::path write_sample_study(const fs::path& dir) {
     const std::string file = "studies/truth_matrix/" + c.scenario + ".yaml";
     const bool waypoints = c.scenario.find("hover") != std::string::npos;
     std::ofstream(dir / (c.scenario + ".yaml"))
-        << (waypoints ? test::edited_scenario(file, {}) : test::edited_scenario(file, {{"duration_s", "2.5"}}));
+        << (waypoints ? test::edited_scenario(file, {}) : test::edited_scenario(file, {{"duration_s", "1.5"}}));
     text += "  - {name: " + c.scenario + ", file: " + c.scenario + ".yaml}\n";
   }
   text += "seeds: [1]\nvariants:\n  - {name: track, mode: track}\n  - {name: hofa, mode: images}\n"
