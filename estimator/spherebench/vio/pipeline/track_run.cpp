@@ -116,6 +116,48 @@ struct PointRecord {
   double true_rho = std::numeric_limits<double>::quiet_NaN();
 };
 
+// The truth errors as the observations come (track_run.h): a point is placed at the rendered range
+// of its first observation; each later observation is compared with that point's projection.
+struct TruthBook {
+  std::map<int, TruthPoint> points;
+  std::vector<double> errors, errors_age5, errors_age50;
+  TrackTruthFigures figures;  // the counts; the quantiles come at the end (error_figures)
+
+  void observe(const PixelObservation& o, int age, std::size_t f, TimeNs t_cam, const Camera& camera,
+               const Transform& T_world_cam, const cv::Mat* range, std::map<int, PointRecord>* records,
+               std::ofstream& truth_csv) {
+    if (age == 0) {
+      PointRecord* record = &(*records)[o.id];
+      // The first observation: the point at the rendered range of its pixel.
+      Vec3 b;
+      const double range_m =
+          range && camera.unproject(o.uv_px, &b) ? rendered_range_at(*range, o.uv_px).value_or(0.0) : 0.0;
+      record->uv = o.uv_px;
+      if (range_m > 0.0) {
+        points[o.id] = {T_world_cam * (range_m * b), f};
+        record->true_rho = 1.0 / range_m;
+        ++figures.points;
+      } else {
+        ++figures.points_without_depth;
+      }
+      return;
+    }
+    const auto it = points.find(o.id);
+    if (it == points.end()) return;
+    Vec2 uv_true;
+    if (!camera.project(T_world_cam.inverse() * it->second.p_world, &uv_true)) return;
+    const double e = (o.uv_px - uv_true).norm();
+    errors.push_back(e);
+    if (age <= 5) {
+      ++figures.observations_young;
+      figures.young_over_2px += e > 2.0 ? 1 : 0;
+    }
+    if (age == 5) errors_age5.push_back(e);
+    if (age == 50) errors_age50.push_back(e);
+    truth_csv << t_cam << "," << o.id << "," << o.cam << "," << age << "," << num(e) << "\n";
+  }
+};
+
 // tracks.yaml: the run's counts, lifetimes, seeds, rejections, inputs, timing and truth figures,
 // and the configuration it ran with.
 void write_tracks_yaml(const TrackRunOptions& options, const fs::path& rig_source, const EstimatorConfig& config,
@@ -182,6 +224,192 @@ void write_tracks_yaml(const TrackRunOptions& options, const fs::path& rig_sourc
 
 }
 
+// The seeds' records from this frame's point states: each new point's initial range, and a seed's
+// range when it first converges.
+void record_point_states(const std::vector<frontend::PointState>& states, const std::vector<int>& created,
+                         TimeNs t_cam, std::map<int, PointRecord>* records) {
+  for (const frontend::PointState& v : states) {
+    const bool is_new = std::binary_search(created.begin(), created.end(), v.id);
+    PointRecord& rec = (*records)[v.id];
+    if (is_new) {
+      rec.created_t_ns = t_cam;
+      rec.cam = v.cam;
+      rec.has_seed = v.has_seed;
+      if (!v.has_seed) {
+        rec.rho_init = rec.sigma_init = rec.rho_min = rec.rho_max = rec.rho = rec.sigma = kNaN;
+        continue;
+      }
+      rec.from_triangulation = v.from_triangulation;
+      rec.rho_init = v.seed.mu;
+      rec.sigma_init = v.seed.sigma();
+      rec.rho_min = v.seed.rho_min;
+      rec.rho_max = v.seed.rho_max;
+    }
+    if (v.landmark && rec.converged_t_ns == 0) {
+      rec.converged_t_ns = t_cam;
+      rec.rho = v.seed.mu;
+      rec.sigma = v.seed.sigma();
+    }
+  }
+}
+
+// The depth filter against the true inverse ranges: the initial seeds that held the truth, and the
+// converged ones within 3σ of it with their median relative error.
+void seed_figures(const std::map<int, PointRecord>& point_records, TrackTruthFigures* truth) {
+  std::vector<double> relative;
+  long within = 0, holds = 0;
+  for (const auto& [id, rec] : point_records) {
+    if (!rec.has_seed || !std::isfinite(rec.true_rho)) continue;
+    ++truth->seeds_initialised;
+    const bool held = rec.from_triangulation ? std::abs(rec.rho_init - rec.true_rho) <= 3.0 * rec.sigma_init
+                                             : rec.rho_min <= rec.true_rho && rec.true_rho <= rec.rho_max;
+    holds += held ? 1 : 0;
+    if (rec.converged_t_ns == 0) continue;
+    ++truth->seeds_converged;
+    within += std::abs(rec.rho - rec.true_rho) < 3.0 * rec.sigma ? 1 : 0;
+    relative.push_back(std::abs(rec.rho - rec.true_rho) / rec.true_rho);
+  }
+  if (truth->seeds_initialised > 0) {
+    truth->initial_range_holds_truth = static_cast<double>(holds) / static_cast<double>(truth->seeds_initialised);
+  }
+  if (truth->seeds_converged > 0) {
+    truth->converged_within_3_sigma = static_cast<double>(within) / static_cast<double>(truth->seeds_converged);
+    truth->converged_median_relative_error = quantile(relative, 0.5);
+  }
+}
+
+// points.csv: one row per point (track_run.h).
+void write_points_csv(const fs::path& file, const std::map<int, PointRecord>& point_records) {
+  std::ofstream points_csv = open_out(file);
+  points_csv << "# id, created_t_ns, cam, u [px], v [px], init, rho_init [1/m], sigma_init [1/m], rho_min [1/m], "
+                "rho_max [1/m], converged_t_ns, rho [1/m], sigma [1/m], true_rho [1/m]\n";
+  for (const auto& [id, rec] : point_records) {
+    points_csv << id << "," << rec.created_t_ns << "," << rec.cam << "," << num(rec.uv.x()) << "," << num(rec.uv.y())
+               << "," << (!rec.has_seed ? "none" : rec.from_triangulation ? "triangulation" : "interval") << "," << num(rec.rho_init) << ","
+               << num(rec.sigma_init) << "," << num(rec.rho_min) << "," << num(rec.rho_max) << ","
+               << rec.converged_t_ns << "," << num(rec.rho) << "," << num(rec.sigma) << "," << num(rec.true_rho)
+               << "\n";
+  }
+}
+
+// --poses imu: every IMU sample of the dataset into `imu`, and the propagator with its noise model.
+eskf::ImuPropagator imu_prediction(const TrackRunOptions& options, const fs::path& mav0, const EstimatorConfig& config,
+                                   std::ostream& warnings, eskf::ImuBuffer* imu) {
+  const fs::path imu_file = mav0 / "imu0" / "data.csv";
+  const ReadRows<ImuSample> rows = read_imu_csv(imu_file, options.repeats);
+  for (const std::string& w : read_warnings(rows.report)) warnings << "spherebench track: warning: " << w << "\n";
+  for (const ImuSample& s : rows.rows) imu->add(s, imu_file.string());
+  if (imu->size() < 4) throw InputError(imu_file.string() + ": too few IMU samples for --poses imu");
+  const ImuNoise noise = fs::is_regular_file(options.dataset_dir / "imu.yaml")
+                             ? load_kalibr_imu(options.dataset_dir / "imu.yaml")
+                             : load_euroc_imu(options.dataset_dir);
+  return eskf::ImuPropagator(noise, config.eskf.propagation);
+}
+
+// timing.csv's row of this frame (each stage's and the total milliseconds, the observations), and
+// the milliseconds kept for the medians.
+void write_frame_timing(TimeNs t_cam, const frontend::FrontendOutput& out, std::ofstream& timing_csv,
+                        std::vector<std::vector<double>>* stage_ms) {
+  const double total_s = out.seconds.panorama + out.seconds.pyramid + out.seconds.seeds + out.seconds.tracking +
+                         out.seconds.detection;
+  const double ms[6] = {1e3 * out.seconds.panorama, 1e3 * out.seconds.pyramid, 1e3 * out.seconds.seeds,
+                        1e3 * out.seconds.tracking, 1e3 * out.seconds.detection, 1e3 * total_s};
+  timing_csv << t_cam;
+  for (int s = 0; s < 6; ++s) {
+    timing_csv << "," << num(ms[s]);
+    (*stage_ms)[s].push_back(ms[s]);
+  }
+  timing_csv << "," << out.observations.size() << "\n";
+}
+
+// The truth errors' quantiles, over all observations and at track ages 5 and 50.
+void error_figures(const std::vector<double>& errors, const std::vector<double>& errors_age5,
+                   const std::vector<double>& errors_age50, TrackTruthFigures* truth) {
+  truth->observations = static_cast<long>(errors.size());
+  truth->median_px = quantile(errors, 0.5);
+  truth->p95_px = quantile(errors, 0.95);
+  truth->max_px = errors.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                 : *std::max_element(errors.begin(), errors.end());
+  truth->median_age5_px = quantile(errors_age5, 0.5);
+  truth->median_age50_px = quantile(errors_age50, 0.5);
+  truth->observations_age5 = static_cast<long>(errors_age5.size());
+  truth->observations_age50 = static_cast<long>(errors_age50.size());
+}
+
+// Observations per point: mean, median and longest track.
+void lifetime_figures(const std::map<int, int>& observations_per_point, TrackRunResult* result) {
+  std::vector<double> lifetimes;
+  for (const auto& [id, n] : observations_per_point) lifetimes.push_back(n);
+  if (!lifetimes.empty()) {
+    result->mean_lifetime = std::accumulate(lifetimes.begin(), lifetimes.end(), 0.0) / static_cast<double>(lifetimes.size());
+    result->median_lifetime = quantile(lifetimes, 0.5);
+    result->max_lifetime = static_cast<int>(*std::max_element(lifetimes.begin(), lifetimes.end()));
+  }
+}
+
+// The run's summary lines: counts, inputs screened out, the truth errors and the files written.
+void write_summary(const TrackRunOptions& options, const EstimatorConfig& config, const TrackRunResult& result,
+                   std::size_t points, bool have_depth, std::ostream& summary) {
+  const frontend::FrontendCounters& c = result.counters;
+  summary << "track: " << to_string(config.frontend.kind) << ": " << result.frames << " frames, " << c.keyframes << " keyframes, " << c.observations
+          << " observations of " << points << " points (median lifetime "
+          << num(result.median_lifetime) << " frames), " << c.seeds_converged << " of " << c.seeds_created
+          << " seeds converged; " << num(result.stage_ms_median[5]) << " ms/frame median\n";
+  if (const std::vector<std::string> parts = format_camera_counts(result.camera_inputs); !parts.empty()) {
+    summary << "track: inputs skipped or screened out:";
+    for (std::size_t i = 0; i < parts.size(); ++i) summary << (i ? "; " : " ") << parts[i];
+    summary << " (see the warnings and tracks.yaml)\n";
+  }
+  if (result.truth) {
+    summary << "track: against truth: median " << num(result.truth->median_px) << " px, p95 "
+            << num(result.truth->p95_px) << " px over " << result.truth->observations << " observations\n";
+  }
+  summary << "track: wrote " << options.output_dir.string()
+          << "/{observations.csv, points.csv, tracks.yaml, timing.csv" << (have_depth ? ", truth_errors.csv" : "")
+          << (options.overlay_every > 0 ? ", overlays/" : "") << "}\n";
+}
+
+// observations.csv, timing.csv and, with depth truth, truth_errors.csv, with their header lines.
+void open_track_files(const fs::path& dir, bool have_depth, std::ofstream* obs_csv, std::ofstream* timing_csv,
+                      std::ofstream* truth_csv) {
+  *obs_csv = open_out(dir / "observations.csv");
+  *obs_csv << "# t_ns, cam, id, u [px], v [px]\n";
+  *timing_csv = open_out(dir / "timing.csv");
+  *timing_csv << "# t_ns, panorama_ms, pyramid_ms, seeds_ms, tracking_ms, detection_ms, total_ms, observations\n";
+  if (have_depth) {
+    *truth_csv = open_out(dir / "truth_errors.csv");
+    *truth_csv << "# t_ns, id, cam, age, error_px\n";
+  }
+}
+
+// The truth pose of camera `c` when it exposed row `row_px` of the frame stamped t_cam: its own clock
+// (Kalibr: t_imu = t_cam + timeshift_cam_imu) and its rolling shutter's row time (row 0 at the
+// stamp); outside the ground truth's span, the body pose of the frame.
+Transform true_T_world_cam(const RigCamera& c, const std::vector<GroundTruthState>& gt, const fs::path& gt_file,
+                           TimeNs t_cam, const Transform& T_world_body, double row_px) {
+  const double dt_s = c.timeshift_cam_imu_s + (c.line_delay_s ? row_px * *c.line_delay_s : 0.0);
+  const TimeNs t = t_cam + static_cast<TimeNs>(std::llround(dt_s * 1e9));
+  if (t < gt.front().t_ns || t > gt.back().t_ns) return Transform(T_world_body * c.T_body_cam());
+  const eskf::ImuState xc = truth_state_at(gt, t, gt_file.string());
+  Transform T = Transform::Identity();
+  T.linear() = xc.R_world_body;
+  T.translation() = xc.p_world;
+  return Transform(T * c.T_body_cam());
+}
+
+// What decoding found (colour or 16-bit images converted, once per camera: the frames' warnings
+// from `first`) and the frames skipped for want of truth.
+void end_of_run_warnings(const std::vector<std::string>& frame_warnings, std::size_t first, long frames_without_truth,
+                         std::ostream& warnings) {
+  for (std::size_t w = first; w < frame_warnings.size(); ++w) {
+    warnings << "spherebench track: warning: " << frame_warnings[w] << "\n";
+  }
+  if (frames_without_truth > 0) {
+    warnings << "spherebench track: warning: " << frames_without_truth
+             << " frames outside the ground truth's (or, with --poses imu, the IMU's) time span skipped\n";
+  }
+}
+
 }  // namespace
 
 std::optional<double> rendered_range_at(const cv::Mat& range_m, const Vec2& uv) {
@@ -223,42 +451,23 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   eskf::ImuBuffer imu;
   std::optional<eskf::ImuPropagator> propagator;
   std::optional<eskf::ImuState> imu_state;
-  if (options.poses == PoseSource::imu) {
-    const fs::path imu_file = mav0 / "imu0" / "data.csv";
-    const ReadRows<ImuSample> rows = read_imu_csv(imu_file, options.repeats);
-    for (const std::string& w : read_warnings(rows.report)) warnings << "spherebench track: warning: " << w << "\n";
-    for (const ImuSample& s : rows.rows) imu.add(s, imu_file.string());
-    if (imu.size() < 4) throw InputError(imu_file.string() + ": too few IMU samples for --poses imu");
-    const ImuNoise noise = fs::is_regular_file(options.dataset_dir / "imu.yaml")
-                               ? load_kalibr_imu(options.dataset_dir / "imu.yaml")
-                               : load_euroc_imu(options.dataset_dir);
-    propagator.emplace(noise, config.eskf.propagation);
-  }
+  if (options.poses == PoseSource::imu) propagator.emplace(imu_prediction(options, mav0, config, warnings, &imu));
 
   const std::unique_ptr<frontend::Frontend> tracker = make_frontend(rig, config);
   std::vector<frontend::PointState> states;
   fs::create_directories(options.output_dir);
   if (options.overlay_every > 0) fs::create_directories(options.output_dir / "overlays");
-  std::ofstream obs_csv = open_out(options.output_dir / "observations.csv");
-  obs_csv << "# t_ns, cam, id, u [px], v [px]\n";
-  std::ofstream timing_csv = open_out(options.output_dir / "timing.csv");
-  timing_csv << "# t_ns, panorama_ms, pyramid_ms, seeds_ms, tracking_ms, detection_ms, total_ms, observations\n";
-  std::ofstream truth_csv;
-  if (have_depth) {
-    truth_csv = open_out(options.output_dir / "truth_errors.csv");
-    truth_csv << "# t_ns, id, cam, age, error_px\n";
-  }
+  std::ofstream obs_csv, timing_csv, truth_csv;
+  open_track_files(options.output_dir, have_depth, &obs_csv, &timing_csv, &truth_csv);
 
   const std::size_t total = options.max_frames ? std::min(*options.max_frames, frames.size()) : frames.size();
   const auto shift_ns = static_cast<TimeNs>(std::llround(rig.cameras[0].timeshift_cam_imu_s * 1e9));
   std::vector<cv::Mat> images;
   frontend::FrontendOutput out;
   std::map<int, int> first_frame, observations_per_point;
-  std::map<int, TruthPoint> truth_points;
   std::map<int, PointRecord> point_records;
   TrackRunResult result;
-  TrackTruthFigures truth;
-  std::vector<double> errors, errors_age5, errors_age50;
+  TruthBook truth_book;
   std::vector<std::vector<double>> stage_ms(6);
   long frames_without_truth = 0;
   result.camera_observations_by_quarter.assign(rig.cameras.size(), {0, 0, 0, 0});
@@ -289,96 +498,23 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     tracker->process(t_cam, images, T_world_body_used, &out);
     ++result.frames;
 
-    const double total_s = out.seconds.panorama + out.seconds.pyramid + out.seconds.seeds + out.seconds.tracking +
-                           out.seconds.detection;
-    const double ms[6] = {1e3 * out.seconds.panorama, 1e3 * out.seconds.pyramid, 1e3 * out.seconds.seeds,
-                          1e3 * out.seconds.tracking, 1e3 * out.seconds.detection, 1e3 * total_s};
-    timing_csv << t_cam;
-    for (int s = 0; s < 6; ++s) {
-      timing_csv << "," << num(ms[s]);
-      stage_ms[s].push_back(ms[s]);
-    }
-    timing_csv << "," << out.observations.size() << "\n";
+    write_frame_timing(t_cam, out, timing_csv, &stage_ms);
     for (const int id : out.created) first_frame[id] = static_cast<int>(f);
     tracker->point_states(&states);
-    for (const frontend::PointState& v : states) {
-      const bool is_new = std::binary_search(out.created.begin(), out.created.end(), v.id);
-      PointRecord& rec = point_records[v.id];
-      if (is_new) {
-        rec.created_t_ns = t_cam;
-        rec.cam = v.cam;
-        rec.has_seed = v.has_seed;
-        if (!v.has_seed) {
-          rec.rho_init = rec.sigma_init = rec.rho_min = rec.rho_max = rec.rho = rec.sigma = kNaN;
-          continue;
-        }
-        rec.from_triangulation = v.from_triangulation;
-        rec.rho_init = v.seed.mu;
-        rec.sigma_init = v.seed.sigma();
-        rec.rho_min = v.seed.rho_min;
-        rec.rho_max = v.seed.rho_max;
-      }
-      if (v.landmark && rec.converged_t_ns == 0) {
-        rec.converged_t_ns = t_cam;
-        rec.rho = v.seed.mu;
-        rec.sigma = v.seed.sigma();
-      }
-    }
+    record_point_states(states, out.created, t_cam, &point_records);
 
     DepthFrame depth(mav0, static_cast<int>(rig.cameras.size()), t_cam);
-    // The truth pose of camera `cam` when it exposed row `row_px`: its own clock (Kalibr:
-    // t_imu = t_cam + timeshift_cam_imu) and its rolling shutter's row time (row 0 at the stamp).
-    const auto true_T_world_cam = [&](int cam, double row_px) {
-      const RigCamera& c = rig.cameras[cam];
-      const double dt_s = c.timeshift_cam_imu_s + (c.line_delay_s ? row_px * *c.line_delay_s : 0.0);
-      const TimeNs t = t_cam + static_cast<TimeNs>(std::llround(dt_s * 1e9));
-      if (t < gt.rows.front().t_ns || t > gt.rows.back().t_ns) return Transform(T_world_body * c.T_body_cam());
-      const eskf::ImuState xc = truth_state_at(gt.rows, t, gt_file.string());
-      Transform T = Transform::Identity();
-      T.linear() = xc.R_world_body;
-      T.translation() = xc.p_world;
-      return Transform(T * c.T_body_cam());
-    };
     for (const PixelObservation& o : out.observations) {
       obs_csv << t_cam << "," << o.cam << "," << o.id << "," << num(o.uv_px.x()) << "," << num(o.uv_px.y()) << "\n";
       ++observations_per_point[o.id];
       ++result.camera_observations_by_quarter[static_cast<std::size_t>(o.cam)][std::min<std::size_t>(3, 4 * f / total)];
       if (!have_depth) continue;
-      const Transform T_world_cam = true_T_world_cam(o.cam, o.uv_px.y());
       const int age = static_cast<int>(f) - first_frame[o.id];
-      if (age == 0) {
-        if (std::binary_search(out.created.begin(), out.created.end(), o.id) && point_records[o.id].cam != o.cam) {
-          continue;  // a new point is placed from its own camera's observation only
-        }
-        // The first observation: the point at the rendered range of its pixel.
-        Vec3 b;
-        const cv::Mat* range = depth.get(o.cam);
-        const double range_m = range && rig.cameras[o.cam].camera.unproject(o.uv_px, &b)
-                                   ? rendered_range_at(*range, o.uv_px).value_or(0.0)
-                                   : 0.0;
-        point_records[o.id].uv = o.uv_px;
-        if (range_m > 0.0) {
-          truth_points[o.id] = {T_world_cam * (range_m * b), f};
-          point_records[o.id].true_rho = 1.0 / range_m;
-          ++truth.points;
-        } else {
-          ++truth.points_without_depth;
-        }
-        continue;
-      }
-      const auto it = truth_points.find(o.id);
-      if (it == truth_points.end()) continue;
-      Vec2 uv_true;
-      if (!rig.cameras[o.cam].camera.project(T_world_cam.inverse() * it->second.p_world, &uv_true)) continue;
-      const double e = (o.uv_px - uv_true).norm();
-      errors.push_back(e);
-      if (age <= 5) {
-        ++truth.observations_young;
-        truth.young_over_2px += e > 2.0 ? 1 : 0;
-      }
-      if (age == 5) errors_age5.push_back(e);
-      if (age == 50) errors_age50.push_back(e);
-      truth_csv << t_cam << "," << o.id << "," << o.cam << "," << age << "," << num(e) << "\n";
+      const bool placed_elsewhere =
+          age == 0 && std::binary_search(out.created.begin(), out.created.end(), o.id) && point_records[o.id].cam != o.cam;
+      if (placed_elsewhere) continue;  // a new point is placed from its own camera's observation only
+      truth_book.observe(o, age, f, t_cam, rig.cameras[o.cam].camera, true_T_world_cam(rig.cameras[o.cam], gt.rows, gt_file, t_cam, T_world_body, o.uv_px.y()),
+                         depth.get(o.cam), &point_records, truth_csv);
     }
     if (options.overlay_every > 0 && f % static_cast<std::size_t>(options.overlay_every) == 0) {
       write_overlay(options.output_dir / "overlays" / (std::to_string(t_cam) + ".png"), images, out.observations,
@@ -386,88 +522,24 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
     }
     if (progress) progress(f + 1, total);
   }
-  // What decoding found (colour or 16-bit images converted), once per camera.
-  for (std::size_t w = warnings_before_decoding; w < frames.warnings().size(); ++w) {
-    warnings << "spherebench track: warning: " << frames.warnings()[w] << "\n";
-  }
+  end_of_run_warnings(frames.warnings(), warnings_before_decoding, frames_without_truth, warnings);
   result.camera_inputs = screening.counts();
-  if (frames_without_truth > 0) {
-    warnings << "spherebench track: warning: " << frames_without_truth
-             << " frames outside the ground truth's (or, with --poses imu, the IMU's) time span skipped\n";
-  }
   if (result.frames == 0) throw InputError(dataset + ": no frame with ground truth to track");
 
   result.counters = tracker->counters();
-  std::vector<double> lifetimes;
-  for (const auto& [id, n] : observations_per_point) lifetimes.push_back(n);
-  if (!lifetimes.empty()) {
-    result.mean_lifetime = std::accumulate(lifetimes.begin(), lifetimes.end(), 0.0) / static_cast<double>(lifetimes.size());
-    result.median_lifetime = quantile(lifetimes, 0.5);
-    result.max_lifetime = static_cast<int>(*std::max_element(lifetimes.begin(), lifetimes.end()));
-  }
+  lifetime_figures(observations_per_point, &result);
   for (const std::vector<double>& s : stage_ms) result.stage_ms_median.push_back(quantile(s, 0.5));
   if (have_depth) {
-    truth.observations = static_cast<long>(errors.size());
-    truth.median_px = quantile(errors, 0.5);
-    truth.p95_px = quantile(errors, 0.95);
-    truth.max_px = errors.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                  : *std::max_element(errors.begin(), errors.end());
-    truth.median_age5_px = quantile(errors_age5, 0.5);
-    truth.median_age50_px = quantile(errors_age50, 0.5);
-    truth.observations_age5 = static_cast<long>(errors_age5.size());
-    truth.observations_age50 = static_cast<long>(errors_age50.size());
-    std::vector<double> relative;
-    long within = 0, holds = 0;
-    for (const auto& [id, rec] : point_records) {
-      if (!rec.has_seed || !std::isfinite(rec.true_rho)) continue;
-      ++truth.seeds_initialised;
-      const bool held = rec.from_triangulation ? std::abs(rec.rho_init - rec.true_rho) <= 3.0 * rec.sigma_init
-                                               : rec.rho_min <= rec.true_rho && rec.true_rho <= rec.rho_max;
-      holds += held ? 1 : 0;
-      if (rec.converged_t_ns == 0) continue;
-      ++truth.seeds_converged;
-      within += std::abs(rec.rho - rec.true_rho) < 3.0 * rec.sigma ? 1 : 0;
-      relative.push_back(std::abs(rec.rho - rec.true_rho) / rec.true_rho);
-    }
-    if (truth.seeds_initialised > 0) {
-      truth.initial_range_holds_truth = static_cast<double>(holds) / static_cast<double>(truth.seeds_initialised);
-    }
-    if (truth.seeds_converged > 0) {
-      truth.converged_within_3_sigma = static_cast<double>(within) / static_cast<double>(truth.seeds_converged);
-      truth.converged_median_relative_error = quantile(relative, 0.5);
-    }
+    TrackTruthFigures truth = truth_book.figures;
+    error_figures(truth_book.errors, truth_book.errors_age5, truth_book.errors_age50, &truth);
+    seed_figures(point_records, &truth);
     result.truth = truth;
   }
 
-  std::ofstream points_csv = open_out(options.output_dir / "points.csv");
-  points_csv << "# id, created_t_ns, cam, u [px], v [px], init, rho_init [1/m], sigma_init [1/m], rho_min [1/m], "
-                "rho_max [1/m], converged_t_ns, rho [1/m], sigma [1/m], true_rho [1/m]\n";
-  for (const auto& [id, rec] : point_records) {
-    points_csv << id << "," << rec.created_t_ns << "," << rec.cam << "," << num(rec.uv.x()) << "," << num(rec.uv.y())
-               << "," << (!rec.has_seed ? "none" : rec.from_triangulation ? "triangulation" : "interval") << "," << num(rec.rho_init) << ","
-               << num(rec.sigma_init) << "," << num(rec.rho_min) << "," << num(rec.rho_max) << ","
-               << rec.converged_t_ns << "," << num(rec.rho) << "," << num(rec.sigma) << "," << num(rec.true_rho)
-               << "\n";
-  }
+  write_points_csv(options.output_dir / "points.csv", point_records);
 
   write_tracks_yaml(options, loaded.source, config, rig, result, observations_per_point.size(), frames_without_truth);
-  const frontend::FrontendCounters& c = result.counters;
-  summary << "track: " << to_string(config.frontend.kind) << ": " << result.frames << " frames, " << c.keyframes << " keyframes, " << c.observations
-          << " observations of " << observations_per_point.size() << " points (median lifetime "
-          << num(result.median_lifetime) << " frames), " << c.seeds_converged << " of " << c.seeds_created
-          << " seeds converged; " << num(result.stage_ms_median[5]) << " ms/frame median\n";
-  if (const std::vector<std::string> parts = format_camera_counts(result.camera_inputs); !parts.empty()) {
-    summary << "track: inputs skipped or screened out:";
-    for (std::size_t i = 0; i < parts.size(); ++i) summary << (i ? "; " : " ") << parts[i];
-    summary << " (see the warnings and tracks.yaml)\n";
-  }
-  if (result.truth) {
-    summary << "track: against truth: median " << num(result.truth->median_px) << " px, p95 "
-            << num(result.truth->p95_px) << " px over " << result.truth->observations << " observations\n";
-  }
-  summary << "track: wrote " << options.output_dir.string()
-          << "/{observations.csv, points.csv, tracks.yaml, timing.csv" << (have_depth ? ", truth_errors.csv" : "")
-          << (options.overlay_every > 0 ? ", overlays/" : "") << "}\n";
+  write_summary(options, config, result, observations_per_point.size(), have_depth, summary);
   return result;
 }
 
