@@ -141,22 +141,19 @@ eskf::ImuState truth_state_at(const std::vector<GroundTruthState>& gt, TimeNs t,
   return x;
 }
 
-VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame_t_ns,
-                        const ObservationSource& source, const eskf::EskfOptions& filter_options,
-                        const VioRunOptions& run_options, const VioProgress& progress,
-                        const FrameObserver& on_frame) {
-  using clock = std::chrono::steady_clock;
+namespace {
+
+// The filter's start: from the ground truth (init truth) or from the data (static, dynamic or
+// auto: its window's frames kept for the run), and the truth → filter world gauge (the yaw and
+// translation of the first pose).
+void initialize_filter(const FilterInputs& in, const std::vector<TimeNs>& frame_t_ns, const ObservationSource& source,
+                       const eskf::EskfOptions& filter_options, const VioRunOptions& run_options, eskf::Eskf* filter,
+                       VioRunResult* out, std::vector<eskf::DynamicInitFrame>* window,
+                       std::vector<double>* window_seconds) {
   const std::string& gt_source = in.gt_source;
-  const std::vector<ImuSample>& imu = in.imu;
-  VioRunResult out;
-  if (frame_t_ns.empty()) return out;
-  // The dynamic initialisation's window: its frames' observations, handed to the filter as they are.
-  std::vector<eskf::DynamicInitFrame> window;
-  std::vector<double> window_seconds;
-  eskf::Eskf filter(in.rig, in.imu_noise, filter_options);
   const TimeNs t0 = frame_t_ns.front();
-  out.has_truth = !in.ground_truth.empty();
-  if (!out.has_truth && run_options.init == InitMode::truth) {
+  out->has_truth = !in.ground_truth.empty();
+  if (!out->has_truth && run_options.init == InitMode::truth) {
     throw InputError(gt_source + ": missing or empty, and init truth starts the filter from the ground truth "
                      "(use init static)");
   }
@@ -168,23 +165,55 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     }
     eskf::Vec15 sd;
     sd << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-3, 1e-3, 1e-3;
-    filter.initialize(truth_state_at(in.ground_truth, t0, gt_source), sd.array().square().matrix().asDiagonal());
-    out.init_choice = "truth: the ground truth at the first frame";
+    filter->initialize(truth_state_at(in.ground_truth, t0, gt_source), sd.array().square().matrix().asDiagonal());
+    out->init_choice = "truth: the ground truth at the first frame";
   } else {
     const DataStart init = start_from_data(in, frame_t_ns, 0, run_options.init, source, filter_options, run_options,
-                                           &window, &window_seconds);
-    filter.initialize(init.state, init.P0);
+                                           window, window_seconds);
+    filter->initialize(init.state, init.P0);
     const eskf::ImuState& start = init.state;
-    out.init_choice = init.choice;
+    out->init_choice = init.choice;
     // Truth → filter world: the yaw and translation of the first pose (the gauge).
-    if (out.has_truth) {
+    if (out->has_truth) {
       const eskf::ImuState g0 = truth_state_at(in.ground_truth, t0, gt_source);
       const Mat3 R = start.R_world_body * g0.R_world_body.transpose();
       const double yaw = std::atan2(R(1, 0), R(0, 0));
-      out.T_filter_truth.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-      out.T_filter_truth.translation() = start.p_world - out.T_filter_truth.linear() * g0.p_world;
+      out->T_filter_truth.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+      out->T_filter_truth.translation() = start.p_world - out->T_filter_truth.linear() * g0.p_world;
     }
   }
+}
+
+// The frame's truth in the filter's world, the errors against it and their NEES.
+void compare_with_truth(const FilterInputs& in, const Transform& T_filter_truth, VioFrameRecord* r) {
+  eskf::ImuState g = truth_state_at(in.ground_truth, r->t_ns, in.gt_source);
+  g.R_world_body = T_filter_truth.linear() * g.R_world_body;
+  g.p_world = T_filter_truth * g.p_world;
+  g.v_world = T_filter_truth.linear() * g.v_world;
+  r->truth = g;
+  const eskf::Vec15 e = eskf::boxminus(g, r->state);
+  r->nees_theta = eskf::block_nees(e, r->P, eskf::kTheta, 3);
+  r->nees_pos = eskf::block_nees(e, r->P, eskf::kPos, 3);
+  r->nees_full = e.dot(r->P.ldlt().solve(e));
+  r->err_pos_m = e.segment<3>(eskf::kPos).norm();
+  r->err_theta_rad = e.segment<3>(eskf::kTheta).norm();
+}
+
+}  // namespace
+
+VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame_t_ns,
+                        const ObservationSource& source, const eskf::EskfOptions& filter_options,
+                        const VioRunOptions& run_options, const VioProgress& progress,
+                        const FrameObserver& on_frame) {
+  using clock = std::chrono::steady_clock;
+  const std::vector<ImuSample>& imu = in.imu;
+  VioRunResult out;
+  if (frame_t_ns.empty()) return out;
+  // The dynamic initialisation's window: its frames' observations, handed to the filter as they are.
+  std::vector<eskf::DynamicInitFrame> window;
+  std::vector<double> window_seconds;
+  eskf::Eskf filter(in.rig, in.imu_noise, filter_options);
+  initialize_filter(in, frame_t_ns, source, filter_options, run_options, &filter, &out, &window, &window_seconds);
   // IMU lookahead: the cubic interpolation uses two samples past the frame.
   TimeNs period = 5'000'000;
   if (imu.size() > 2) period = imu[imu.size() / 2 + 1].t_ns - imu[imu.size() / 2].t_ns;
@@ -262,28 +291,12 @@ VioRunResult run_filter(const FilterInputs& in, const std::vector<TimeNs>& frame
     r.time_offset_s = filter.time_offset_s();
     r.time_offset_sigma_s = filter.time_offset_sigma_s();
     r.P = filter.imu_covariance();
-    if (!out.has_truth) {
+    if (out.has_truth) {
+      compare_with_truth(in, out.T_filter_truth, &r);
+    } else {
       const double nan = std::numeric_limits<double>::quiet_NaN();
       r.nees_theta = r.nees_pos = r.nees_full = r.err_pos_m = r.err_theta_rad = nan;
-      if (on_frame && on_frame(i, r) && !reinitialize && !retry_after_window) {
-        reinitialize = true;
-        lost_t_ns = t;
-      }
-      out.frames.push_back(std::move(r));
-      if (progress) progress(i + 1, frame_t_ns.size());
-      continue;
     }
-    eskf::ImuState g = truth_state_at(in.ground_truth, t, gt_source);
-    g.R_world_body = out.T_filter_truth.linear() * g.R_world_body;
-    g.p_world = out.T_filter_truth * g.p_world;
-    g.v_world = out.T_filter_truth.linear() * g.v_world;
-    r.truth = g;
-    const eskf::Vec15 e = eskf::boxminus(g, r.state);
-    r.nees_theta = eskf::block_nees(e, r.P, eskf::kTheta, 3);
-    r.nees_pos = eskf::block_nees(e, r.P, eskf::kPos, 3);
-    r.nees_full = e.dot(r.P.ldlt().solve(e));
-    r.err_pos_m = e.segment<3>(eskf::kPos).norm();
-    r.err_theta_rad = e.segment<3>(eskf::kTheta).norm();
     if (on_frame && on_frame(i, r) && !reinitialize && !retry_after_window) {
       reinitialize = true;
       lost_t_ns = t;
