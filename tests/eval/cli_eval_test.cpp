@@ -16,6 +16,7 @@
 #include "spherebench/eval/trajectory.h"
 #include "eval_test_util.h"
 #include "rig/rig_test_util.h"
+#include "support/csv_rows.h"
 #include "support/run_spherebench.h"
 
 namespace sb::eval {
@@ -69,18 +70,7 @@ void write_mocap_csv(const fs::path& file, const std::vector<StampedPose>& poses
   test::write_text(file, text);
 }
 
-std::vector<std::vector<std::string>> read_csv(const fs::path& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(test::read_text(file));
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cols;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
-    rows.push_back(cols);
-  }
-  return rows;
-}
+std::vector<std::vector<std::string>> read_csv(const fs::path& file) { return test::csv_rows(file); }
 
 TEST(CliEval, HelpDescribesEveryOption) {
   const test::ProgramRun r = run_eval({"--help"});

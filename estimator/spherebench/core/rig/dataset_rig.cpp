@@ -47,6 +47,12 @@ DatasetRig load_dataset_rig(const fs::path& dataset_dir, const std::string& rig_
   return r;
 }
 
+ImuNoise load_dataset_imu(const std::filesystem::path& dataset_dir, const std::filesystem::path& imu_file) {
+  if (!imu_file.empty()) return load_kalibr_imu(imu_file);
+  if (std::filesystem::is_regular_file(dataset_dir / "imu.yaml")) return load_kalibr_imu(dataset_dir / "imu.yaml");
+  return load_euroc_imu(dataset_dir);
+}
+
 Rig select_cameras(const Rig& rig, const std::vector<int>& indices, const std::string& what) {
   if (indices.empty()) return rig;
   const int n = static_cast<int>(rig.cameras.size());

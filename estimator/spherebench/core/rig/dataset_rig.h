@@ -23,6 +23,10 @@ struct DatasetRig {
 // InputError naming the rig's source and the folders when the counts differ.
 DatasetRig load_dataset_rig(const std::filesystem::path& dataset_dir, const std::string& rig_argument);
 
+// The IMU noise model of a dataset folder: `imu_file` (a Kalibr imu.yaml) when given, else
+// DATASET/imu.yaml (a spherebench sim sequence), else the EuRoC mav0/imu0/sensor.yaml.
+ImuNoise load_dataset_imu(const std::filesystem::path& dataset_dir, const std::filesystem::path& imu_file = {});
+
 // The cameras `indices` of `rig`, in that order (labels, extrinsics and intrinsics kept; overlaps
 // renumbered, those to dropped cameras removed). Empty `indices`: the rig unchanged. InputError
 // "<what>: …" for an index outside the rig or a repeated one.

@@ -19,6 +19,12 @@ ImageContent screen_image(const cv::Mat& gray8, double min_mid_tone_fraction) {
 
 int min_cameras_per_frame(int n_cameras) { return (n_cameras + 1) / 2; }
 
+std::vector<std::string> camera_labels(const Rig& rig) {
+  std::vector<std::string> labels;
+  for (const RigCamera& c : rig.cameras) labels.push_back(c.label);
+  return labels;
+}
+
 FrameScreening::FrameScreening(EurocFrames& frames, double min_mid_tone_fraction, std::string who,
                                std::vector<std::string> labels)
     : frames_(frames),

@@ -19,6 +19,7 @@
 
 #include "spherebench/core/common/measurements.h"
 #include "spherebench/core/io/euroc_images.h"
+#include "spherebench/core/rig/rig.h"
 
 namespace sb::vio {
 
@@ -43,6 +44,9 @@ struct CameraInputCounts {
 // Loads frames with their black and saturated images released (absent from the frame; the
 // front-end goes on with the other cameras). Each frame's screened-out images are counted and
 // warned about once ("<who>: warning: <file>: black image ..."), however often it is loaded.
+// The rig's camera labels, in order (what FrameScreening names the cameras by).
+std::vector<std::string> camera_labels(const Rig& rig);
+
 class FrameScreening {
  public:
   // `labels` names the cameras in the warnings and counts; `who` starts each warning.

@@ -300,9 +300,7 @@ eskf::ImuPropagator imu_prediction(const TrackRunOptions& options, const fs::pat
   for (const std::string& w : read_warnings(rows.report)) warnings << "spherebench track: warning: " << w << "\n";
   for (const ImuSample& s : rows.rows) imu->add(s, imu_file.string());
   if (imu->size() < 4) throw InputError(imu_file.string() + ": too few IMU samples for --poses imu");
-  const ImuNoise noise = fs::is_regular_file(options.dataset_dir / "imu.yaml")
-                             ? load_kalibr_imu(options.dataset_dir / "imu.yaml")
-                             : load_euroc_imu(options.dataset_dir);
+  const ImuNoise noise = load_dataset_imu(options.dataset_dir);
   return eskf::ImuPropagator(noise, config.eskf.propagation);
 }
 
@@ -435,9 +433,7 @@ TrackRunResult run_track(const TrackRunOptions& options, const TrackProgress& pr
   // black and saturated images screened out and counted.
   EurocFrames frames(options.dataset_dir, rig, options.repeats,
                      min_cameras_per_frame(static_cast<int>(rig.cameras.size())));
-  std::vector<std::string> labels;
-  for (const RigCamera& c : rig.cameras) labels.push_back(c.label);
-  FrameScreening screening(frames, config.inputs.min_mid_tone_fraction, "spherebench track", labels);
+  FrameScreening screening(frames, config.inputs.min_mid_tone_fraction, "spherebench track", camera_labels(rig));
   for (const std::string& w : frames.warnings()) warnings << "spherebench track: warning: " << w << "\n";
   const std::size_t warnings_before_decoding = frames.warnings().size();
   const fs::path gt_file = mav0 / "state_groundtruth_estimate0" / "data.csv";

@@ -34,7 +34,7 @@ TruthFeatureSequence load_truth_feature_sequence(const fs::path& dir, const fs::
   }
   s.rig = load_kalibr_camchain(camchain);
   if (!cameras.empty()) s.rig = select_cameras(s.rig, cameras, "--cameras (of " + camchain.string() + ")");
-  s.imu_noise = fs::is_regular_file(dir / "imu.yaml") ? load_kalibr_imu(dir / "imu.yaml") : load_euroc_imu(dir);
+  s.imu_noise = load_dataset_imu(dir);
   ReadRows<ImuSample> imu = read_imu_csv(mav0 / "imu0" / "data.csv", repeats);
   s.imu = std::move(imu.rows);
   s.imu_report = std::move(imu.report);

@@ -196,6 +196,78 @@ TruthVioResult run_truth_vio(const TruthVioOptions& options, const VioProgress& 
   return result;
 }
 
+namespace {
+
+// The frames inside both the IMU stream and, when there is one, the ground truth, on the IMU clock
+// by cam0's shift (at most max_frames); an InputError naming the dataset when none is.
+void select_frames(const EurocFrames& frames, TimeNs shift_ns, const std::vector<ImuSample>& imu,
+                   const std::vector<GroundTruthState>* gt, const std::optional<std::size_t>& max_frames,
+                   const std::string& dataset, std::vector<std::size_t>* frame_index, std::vector<TimeNs>* t_imu) {
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const TimeNs t = frames.t_ns(f) + shift_ns;
+    if (imu.empty() || t < imu.front().t_ns) continue;
+    if (gt && (gt->empty() || t < gt->front().t_ns || t > gt->back().t_ns)) continue;
+    if (max_frames && frame_index->size() >= *max_frames) break;
+    frame_index->push_back(f);
+    t_imu->push_back(t);
+  }
+  if (frame_index->empty()) {
+    throw InputError(dataset + (gt ? ": no camera frame lies inside both the IMU stream and the ground truth"
+                                           : ": no camera frame lies inside the IMU stream"));
+  }
+}
+
+// The re-initialisations' outcomes, and what decoding found (colour or 16-bit images converted,
+// once per camera: the frames' warnings from `first`).
+void warn_after_run(const std::vector<ReinitializationEvent>& reinitializations,
+                    const std::vector<std::string>& frame_warnings, std::size_t first, std::ostream& warnings) {
+  for (const ReinitializationEvent& e : reinitializations) {
+    warnings << "spherebench vio: warning: " << (e.succeeded ? "re-initialised" : "could not re-initialise")
+             << " at t_ns " << e.t_ns << " after the loss at t_ns " << e.requested_t_ns << ": " << e.how
+             << (e.succeeded ? "\n" : "; the filter carries on with the IMU\n");
+  }
+  for (std::size_t w = first; w < frame_warnings.size(); ++w) {
+    warnings << "spherebench vio: warning: " << frame_warnings[w] << "\n";
+  }
+}
+
+// The run's files (trajectory, covariances, NEES, timing, updates, eval/ and vio.yaml), its
+// figures into `result`, and the summary lines; `echo` holds the inputs and gains the run's part.
+void write_image_vio_outputs(const ImageVioOptions& options, const fs::path& gt_file, VioRunInputs& echo,
+                             ImageVioResult* result, std::ostream& summary, std::ostream& warnings) {
+  fs::create_directories(options.output_dir);
+  write_estimate(options.output_dir, result->run);
+  write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result->run);
+  if (result->run.has_truth) write_nees_csv(options.output_dir / "nees.csv", result->run);
+  write_timing_csv(options.output_dir / "timing.csv", result->run, result->stages);
+  write_updates_csv(options.output_dir / "updates.csv", result->run);
+  if (result->run.has_truth) result->evaluation = evaluate_run(gt_file, options.output_dir, result->run);
+  result->figures = vio_run_figures(result->run, result->run.has_truth ? &result->evaluation : nullptr);
+  echo.frontend = &result->frontend;
+  echo.frontend_kind = std::string(to_string(result->config.frontend.kind));
+  echo.init_choice = result->run.init_choice;
+  echo.tracking_loss = &result->tracking_loss;
+  echo.reinitializations = &result->run.reinitializations;
+  write_vio_yaml(options.output_dir / "vio.yaml", echo, result->config, result->run.stats, result->figures,
+                 result->run.has_truth);
+  warn_gaps(result->run.stats, warnings);
+  summary << "vio: init " << result->run.init_choice << "\n"
+          << "vio: " << echo.frontend_kind << " front-end: " << result->frontend.keyframes << " keyframes, "
+          << result->frontend.seeds_converged << " of " << result->frontend.seeds_created << " seeds converged, "
+          << std::round(result->figures.mean_observations) << " observations per frame, "
+          << std::round(result->figures.source_median_ms * 100) / 100 << " ms/frame median, "
+          << result->tracking_loss.size() << " tracking-loss events, " << reinitialized(result->run)
+          << " re-initialisations\n"
+          << format_input_summary(echo, result->run.stats)
+          << format_vio_summary(result->run.stats, result->figures, result->run.has_truth) << "vio: wrote "
+          << options.output_dir.string()
+          << (result->run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "
+                                     "updates.csv, vio.yaml, eval/}\n"
+                                   : "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, timing.csv, updates.csv, vio.yaml}\n");
+}
+
+}  // namespace
+
 ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& progress, std::ostream& summary,
                              std::ostream& warnings) {
   const std::string dataset = options.dataset_dir.string();
@@ -205,10 +277,7 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   const DatasetRig loaded = load_dataset_rig(options.dataset_dir, options.rig);
   const Rig rig = select_cameras(loaded.rig, options.cameras, "--cameras");
   const fs::path mav0 = resolve_mav0(options.dataset_dir);
-  const ImuNoise imu_noise = !options.imu_file.empty() ? load_kalibr_imu(options.imu_file)
-                             : fs::is_regular_file(options.dataset_dir / "imu.yaml")
-                                 ? load_kalibr_imu(options.dataset_dir / "imu.yaml")
-                                 : load_euroc_imu(options.dataset_dir);
+  const ImuNoise imu_noise = load_dataset_imu(options.dataset_dir, options.imu_file);
   const fs::path imu_file = mav0 / "imu0" / "data.csv";
   if (!fs::is_regular_file(imu_file)) throw InputError(imu_file.string() + ": missing (vio needs the IMU)");
   ReadRows<ImuSample> imu = read_imu_csv(imu_file, options.repeats);
@@ -222,8 +291,8 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
              << "): the estimate is written without errors, NEES or eval/\n";
   }
   // A frame goes on when at least half of the cameras have an image (the rest are absent there).
-  const int n_cameras = static_cast<int>(rig.cameras.size());
-  EurocFrames frames(options.dataset_dir, rig, options.repeats, min_cameras_per_frame(n_cameras));
+  EurocFrames frames(options.dataset_dir, rig, options.repeats,
+                     min_cameras_per_frame(static_cast<int>(rig.cameras.size())));
   const ImuSaturation saturation = screen_saturated_imu(&imu.rows, result.config.inputs, imu_file, warnings);
   for (const ReadReport* r : {static_cast<const ReadReport*>(&imu.report), &gt.report}) {
     for (const std::string& w : read_warnings(*r)) warnings << "spherebench vio: warning: " << w << "\n";
@@ -237,28 +306,14 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   const auto shift_ns = static_cast<TimeNs>(std::llround(rig.cameras[0].timeshift_cam_imu_s * 1e9));
   std::vector<std::size_t> frame_index;
   std::vector<TimeNs> t_imu;
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    const TimeNs t = frames.t_ns(f) + shift_ns;
-    if (imu.rows.empty() || t < imu.rows.front().t_ns) continue;
-    if (have_truth && (gt.rows.empty() || t < gt.rows.front().t_ns || t > gt.rows.back().t_ns)) continue;
-    if (options.max_frames && frame_index.size() >= *options.max_frames) break;
-    frame_index.push_back(f);
-    t_imu.push_back(t);
-  }
-  if (frame_index.empty()) {
-    throw InputError(dataset + (have_truth ? ": no camera frame lies inside both the IMU stream and the ground truth"
-                                           : ": no camera frame lies inside the IMU stream"));
-  }
-  long missing = 0;
-  for (int k = 0; k < frames.num_cameras(); ++k) missing += static_cast<long>(frames.stream(k).missing_files());
+  select_frames(frames, shift_ns, imu.rows, have_truth ? &gt.rows : nullptr, options.max_frames, dataset, &frame_index,
+                &t_imu);
 
   const std::unique_ptr<frontend::Frontend> tracker = make_frontend(rig, result.config);
   std::vector<cv::Mat> images;
   // Black and saturated images are absent from their frame; each frame is screened (and counted)
   // once, whichever tracker loads it first.
-  std::vector<std::string> labels;
-  for (const RigCamera& c : rig.cameras) labels.push_back(c.label);
-  FrameScreening screening(frames, result.config.inputs.min_mid_tone_fraction, "spherebench vio", labels);
+  FrameScreening screening(frames, result.config.inputs.min_mid_tone_fraction, "spherebench vio", camera_labels(rig));
   const auto load_screened = [&](std::size_t frame) { screening.load(frame, images, warnings); };
   frontend::FrontendOutput out;
   TrackingHealth health(result.config.health);
@@ -314,58 +369,22 @@ ImageVioResult run_image_vio(const ImageVioOptions& options, const VioProgress& 
   };
   result.run = run_filter(inputs, t_imu, front_end, result.config.eskf, run_options, progress, innovation);
   result.tracking_loss = health.events();
-  for (const ReinitializationEvent& e : result.run.reinitializations) {
-    warnings << "spherebench vio: warning: " << (e.succeeded ? "re-initialised" : "could not re-initialise")
-             << " at t_ns " << e.t_ns << " after the loss at t_ns " << e.requested_t_ns << ": " << e.how
-             << (e.succeeded ? "\n" : "; the filter carries on with the IMU\n");
-  }
-  // What decoding found (colour or 16-bit images converted), once per camera.
-  for (std::size_t w = warnings_before_decoding; w < frames.warnings().size(); ++w) {
-    warnings << "spherebench vio: warning: " << frames.warnings()[w] << "\n";
-  }
+  warn_after_run(result.run.reinitializations, frames.warnings(), warnings_before_decoding, warnings);
   if (result.run.frames.empty()) throw InputError(dataset + ": no frame could be processed");
   result.frontend = tracker->counters();
 
-  fs::create_directories(options.output_dir);
-  write_estimate(options.output_dir, result.run);
-  write_covariance_diag_csv(options.output_dir / "covariance_diag.csv", result.run);
-  if (result.run.has_truth) write_nees_csv(options.output_dir / "nees.csv", result.run);
-  write_timing_csv(options.output_dir / "timing.csv", result.run, result.stages);
-  write_updates_csv(options.output_dir / "updates.csv", result.run);
-  if (result.run.has_truth) result.evaluation = evaluate_run(gt_file, options.output_dir, result.run);
-  result.figures = vio_run_figures(result.run, result.run.has_truth ? &result.evaluation : nullptr);
   VioRunInputs echo;
   echo.sequence = dataset;
-  echo.frontend = &result.frontend;
-  echo.frontend_kind = std::string(to_string(result.config.frontend.kind));
   echo.rig_source = loaded.source.string();
   for (const RigCamera& c : rig.cameras) echo.cameras += (echo.cameras.empty() ? "" : ", ") + c.label;
-  echo.images_missing = missing;
+  for (int k = 0; k < frames.num_cameras(); ++k) echo.images_missing += static_cast<long>(frames.stream(k).missing_files());
   echo.camera_inputs = screening.counts();
   echo.imu_saturated_samples = saturation.samples;
   echo.init = options.init;
-  echo.init_choice = result.run.init_choice;
   echo.imu_read = imu.report;
   echo.ground_truth_read = gt.report;
   echo.ground_truth = truth.description;
-  echo.tracking_loss = &result.tracking_loss;
-  echo.reinitializations = &result.run.reinitializations;
-  write_vio_yaml(options.output_dir / "vio.yaml", echo, result.config, result.run.stats, result.figures,
-                 result.run.has_truth);
-  warn_gaps(result.run.stats, warnings);
-  summary << "vio: init " << result.run.init_choice << "\n"
-          << "vio: " << echo.frontend_kind << " front-end: " << result.frontend.keyframes << " keyframes, "
-          << result.frontend.seeds_converged << " of " << result.frontend.seeds_created << " seeds converged, "
-          << std::round(result.figures.mean_observations) << " observations per frame, "
-          << std::round(result.figures.source_median_ms * 100) / 100 << " ms/frame median, "
-          << result.tracking_loss.size() << " tracking-loss events, " << reinitialized(result.run)
-          << " re-initialisations\n"
-          << format_input_summary(echo, result.run.stats)
-          << format_vio_summary(result.run.stats, result.figures, result.run.has_truth) << "vio: wrote "
-          << options.output_dir.string()
-          << (result.run.has_truth ? "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, nees.csv, timing.csv, "
-                                     "updates.csv, vio.yaml, eval/}\n"
-                                   : "/{trajectory.tum, pose_covariance.csv, covariance_diag.csv, timing.csv, updates.csv, vio.yaml}\n");
+  write_image_vio_outputs(options, gt_file, echo, &result, summary, warnings);
   return result;
 }
 
